@@ -1,0 +1,3 @@
+//! Campaigns: expanding an experiment's matrix into runs (pure), and later running them.
+
+pub mod expand;

@@ -1,0 +1,120 @@
+//! `hydra-exp expand`: print the runs an experiment expands to.
+
+use std::io::Write;
+use std::path::Path;
+
+use crate::campaign::expand::{expand as expand_runs, Run};
+use crate::config::{self, diag};
+
+pub(super) fn expand(
+    file: &Path,
+    set: &[String],
+    json: bool,
+    count: bool,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> i32 {
+    let exp = match config::load_experiment(file, set) {
+        Ok(e) => e,
+        Err(d) => {
+            let _ = write!(err, "{}", diag::render_all(&d));
+            return super::EXIT_BAD_INPUT;
+        }
+    };
+    let runs = match expand_runs(&exp) {
+        Ok(r) => r,
+        Err(e) => {
+            let _ = writeln!(err, "error: {}: {e}", exp.display);
+            return super::EXIT_BAD_INPUT;
+        }
+    };
+    if count {
+        let _ = writeln!(out, "{}", runs.len());
+    } else if json {
+        match serde_json::to_string_pretty(&runs) {
+            Ok(s) => {
+                let _ = writeln!(out, "{s}");
+            }
+            Err(e) => {
+                let _ = writeln!(err, "error: cannot encode runs as JSON: {e}");
+                return super::EXIT_FAILED;
+            }
+        }
+    } else {
+        let _ = write!(out, "{}", table(&runs));
+        let f = &exp.file;
+        let _ = writeln!(
+            out,
+            "{} runs = {} fidelities × {} novelties × {} agents × {} trials ({} battles each)",
+            runs.len(),
+            f.fidelities.len(),
+            exp.novelties.len(),
+            f.agents.len(),
+            f.trials,
+            f.battles
+        );
+    }
+    super::EXIT_OK
+}
+
+/// A fixed-width table of runs.
+pub fn table(runs: &[Run]) -> String {
+    let header = [
+        "run_id",
+        "fidelity",
+        "novelty",
+        "class",
+        "agent",
+        "trial",
+        "trial_seed",
+        "strength",
+        "applied",
+        "t_n",
+    ];
+    let rows: Vec<[String; 10]> = runs
+        .iter()
+        .map(|r| {
+            let (s, a, t) = match &r.sampled {
+                Some(x) => (
+                    format!("{:.4}", x.strength),
+                    format!("{}", x.applied),
+                    x.t_n.to_string(),
+                ),
+                None => ("-".into(), "-".into(), "-".into()),
+            };
+            [
+                r.id.to_string(),
+                r.fidelity.name().into(),
+                r.novelty.clone(),
+                r.class.clone(),
+                r.agent.name().into(),
+                r.trial.to_string(),
+                format!("{:016x}", r.trial_seed),
+                s,
+                a,
+                t,
+            ]
+        })
+        .collect();
+    let mut widths: Vec<usize> = header.iter().map(|h| h.len()).collect();
+    for row in &rows {
+        for (w, c) in widths.iter_mut().zip(row) {
+            *w = (*w).max(c.len());
+        }
+    }
+    let mut out = String::new();
+    let line = |cells: &[String], out: &mut String| {
+        let parts: Vec<String> = cells
+            .iter()
+            .zip(&widths)
+            .map(|(c, w)| format!("{c:<w$}"))
+            .collect();
+        out.push_str(parts.join("  ").trim_end());
+        out.push('\n');
+    };
+    line(&header.map(String::from), &mut out);
+    for row in &rows {
+        line(row, &mut out);
+    }
+    out
+}

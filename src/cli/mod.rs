@@ -1,0 +1,189 @@
+//! The command line: argument parsing (clap) and the subcommands' thin drivers.
+//!
+//! Invariant: this is the only module that prints or chooses exit codes. Exit codes:
+//! 0 success, 1 a run failed, 2 bad input (configuration, arguments), 3 not built yet.
+
+mod expand;
+mod validate;
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+/// Success.
+pub const EXIT_OK: i32 = 0;
+/// A run or trial failed.
+pub const EXIT_FAILED: i32 = 1;
+/// Bad input: configuration or arguments.
+pub const EXIT_BAD_INPUT: i32 = 2;
+/// The subcommand exists but is not built yet.
+pub const EXIT_NOT_BUILT: i32 = 3;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "hydra-exp",
+    version,
+    about = "Declarative experiment pipeline for HYDRA: novelty-accommodating multi-agent PDDL+ planning",
+    long_about = "Declarative experiment pipeline for HYDRA (novelty-accommodating multi-agent PDDL+ planning).\n\nYAML files declare the domain, the MMO sets, the novelty distributions and the campaign matrix; hydra-exp expands them into runs across the medium- and high-fidelity simulators, runs the detect-plan-execute-repair stack and writes Parquet results and Markdown reports.",
+    after_help = "Examples:\n  hydra-exp validate experiments/paper.yaml\n  hydra-exp expand experiments/smoke.yaml\n  hydra-exp run experiments/smoke.yaml"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Expand, run and report an experiment (Parquet results + Markdown report).
+    #[command(
+        after_help = "Example:\n  hydra-exp run experiments/smoke.yaml --jobs 2 --set trials=5"
+    )]
+    Run {
+        /// The experiment file.
+        file: PathBuf,
+        /// Override a key, Hydra-style: --set trials=5 --set 'fidelities=[medium]'.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Parallel trials (default: the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Output directory (default: the experiment's output.dir).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Run only shard K of N (K in 1..=N).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Skip runs already finished in the output directory.
+        #[arg(long)]
+        resume: bool,
+        /// Stop at the first failed trial.
+        #[arg(long)]
+        fail_fast: bool,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Check experiment, domain, novelty and preset files; report every error with file:line.
+    #[command(
+        after_help = "Examples:\n  hydra-exp validate experiments/paper.yaml\n  hydra-exp validate novelties/*.yaml domains/military\n  hydra-exp validate experiments/smoke.yaml --set trials=0"
+    )]
+    Validate {
+        /// Files (or domain folders) to check.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Overrides applied to experiment files, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
+    /// List the runs an experiment's matrix expands to (fidelity × novelty × agent × trial).
+    #[command(
+        after_help = "Examples:\n  hydra-exp expand experiments/paper.yaml\n  hydra-exp expand experiments/paper.yaml --count\n  hydra-exp expand experiments/smoke.yaml --json --set trials=3"
+    )]
+    Expand {
+        /// The experiment file.
+        file: PathBuf,
+        /// Overrides, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Print JSON (one array of runs) instead of a table.
+        #[arg(long, conflicts_with = "count")]
+        json: bool,
+        /// Print only the number of runs.
+        #[arg(long)]
+        count: bool,
+    },
+    /// Write report.md (tables and plots) from a results directory.
+    #[command(after_help = "Example:\n  hydra-exp report results/paper")]
+    Report {
+        /// The results directory written by `run`.
+        dir: PathBuf,
+    },
+    /// Plan with the PDDL+ planner, or validate a plan (--validate).
+    #[command(
+        after_help = "Examples:\n  hydra-exp plan domain.pddl problem.pddl --search gbfs --heuristic hadd --delta 0.5\n  hydra-exp plan --validate plan.txt domain.pddl problem.pddl --delta 1"
+    )]
+    Plan {
+        /// The PDDL+ domain file.
+        domain: PathBuf,
+        /// The PDDL+ problem file.
+        problem: PathBuf,
+        /// Validate this timed plan instead of planning.
+        #[arg(long, value_name = "PLAN")]
+        validate: Option<PathBuf>,
+        /// Time step Δt.
+        #[arg(long, default_value_t = 1.0)]
+        delta: f64,
+        /// Search algorithm: bfs, gbfs, astar, wastar.
+        #[arg(long, default_value = "gbfs")]
+        search: String,
+        /// Heuristic: goal_count, hadd, hmax.
+        #[arg(long, default_value = "hadd")]
+        heuristic: String,
+        /// Wall-clock limit in seconds.
+        #[arg(long, default_value_t = 60.0)]
+        timeout: f64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Join shard outputs into one result set equal to a single-machine run.
+    #[command(
+        after_help = "Example:\n  hydra-exp merge results/shard-1 results/shard-2 results/shard-3 --out results/paper"
+    )]
+    Merge {
+        /// Shard output directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Merged output directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+/// Runs the command line with `args` (including the program name), writing to `out` and
+/// `err`; returns the exit code.
+pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() {
+                EXIT_BAD_INPUT
+            } else {
+                EXIT_OK
+            };
+            let text = e.render().to_string();
+            let _ = if e.use_stderr() {
+                write!(err, "{text}")
+            } else {
+                write!(out, "{text}")
+            };
+            return code;
+        }
+    };
+    match cli.command {
+        Command::Validate { files, set } => validate::validate(&files, &set, out, err),
+        Command::Expand {
+            file,
+            set,
+            json,
+            count,
+        } => expand::expand(&file, &set, json, count, out, err),
+        Command::Run { .. } => not_built(
+            err,
+            "run",
+            "the campaign runner (simulators, agent, Parquet results)",
+        ),
+        Command::Report { .. } => not_built(err, "report", "the report writer"),
+        Command::Plan { .. } => not_built(err, "plan", "the PDDL+ planner and plan validator"),
+        Command::Merge { .. } => not_built(err, "merge", "merging shard outputs"),
+    }
+}
+
+fn not_built(err: &mut dyn Write, name: &str, what: &str) -> i32 {
+    let _ = writeln!(
+        err,
+        "hydra-exp {name}: not built yet ({what}). Nothing was run. `validate` and `expand` work today."
+    );
+    EXIT_NOT_BUILT
+}

@@ -1,0 +1,667 @@
+//! Configuration: typed, strict YAML schemas for experiments, domain folders, novelties and
+//! fidelity presets; loading with `extends:` and `--set` overrides; validation that reports
+//! every error with file, line, column and key path.
+//!
+//! Layering (later wins): struct defaults → base files (`extends:`) → the file → `--set`.
+//! Invariants: references resolve relative to the file that holds them; nothing here runs
+//! a simulation or reads PDDL beyond hashing the declared domain file; all errors are
+//! [`Diagnostic`] values, never panics.
+
+pub mod diag;
+pub mod domain;
+pub mod experiment;
+pub mod fidelity;
+pub mod load;
+pub mod novelty;
+pub mod validate;
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+use sha2::{Digest, Sha256};
+use yaml_serde::Value;
+
+pub use diag::{Diagnostic, KeyPath};
+use domain::{DomainManifest, Mmo, MmoFile, ObservationMapping, Scenario};
+use experiment::{ExperimentFile, Fidelity};
+use fidelity::{HighPreset, MediumPreset};
+use load::{deserialize_collect, load_with_extends, Loaded, Override};
+use novelty::{Novelty, NoveltyFile, NoveltyParams, NoveltyVariant};
+use validate::Checker;
+
+/// A domain folder with every file it references, typed and checked.
+#[derive(Debug, Clone, Serialize)]
+pub struct Domain {
+    /// The folder, as the user's reference named it (normalised).
+    #[serde(skip)]
+    pub dir: PathBuf,
+    /// The manifest.
+    pub manifest: DomainManifest,
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The domain's MMO set.
+    pub mmo: MmoFile,
+    /// The observation mapping.
+    pub observation: ObservationMapping,
+    /// The medium-fidelity preset.
+    pub medium: MediumPreset,
+    /// The high-fidelity preset.
+    pub high: HighPreset,
+    /// SHA-256 of the PDDL+ domain file, if it exists yet.
+    pub pddl_sha256: Option<String>,
+    /// Path of the PDDL+ domain file.
+    #[serde(skip)]
+    pub pddl_path: PathBuf,
+}
+
+/// One entry of an experiment's `novelties` list.
+#[derive(Debug, Clone, Serialize)]
+pub struct NoveltyEntry {
+    /// Label (unique within the experiment).
+    pub name: String,
+    /// The novelty, or `None` for a control campaign (`none`).
+    pub novelty: Option<Novelty>,
+}
+
+/// An experiment with every reference resolved, typed and checked.
+#[derive(Debug, Clone)]
+pub struct Experiment {
+    /// The experiment file after merging and overrides.
+    pub file: ExperimentFile,
+    /// The experiment file as shown to the user.
+    pub display: String,
+    /// The domain.
+    pub domain: Domain,
+    /// The MMOs repair may use (selection applied).
+    pub mmos: Vec<Mmo>,
+    /// The novelties, in file order.
+    pub novelties: Vec<NoveltyEntry>,
+}
+
+/// Rewrites relative path values of an experiment file against its directory.
+fn rewrite_experiment_paths(v: &mut Value, dir: &Path) {
+    let Value::Mapping(m) = v else { return };
+    if let Some(Value::String(s)) = m.get_mut("domain") {
+        *s = join(dir, s);
+    }
+    if let Some(Value::Mapping(mmo)) = m.get_mut("mmo") {
+        if let Some(Value::String(s)) = mmo.get_mut("file") {
+            *s = join(dir, s);
+        }
+    }
+    if let Some(Value::Sequence(list)) = m.get_mut("novelties") {
+        for item in list {
+            match item {
+                Value::String(s) if s != "none" => *s = join(dir, s),
+                Value::Mapping(n) => {
+                    if let Some(Value::String(s)) = n.get_mut("extends") {
+                        *s = join(dir, s);
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+}
+
+fn rewrite_manifest_paths(v: &mut Value, dir: &Path) {
+    let Value::Mapping(m) = v else { return };
+    for key in ["pddl", "scenario", "mmo", "observation"] {
+        if let Some(Value::String(s)) = m.get_mut(key) {
+            *s = join(dir, s);
+        }
+    }
+    if let Some(Value::Mapping(f)) = m.get_mut("fidelity") {
+        for key in ["medium", "high"] {
+            if let Some(Value::String(s)) = f.get_mut(key) {
+                *s = join(dir, s);
+            }
+        }
+    }
+}
+
+fn no_rewrite(_: &mut Value, _: &Path) {}
+
+fn join(dir: &Path, s: &str) -> String {
+    load::normalize(&dir.join(s)).display().to_string()
+}
+
+/// Loads, resolves and checks an experiment file with its `--set` overrides.
+pub fn load_experiment(path: &Path, overrides: &[String]) -> Result<Experiment, Vec<Diagnostic>> {
+    let overrides = load::parse_overrides(overrides)?;
+    let mut doc = load_with_extends(path, None, &rewrite_experiment_paths)?;
+    load::apply_overrides(&mut doc, &overrides)?;
+    resolve_experiment(&doc, &overrides)
+}
+
+fn resolve_experiment(
+    doc: &Loaded,
+    _overrides: &[Override],
+) -> Result<Experiment, Vec<Diagnostic>> {
+    let mut diags = Vec::new();
+    let Some(file) = deserialize_collect::<ExperimentFile>(doc, &KeyPath::root(), &mut diags)
+    else {
+        return Err(diags);
+    };
+    validate::check_experiment(&mut Checker::new(doc, KeyPath::root(), &mut diags), &file);
+
+    let domain_at = KeyPath::root().key("domain");
+    let domain = match load_domain(Path::new(&file.domain), Some((doc, &domain_at))) {
+        Ok(d) => Some(d),
+        Err(mut d) => {
+            diags.append(&mut d);
+            None
+        }
+    };
+
+    let mut novelties = Vec::new();
+    for (i, raw) in file.novelties.iter().enumerate() {
+        let at = KeyPath::root().key("novelties").index(i);
+        match resolve_novelty_entry(doc, &at, raw, &file, domain.as_ref().map(|d| &d.scenario)) {
+            Ok(n) => novelties.push(n),
+            Err(mut d) => diags.append(&mut d),
+        }
+    }
+    let mut names = std::collections::BTreeMap::new();
+    for (i, n) in novelties.iter().enumerate() {
+        if let Some(j) = names.insert(n.name.clone(), i) {
+            diags.push(
+                doc.diag(
+                    &KeyPath::root().key("novelties").index(i),
+                    format!(
+                        "novelty name `{}` is already used by novelties[{j}]",
+                        n.name
+                    ),
+                )
+                .expected("unique novelty names (set `name:` in an inline novelty)"),
+            );
+        }
+    }
+
+    let mut mmos = Vec::new();
+    if let Some(d) = &domain {
+        let mmo_file = match &file.mmo.file {
+            Some(p) => {
+                let at = KeyPath::root().key("mmo").key("file");
+                load_mmo_file(Path::new(p), Some((doc, &at)))
+                    .map_err(|mut e| diags.append(&mut e))
+                    .ok()
+            }
+            None => Some(d.mmo.clone()),
+        };
+        if let Some(set) = mmo_file {
+            match &file.mmo.only {
+                None => mmos = set.mmos.clone(),
+                Some(only) => {
+                    for (i, id) in only.iter().enumerate() {
+                        match set.mmos.iter().find(|m| &m.id == id) {
+                            Some(m) => mmos.push(m.clone()),
+                            None => {
+                                let ids: Vec<&str> =
+                                    set.mmos.iter().map(|m| m.id.as_str()).collect();
+                                let mut dg = doc
+                                    .diag(
+                                        &KeyPath::root().key("mmo").key("only").index(i),
+                                        format!("no MMO `{id}`"),
+                                    )
+                                    .expected(format!(
+                                        "one of {}",
+                                        ids.iter()
+                                            .map(|s| format!("`{s}`"))
+                                            .collect::<Vec<_>>()
+                                            .join(", ")
+                                    ));
+                                if let Some(s) = diag::did_you_mean(id, ids.iter().copied()) {
+                                    dg = dg.help(format!("did you mean `{s}`?"));
+                                }
+                                diags.push(dg);
+                            }
+                        }
+                    }
+                    if only.is_empty() {
+                        diags.push(
+                            doc.diag(&KeyPath::root().key("mmo").key("only"), "selects no MMO")
+                                .expected("at least one MMO id"),
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    match (diags.is_empty(), domain) {
+        (true, Some(domain)) => Ok(Experiment {
+            display: doc.display(),
+            file,
+            domain,
+            mmos,
+            novelties,
+        }),
+        _ => Err(diags),
+    }
+}
+
+fn resolve_novelty_entry(
+    doc: &Loaded,
+    at: &KeyPath,
+    raw: &Value,
+    file: &ExperimentFile,
+    scenario: Option<&Scenario>,
+) -> Result<NoveltyEntry, Vec<Diagnostic>> {
+    let (ndoc, default_name) = match raw {
+        Value::String(s) if s == "none" => {
+            return Ok(NoveltyEntry {
+                name: "none".into(),
+                novelty: None,
+            })
+        }
+        Value::String(s) => {
+            let p = PathBuf::from(s);
+            let stem = p.file_stem().map(|x| x.to_string_lossy().into_owned());
+            (load_with_extends(&p, Some((doc, at)), &no_rewrite)?, stem)
+        }
+        Value::Mapping(_) => {
+            let Some(sub) = doc.sub(at) else {
+                return Err(vec![doc.diag(at, "cannot read this entry")]);
+            };
+            let mut chain = Vec::new();
+            (load::extend_document(sub, &no_rewrite, &mut chain)?, None)
+        }
+        other => {
+            return Err(vec![doc
+                .diag(at, format!("a novelty entry is {}", load::kind_name(other)))
+                .expected(
+                    "a novelty file path, `none`, or an inline novelty mapping",
+                )])
+        }
+    };
+    let mut diags = Vec::new();
+    let novelty = type_novelty(&ndoc, default_name, file.injection, scenario, &mut diags);
+    if let (Some(n), true) = (&novelty, diags.is_empty()) {
+        let mut c = Checker::new(&ndoc, KeyPath::root(), &mut diags);
+        validate::check_onset(&mut c, &KeyPath::root().key("onset"), n.onset, file.battles);
+        if file.injection.is_some() {
+            // The experiment's injection replaced the file's onset: point there instead.
+            if let Some(d) = diags.last_mut() {
+                *d = doc
+                    .diag(&KeyPath::root().key("injection"), d.message.clone())
+                    .expected(d.expected.clone().unwrap_or_default());
+            }
+        }
+    }
+    match novelty {
+        Some(n) if diags.is_empty() => Ok(NoveltyEntry {
+            name: n.name.clone(),
+            novelty: Some(n),
+        }),
+        _ => Err(diags),
+    }
+}
+
+/// Types and checks a novelty document; `scenario` enables the cross-file checks.
+fn type_novelty(
+    doc: &Loaded,
+    default_name: Option<String>,
+    injection: Option<experiment::Onset>,
+    scenario: Option<&Scenario>,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<Novelty> {
+    let file = deserialize_collect::<NoveltyFile>(doc, &KeyPath::root(), diags)?;
+    let before = diags.len();
+    validate::check_novelty(&mut Checker::new(doc, KeyPath::root(), diags), &file);
+    let params = type_params(doc, file.variant, diags)?;
+    if let Some(s) = scenario {
+        validate::check_novelty_params(&mut Checker::new(doc, KeyPath::root(), diags), &params, s);
+    }
+    if diags.len() > before {
+        return None;
+    }
+    Some(Novelty {
+        name: file
+            .name
+            .clone()
+            .or(default_name)
+            .unwrap_or_else(|| file.variant.name().to_string()),
+        class: file.class,
+        variant: file.variant,
+        onset: injection.unwrap_or(file.onset),
+        strength: file.strength,
+        params,
+    })
+}
+
+fn type_params(
+    doc: &Loaded,
+    variant: NoveltyVariant,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<NoveltyParams> {
+    let at = KeyPath::root().key("params");
+    Some(match variant {
+        NoveltyVariant::NoFireEntity => {
+            NoveltyParams::NoFireEntity(deserialize_collect(doc, &at, diags)?)
+        }
+        NoveltyVariant::SamRange => NoveltyParams::SamRange(deserialize_collect(doc, &at, diags)?),
+        NoveltyVariant::SamMobile => {
+            NoveltyParams::SamMobile(deserialize_collect(doc, &at, diags)?)
+        }
+        NoveltyVariant::TargetHardening => {
+            NoveltyParams::TargetHardening(deserialize_collect(doc, &at, diags)?)
+        }
+        NoveltyVariant::NoFireZone => {
+            NoveltyParams::NoFireZone(deserialize_collect(doc, &at, diags)?)
+        }
+        NoveltyVariant::CommShrink => {
+            NoveltyParams::CommShrink(deserialize_collect(doc, &at, diags)?)
+        }
+        NoveltyVariant::WeatherZone => {
+            NoveltyParams::WeatherZone(deserialize_collect(doc, &at, diags)?)
+        }
+        NoveltyVariant::DroneSwarm => {
+            NoveltyParams::DroneSwarm(deserialize_collect(doc, &at, diags)?)
+        }
+        NoveltyVariant::PatrolShift => {
+            NoveltyParams::PatrolShift(deserialize_collect(doc, &at, diags)?)
+        }
+        NoveltyVariant::AdvancedFighter => {
+            NoveltyParams::AdvancedFighter(deserialize_collect(doc, &at, diags)?)
+        }
+    })
+}
+
+/// Loads a typed, checked document of type `T` from `path` (with `extends:`).
+fn load_typed<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    site: Option<(&Loaded, &KeyPath)>,
+    rewrite: &dyn Fn(&mut Value, &Path),
+    check: &dyn Fn(&mut Checker, &T, &Loaded),
+) -> Result<(T, Loaded), Vec<Diagnostic>> {
+    let doc = load_with_extends(path, site, rewrite)?;
+    let mut diags = Vec::new();
+    let Some(t) = deserialize_collect::<T>(&doc, &KeyPath::root(), &mut diags) else {
+        return Err(diags);
+    };
+    check(
+        &mut Checker::new(&doc, KeyPath::root(), &mut diags),
+        &t,
+        &doc,
+    );
+    if diags.is_empty() {
+        Ok((t, doc))
+    } else {
+        Err(diags)
+    }
+}
+
+/// Loads and checks a scenario file.
+pub fn load_scenario(
+    path: &Path,
+    site: Option<(&Loaded, &KeyPath)>,
+) -> Result<Scenario, Vec<Diagnostic>> {
+    load_typed(path, site, &no_rewrite, &|c, s, _| {
+        validate::check_scenario(c, s)
+    })
+    .map(|x| x.0)
+}
+
+/// Loads and checks an MMO file.
+pub fn load_mmo_file(
+    path: &Path,
+    site: Option<(&Loaded, &KeyPath)>,
+) -> Result<MmoFile, Vec<Diagnostic>> {
+    load_typed(path, site, &no_rewrite, &|c, m, _| {
+        validate::check_mmos(c, m)
+    })
+    .map(|x| x.0)
+}
+
+/// Loads and checks an observation mapping.
+pub fn load_observation(
+    path: &Path,
+    site: Option<(&Loaded, &KeyPath)>,
+) -> Result<ObservationMapping, Vec<Diagnostic>> {
+    load_typed(path, site, &no_rewrite, &|c, o, _| {
+        validate::check_observation(c, o)
+    })
+    .map(|x| x.0)
+}
+
+/// Loads and checks a medium-fidelity preset.
+pub fn load_medium(
+    path: &Path,
+    site: Option<(&Loaded, &KeyPath)>,
+) -> Result<MediumPreset, Vec<Diagnostic>> {
+    load_typed(path, site, &no_rewrite, &|c, p: &MediumPreset, d| {
+        validate::check_preset(c, &d.value, p.fidelity, Some(Fidelity::Medium));
+        if p.weather.stay + p.weather.displace > 1.0 {
+            c.err(
+                &KeyPath::root().key("weather"),
+                "stay + displace exceeds 1",
+                "stay + displace ≤ 1",
+            );
+        }
+        if p.max_ticks == 0 {
+            c.err(&KeyPath::root().key("max_ticks"), "is 0", "max_ticks ≥ 1");
+        }
+    })
+    .map(|x| x.0)
+}
+
+/// Loads and checks a high-fidelity preset.
+pub fn load_high(
+    path: &Path,
+    site: Option<(&Loaded, &KeyPath)>,
+) -> Result<HighPreset, Vec<Diagnostic>> {
+    load_typed(path, site, &no_rewrite, &|c, p: &HighPreset, d| {
+        validate::check_preset(c, &d.value, p.fidelity, Some(Fidelity::High));
+        let k = &p.kinematics;
+        if !(k.min_speed_mps <= k.cruise_speed_mps
+            && k.cruise_speed_mps <= k.max_speed_mps
+            && k.min_speed_mps > 0.0)
+        {
+            c.err(
+                &KeyPath::root().key("kinematics"),
+                "speeds out of order",
+                "0 < min_speed_mps ≤ cruise_speed_mps ≤ max_speed_mps",
+            );
+        }
+        if p.dt_s <= 0.0 {
+            c.err(&KeyPath::root().key("dt_s"), "must be positive", "dt_s > 0");
+        }
+    })
+    .map(|x| x.0)
+}
+
+/// Loads a domain folder (its domain.yaml and everything it names) and checks it.
+pub fn load_domain(
+    dir: &Path,
+    site: Option<(&Loaded, &KeyPath)>,
+) -> Result<Domain, Vec<Diagnostic>> {
+    let manifest_path = dir.join("domain.yaml");
+    let (manifest, doc) =
+        load_typed::<DomainManifest>(&manifest_path, site, &rewrite_manifest_paths, &|_, _, _| {})?;
+    let mut diags = Vec::new();
+    let at = |k: &str| KeyPath::root().key(k);
+    let scenario = load_scenario(Path::new(&manifest.scenario), Some((&doc, &at("scenario"))))
+        .map_err(|mut e| diags.append(&mut e))
+        .ok();
+    let mmo = load_mmo_file(Path::new(&manifest.mmo), Some((&doc, &at("mmo"))))
+        .map_err(|mut e| diags.append(&mut e))
+        .ok();
+    let observation = load_observation(
+        Path::new(&manifest.observation),
+        Some((&doc, &at("observation"))),
+    )
+    .map_err(|mut e| diags.append(&mut e))
+    .ok();
+    let fid = |k: &str| KeyPath::root().key("fidelity").key(k);
+    let medium = load_medium(
+        Path::new(&manifest.fidelity.medium),
+        Some((&doc, &fid("medium"))),
+    )
+    .map_err(|mut e| diags.append(&mut e))
+    .ok();
+    let high = load_high(
+        Path::new(&manifest.fidelity.high),
+        Some((&doc, &fid("high"))),
+    )
+    .map_err(|mut e| diags.append(&mut e))
+    .ok();
+    // The PDDL domain is only declared here; its content feeds the run ids when present.
+    let pddl_path = PathBuf::from(&manifest.pddl);
+    let pddl_sha256 = match std::fs::metadata(&pddl_path) {
+        Ok(m) if m.len() <= load::MAX_FILE_BYTES => std::fs::read(&pddl_path)
+            .ok()
+            .map(|b| hex(&Sha256::digest(&b))),
+        _ => None,
+    };
+    match (scenario, mmo, observation, medium, high) {
+        (Some(scenario), Some(mmo), Some(observation), Some(medium), Some(high))
+            if diags.is_empty() =>
+        {
+            Ok(Domain {
+                dir: load::normalize(dir),
+                manifest,
+                scenario,
+                mmo,
+                observation,
+                medium,
+                high,
+                pddl_sha256,
+                pddl_path,
+            })
+        }
+        _ => Err(diags),
+    }
+}
+
+/// Lower-case hexadecimal of bytes.
+pub fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The kinds of configuration file `validate` understands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    /// experiments/*.yaml
+    Experiment,
+    /// novelties/*.yaml
+    Novelty,
+    /// domains/<name>/domain.yaml
+    Domain,
+    /// domains/<name>/scenario.yaml
+    Scenario,
+    /// domains/<name>/mmo.yaml
+    Mmo,
+    /// domains/<name>/observation.yaml
+    Observation,
+    /// domains/<name>/fidelity/medium.yaml
+    MediumPreset,
+    /// domains/<name>/fidelity/high.yaml
+    HighPreset,
+}
+
+impl FileKind {
+    /// A name for messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            FileKind::Experiment => "experiment",
+            FileKind::Novelty => "novelty",
+            FileKind::Domain => "domain manifest",
+            FileKind::Scenario => "scenario",
+            FileKind::Mmo => "MMO set",
+            FileKind::Observation => "observation mapping",
+            FileKind::MediumPreset => "medium-fidelity preset",
+            FileKind::HighPreset => "high-fidelity preset",
+        }
+    }
+}
+
+/// Decides what kind of file `path` is: by its name and folder first (domain.yaml,
+/// scenario.yaml, mmo.yaml, observation.yaml, fidelity/, novelties/, experiments/), then
+/// by a distinctive top-level key. A directory is a domain folder.
+pub fn detect_kind(path: &Path) -> FileKind {
+    if path.is_dir() {
+        return FileKind::Domain;
+    }
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    let parent = path
+        .parent()
+        .and_then(|p| p.file_name())
+        .map(|n| n.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    match name.as_str() {
+        "domain.yaml" => return FileKind::Domain,
+        "scenario.yaml" => return FileKind::Scenario,
+        "mmo.yaml" => return FileKind::Mmo,
+        "observation.yaml" => return FileKind::Observation,
+        _ => {}
+    }
+    let by_content = || -> Option<FileKind> {
+        let src = load::read_source(path).ok()?;
+        let v: Value = yaml_serde::from_str(&src.text).ok()?;
+        let m = v.as_mapping()?;
+        let has = |k: &str| m.contains_key(k);
+        Some(if has("fidelity") && !has("novelties") {
+            match m.get("fidelity").and_then(Value::as_str) {
+                Some("high") => FileKind::HighPreset,
+                _ => FileKind::MediumPreset,
+            }
+        } else if has("variant") || (has("class") && has("strength")) {
+            FileKind::Novelty
+        } else if has("grid") {
+            FileKind::Scenario
+        } else if has("mmos") {
+            FileKind::Mmo
+        } else if has("terminal") {
+            FileKind::Observation
+        } else if has("pddl") {
+            FileKind::Domain
+        } else {
+            FileKind::Experiment
+        })
+    };
+    match parent.as_str() {
+        "fidelity" => match by_content() {
+            Some(k @ (FileKind::HighPreset | FileKind::MediumPreset)) => k,
+            _ if name.starts_with("high") => FileKind::HighPreset,
+            _ => FileKind::MediumPreset,
+        },
+        "novelties" => FileKind::Novelty,
+        "experiments" => FileKind::Experiment,
+        _ => by_content().unwrap_or(FileKind::Experiment),
+    }
+}
+
+/// Validates one file of any kind; `overrides` apply to experiments only.
+pub fn validate_path(path: &Path, overrides: &[String]) -> Result<FileKind, Vec<Diagnostic>> {
+    let kind = detect_kind(path);
+    match kind {
+        FileKind::Experiment => load_experiment(path, overrides).map(|_| kind),
+        FileKind::Novelty => {
+            let doc = load_with_extends(path, None, &no_rewrite)?;
+            let mut diags = Vec::new();
+            let n = type_novelty(&doc, None, None, None, &mut diags);
+            if n.is_some() && diags.is_empty() {
+                Ok(kind)
+            } else {
+                Err(diags)
+            }
+        }
+        FileKind::Domain => {
+            let dir = if path.is_dir() {
+                path.to_path_buf()
+            } else {
+                path.parent().map(Path::to_path_buf).unwrap_or_default()
+            };
+            load_domain(&dir, None).map(|_| kind)
+        }
+        FileKind::Scenario => load_scenario(path, None).map(|_| kind),
+        FileKind::Mmo => load_mmo_file(path, None).map(|_| kind),
+        FileKind::Observation => load_observation(path, None).map(|_| kind),
+        FileKind::MediumPreset => load_medium(path, None).map(|_| kind),
+        FileKind::HighPreset => load_high(path, None).map(|_| kind),
+    }
+}

@@ -1,0 +1,8 @@
+//! hydra-exp: a declarative experiment pipeline reproducing HYDRA (novelty-accommodating
+//! multi-agent PDDL+ planning). See ARCHITECTURE.md for the module map and invariants.
+
+pub mod campaign;
+pub mod cli;
+pub mod config;
+pub mod pddl;
+pub mod rng;

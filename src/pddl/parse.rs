@@ -1,0 +1,717 @@
+//! Parser: s-expressions → typed model ([`Domain`], [`Problem`]).
+//!
+//! Owns the PDDL+ grammar (sections, typed lists, formulas, effects, expressions). It does
+//! no name resolution or type checking (that is `check`), so it accepts files that refer
+//! to undeclared names. Invariants: the first grammar error is returned with the span of
+//! the offending node; formulas, effects and expressions nested deeper than [`MAX_DEPTH`]
+//! are rejected with a "nesting too deep" error, which bounds the recursion of every later
+//! stage.
+
+use super::ast::*;
+use super::error::{Diagnostic, ErrorKind, Span};
+use super::sexpr::{self, SExpr, SExprKind};
+
+/// Deepest nesting of formulas/effects/expressions accepted (the benchmarks need < 30).
+pub const MAX_DEPTH: usize = 128;
+
+/// A parsed file: a domain or a problem, told apart by content.
+// One value per file read, so the size difference between variants does not matter.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, PartialEq)]
+pub enum PddlFile {
+    /// `(define (domain ...) ...)`.
+    Domain(Domain),
+    /// `(define (problem ...) ...)`.
+    Problem(Problem),
+}
+
+type R<T> = Result<T, Diagnostic>;
+
+fn err<T>(span: &Span, msg: impl Into<String>) -> R<T> {
+    Err(Diagnostic::error(ErrorKind::Parse, span, msg))
+}
+
+/// Read and parse a domain from text.
+pub fn parse_domain(text: &str, file: &str) -> R<Domain> {
+    match parse_file(text.as_bytes(), file)? {
+        PddlFile::Domain(d) => Ok(d),
+        PddlFile::Problem(p) => err(&p.span, "expected a domain, found a problem"),
+    }
+}
+
+/// Read and parse a problem from text.
+pub fn parse_problem(text: &str, file: &str) -> R<Problem> {
+    match parse_file(text.as_bytes(), file)? {
+        PddlFile::Problem(p) => Ok(p),
+        PddlFile::Domain(d) => err(&d.span, "expected a problem, found a domain"),
+    }
+}
+
+/// Read bytes (UTF-8 checked, size-limited) and parse the one `define` they contain.
+pub fn parse_file(bytes: &[u8], file: &str) -> R<PddlFile> {
+    let top = sexpr::read_bytes(bytes, file)?;
+    let Some(first) = top.first() else {
+        let span = Span {
+            file: std::sync::Arc::from(file),
+            line: 1,
+            col: 1,
+            start: 0,
+            end: 0,
+        };
+        return Err(Diagnostic::error(
+            ErrorKind::Parse,
+            &span,
+            "empty file: expected `(define (domain ...))` or `(define (problem ...))`",
+        ));
+    };
+    let parsed = parse_define(first)?;
+    if let Some(extra) = top.get(1) {
+        return err(&extra.span, "unexpected text after the `define` form");
+    }
+    Ok(parsed)
+}
+
+/// Parse one `(define ...)` s-expression.
+pub fn parse_define(e: &SExpr) -> R<PddlFile> {
+    let items = match e.list() {
+        Some(items) if e.head() == Some("define") => items,
+        _ => return err(&e.span, "expected `(define ...)`"),
+    };
+    let Some(header) = items.get(1) else {
+        return err(
+            &e.span,
+            "`define` needs a `(domain NAME)` or `(problem NAME)` header",
+        );
+    };
+    match (header.head(), header.list()) {
+        (Some("domain"), Some([_, name])) => Ok(PddlFile::Domain(parse_domain_body(
+            symbol_name(name)?,
+            &items[2..],
+            &e.span,
+        )?)),
+        (Some("problem"), Some([_, name])) => Ok(PddlFile::Problem(parse_problem_body(
+            symbol_name(name)?,
+            &items[2..],
+            &e.span,
+        )?)),
+        _ => err(
+            &header.span,
+            "expected `(domain NAME)` or `(problem NAME)` after `define`",
+        ),
+    }
+}
+
+fn symbol_name(e: &SExpr) -> R<Name> {
+    match e.symbol() {
+        Some(s) if !s.starts_with('?') && !s.starts_with(':') => Ok(Name {
+            text: s.to_string(),
+            span: e.span.clone(),
+        }),
+        _ => err(&e.span, "expected a name"),
+    }
+}
+
+fn var_name(e: &SExpr) -> R<Name> {
+    match e.symbol() {
+        Some(s) if s.starts_with('?') && s.len() > 1 => Ok(Name {
+            text: s.to_string(),
+            span: e.span.clone(),
+        }),
+        _ => err(&e.span, "expected a variable `?name`"),
+    }
+}
+
+fn section(e: &SExpr) -> R<(&str, &[SExpr])> {
+    match (e.head(), e.list()) {
+        (Some(h), Some(items)) if h.starts_with(':') => Ok((h, &items[1..])),
+        _ => err(&e.span, "expected a section such as `(:predicates ...)`"),
+    }
+}
+
+fn parse_requirements(items: &[SExpr]) -> R<Vec<RequirementFlag>> {
+    let mut out = Vec::new();
+    for it in items {
+        let Some(s) = it.symbol().and_then(|s| s.strip_prefix(':')) else {
+            return err(&it.span, "expected a requirement flag such as `:typing`");
+        };
+        let Some(r) = Requirement::from_name(s) else {
+            return Err(Diagnostic::error(
+                ErrorKind::Requirement,
+                &it.span,
+                format!("unknown requirement `:{s}`"),
+            ));
+        };
+        out.push(RequirementFlag {
+            requirement: r,
+            span: it.span.clone(),
+        });
+    }
+    Ok(out)
+}
+
+fn parse_type_ref(e: &SExpr) -> R<TypeRef> {
+    if let Some(items) = e.list() {
+        if e.head() == Some("either") && items.len() >= 2 {
+            let names = items[1..].iter().map(symbol_name).collect::<R<Vec<_>>>()?;
+            return Ok(TypeRef::Either(names, e.span.clone()));
+        }
+        return err(&e.span, "expected a type name or `(either t1 t2 ...)`");
+    }
+    Ok(TypeRef::Named(symbol_name(e)?))
+}
+
+/// Parse `a b - t c - u d` (names or variables, per `want_var`).
+fn parse_typed_list(items: &[SExpr], want_var: bool) -> R<Vec<Typed>> {
+    let mut out: Vec<Typed> = Vec::new();
+    let mut pending: Vec<Name> = Vec::new();
+    let mut i = 0;
+    while i < items.len() {
+        let it = &items[i];
+        if it.symbol() == Some("-") {
+            let Some(t) = items.get(i + 1) else {
+                return err(&it.span, "`-` must be followed by a type");
+            };
+            if pending.is_empty() {
+                return err(&it.span, "`- type` with no names before it");
+            }
+            let ty = parse_type_ref(t)?;
+            out.extend(pending.drain(..).map(|name| Typed {
+                name,
+                ty: ty.clone(),
+            }));
+            i += 2;
+            continue;
+        }
+        pending.push(if want_var {
+            var_name(it)?
+        } else {
+            symbol_name(it)?
+        });
+        i += 1;
+    }
+    out.extend(pending.into_iter().map(|name| Typed {
+        name,
+        ty: TypeRef::Object,
+    }));
+    Ok(out)
+}
+
+fn parse_parameters(e: &SExpr) -> R<Vec<Typed>> {
+    match e.list() {
+        Some(items) => parse_typed_list(items, true),
+        None => err(&e.span, "expected a parameter list `(?x - type ...)`"),
+    }
+}
+
+fn parse_predicate_decl(e: &SExpr) -> R<PredicateDecl> {
+    match e.list() {
+        Some([head, rest @ ..]) => Ok(PredicateDecl {
+            name: symbol_name(head)?,
+            params: parse_typed_list(rest, true)?,
+            span: e.span.clone(),
+        }),
+        _ => err(
+            &e.span,
+            "expected a predicate declaration `(name ?x - type ...)`",
+        ),
+    }
+}
+
+fn parse_functions(items: &[SExpr]) -> R<Vec<FunctionDecl>> {
+    let mut out: Vec<FunctionDecl> = Vec::new();
+    let mut untyped_from = 0;
+    let mut i = 0;
+    while i < items.len() {
+        let it = &items[i];
+        if it.symbol() == Some("-") {
+            let Some(t) = items.get(i + 1) else {
+                return err(&it.span, "`-` must be followed by a return type");
+            };
+            let ty = symbol_name(t)?;
+            if untyped_from == out.len() {
+                return err(&it.span, "`- type` with no function declarations before it");
+            }
+            for f in &mut out[untyped_from..] {
+                f.returns = Some(ty.clone());
+            }
+            untyped_from = out.len();
+            i += 2;
+            continue;
+        }
+        match it.list() {
+            Some([head, rest @ ..]) => out.push(FunctionDecl {
+                name: symbol_name(head)?,
+                params: parse_typed_list(rest, true)?,
+                returns: None,
+                span: it.span.clone(),
+            }),
+            _ => {
+                return err(
+                    &it.span,
+                    "expected a function declaration `(name ?x - type ...)`",
+                )
+            }
+        }
+        i += 1;
+    }
+    Ok(out)
+}
+
+fn parse_operator(kind: OperatorKind, items: &[SExpr], span: &Span) -> R<Operator> {
+    let Some(name) = items.first() else {
+        return err(span, format!("`:{}` needs a name", kind.keyword()));
+    };
+    let name = symbol_name(name)?;
+    let mut params = Vec::new();
+    let mut precondition = None;
+    let mut effect = None;
+    let mut i = 1;
+    while i < items.len() {
+        let key = &items[i];
+        let Some(value) = items.get(i + 1) else {
+            return err(&key.span, "keyword without a value");
+        };
+        match key.symbol() {
+            Some(":parameters") => params = parse_parameters(value)?,
+            Some(":precondition") => precondition = Some(parse_formula(value, 0)?),
+            Some(":effect") => effect = Some(parse_effect(value, 0)?),
+            _ => {
+                return err(
+                    &key.span,
+                    "expected `:parameters`, `:precondition` or `:effect`",
+                )
+            }
+        }
+        i += 2;
+    }
+    Ok(Operator {
+        kind,
+        name,
+        params,
+        precondition: precondition.unwrap_or_else(Formula::truth),
+        effect: effect.unwrap_or_else(|| Effect::And(Vec::new(), Span::synthetic())),
+        span: span.clone(),
+    })
+}
+
+fn parse_domain_body(name: Name, sections: &[SExpr], span: &Span) -> R<Domain> {
+    let mut d = Domain {
+        name,
+        requirements: None,
+        types: Vec::new(),
+        constants: Vec::new(),
+        predicates: Vec::new(),
+        functions: Vec::new(),
+        operators: Vec::new(),
+        span: span.clone(),
+    };
+    for s in sections {
+        let (head, items) = section(s)?;
+        match head {
+            ":requirements" => d
+                .requirements
+                .get_or_insert_with(Vec::new)
+                .extend(parse_requirements(items)?),
+            ":types" => d.types.extend(parse_typed_list(items, false)?),
+            ":constants" => d.constants.extend(parse_typed_list(items, false)?),
+            ":predicates" => {
+                for p in items {
+                    d.predicates.push(parse_predicate_decl(p)?);
+                }
+            }
+            ":functions" => d.functions.extend(parse_functions(items)?),
+            ":action" => d
+                .operators
+                .push(parse_operator(OperatorKind::Action, items, &s.span)?),
+            ":process" => d
+                .operators
+                .push(parse_operator(OperatorKind::Process, items, &s.span)?),
+            ":event" => d
+                .operators
+                .push(parse_operator(OperatorKind::Event, items, &s.span)?),
+            ":durative-action" | ":derived" | ":constraints" => {
+                return Err(Diagnostic::error(
+                    ErrorKind::Unsupported,
+                    &s.span,
+                    format!(
+                    "`{head}` is not supported (PDDL+ here means actions, processes and events)"
+                ),
+                ))
+            }
+            _ => return err(&s.span, format!("unknown domain section `{head}`")),
+        }
+    }
+    Ok(d)
+}
+
+fn parse_problem_body(name: Name, sections: &[SExpr], span: &Span) -> R<Problem> {
+    let mut domain_name = None;
+    let mut requirements = None;
+    let mut objects = Vec::new();
+    let mut init = Vec::new();
+    let mut goal = None;
+    let mut metric = None;
+    for s in sections {
+        let (head, items) = section(s)?;
+        match head {
+            ":domain" => match items {
+                [n] => domain_name = Some(symbol_name(n)?),
+                _ => return err(&s.span, "expected `(:domain NAME)`"),
+            },
+            ":requirements" => requirements
+                .get_or_insert_with(Vec::new)
+                .extend(parse_requirements(items)?),
+            ":objects" => objects.extend(parse_typed_list(items, false)?),
+            ":init" => {
+                for it in items {
+                    init.push(parse_init_item(it)?);
+                }
+            }
+            ":goal" => match items {
+                [g] => goal = Some(parse_formula(g, 0)?),
+                _ => return err(&s.span, "expected `(:goal FORMULA)`"),
+            },
+            ":metric" => match items {
+                [dir, e] => {
+                    let direction = match dir.symbol() {
+                        Some("minimize") => Optimization::Minimize,
+                        Some("maximize") => Optimization::Maximize,
+                        _ => return err(&dir.span, "expected `minimize` or `maximize`"),
+                    };
+                    metric = Some(Metric {
+                        direction,
+                        expr: parse_expr(e, 0)?,
+                        span: s.span.clone(),
+                    });
+                }
+                _ => return err(&s.span, "expected `(:metric minimize|maximize EXPR)`"),
+            },
+            _ => return err(&s.span, format!("unknown problem section `{head}`")),
+        }
+    }
+    let Some(domain_name) = domain_name else {
+        return err(span, "problem has no `(:domain NAME)` section");
+    };
+    let Some(goal) = goal else {
+        return err(span, "problem has no `(:goal ...)` section");
+    };
+    Ok(Problem {
+        name,
+        domain_name,
+        requirements,
+        objects,
+        init,
+        goal,
+        metric,
+        span: span.clone(),
+    })
+}
+
+fn parse_ground_application(e: &SExpr) -> R<Application> {
+    match e.list() {
+        Some([head, args @ ..]) => Ok(Application {
+            name: symbol_name(head)?,
+            args: args
+                .iter()
+                .map(|a| symbol_name(a).map(Term::Const))
+                .collect::<R<Vec<_>>>()?,
+            span: e.span.clone(),
+        }),
+        _ => err(&e.span, "expected `(name object ...)`"),
+    }
+}
+
+fn parse_init_item(e: &SExpr) -> R<InitItem> {
+    if e.head() == Some("=") {
+        return match e.list() {
+            Some([_, f, v]) => {
+                let Some(value) = v.number() else {
+                    return err(&v.span, "expected a number as initial value");
+                };
+                Ok(InitItem::Value(
+                    parse_ground_application(f)?,
+                    value,
+                    e.span.clone(),
+                ))
+            }
+            _ => err(&e.span, "expected `(= (function object ...) NUMBER)`"),
+        };
+    }
+    Ok(InitItem::Fact(parse_ground_application(e)?))
+}
+
+fn too_deep<T>(span: &Span) -> R<T> {
+    Err(Diagnostic::error(
+        ErrorKind::TooDeep,
+        span,
+        format!("nesting too deep (more than {MAX_DEPTH} levels)"),
+    ))
+}
+
+fn parse_term(e: &SExpr) -> R<Term> {
+    match e.symbol() {
+        Some(s) if s.starts_with('?') => Ok(Term::Var(var_name(e)?)),
+        Some(_) => Ok(Term::Const(symbol_name(e)?)),
+        None => err(&e.span, "expected a variable or an object name"),
+    }
+}
+
+fn parse_application(items: &[SExpr], span: &Span) -> R<Application> {
+    let Some((head, args)) = items.split_first() else {
+        return err(span, "expected `(name arg ...)`");
+    };
+    Ok(Application {
+        name: symbol_name(head)?,
+        args: args.iter().map(parse_term).collect::<R<Vec<_>>>()?,
+        span: span.clone(),
+    })
+}
+
+fn cmp_op(s: &str) -> Option<CmpOp> {
+    Some(match s {
+        "<" => CmpOp::Lt,
+        "<=" => CmpOp::Le,
+        "=" => CmpOp::Eq,
+        ">=" => CmpOp::Ge,
+        ">" => CmpOp::Gt,
+        _ => return None,
+    })
+}
+
+fn quantified<'a>(items: &'a [SExpr], span: &Span) -> R<(Vec<Typed>, &'a SExpr)> {
+    match items {
+        [_, vars, body] => Ok((parse_parameters(vars)?, body)),
+        _ => err(span, "expected `(QUANTIFIER (?x - type ...) BODY)`"),
+    }
+}
+
+/// Parse a formula; `depth` is the current nesting level.
+pub fn parse_formula(e: &SExpr, depth: usize) -> R<Formula> {
+    if depth > MAX_DEPTH {
+        return too_deep(&e.span);
+    }
+    let Some(items) = e.list() else {
+        return err(&e.span, "expected a formula in parentheses");
+    };
+    let span = &e.span;
+    let Some(first) = items.first() else {
+        return Ok(Formula::And(Vec::new(), span.clone()));
+    };
+    let Some(head) = first.symbol() else {
+        return err(&first.span, "expected a predicate or connective name");
+    };
+    let sub = |x: &SExpr| parse_formula(x, depth + 1);
+    match head {
+        // Plain loops rather than iterator chains: fewer stack frames per nesting level.
+        "and" | "or" => {
+            let mut parts = Vec::with_capacity(items.len() - 1);
+            for x in &items[1..] {
+                parts.push(parse_formula(x, depth + 1)?);
+            }
+            Ok(if head == "and" {
+                Formula::And(parts, span.clone())
+            } else {
+                Formula::Or(parts, span.clone())
+            })
+        }
+        "not" => match items {
+            [_, f] => Ok(Formula::Not(Box::new(sub(f)?), span.clone())),
+            _ => err(span, "`not` takes exactly one formula"),
+        },
+        "imply" => match items {
+            [_, a, b] => Ok(Formula::Imply(
+                Box::new(sub(a)?),
+                Box::new(sub(b)?),
+                span.clone(),
+            )),
+            _ => err(span, "`imply` takes exactly two formulas"),
+        },
+        "exists" | "forall" => {
+            let (vars, body) = quantified(items, span)?;
+            let body = Box::new(sub(body)?);
+            Ok(if head == "exists" {
+                Formula::Exists(vars, body, span.clone())
+            } else {
+                Formula::Forall(vars, body, span.clone())
+            })
+        }
+        _ => {
+            if let Some(op) = cmp_op(head) {
+                let [_, a, b] = items else {
+                    return err(span, format!("`{head}` takes exactly two arguments"));
+                };
+                let is_term = |x: &SExpr| matches!(x.kind, SExprKind::Symbol(_));
+                if op == CmpOp::Eq && is_term(a) && is_term(b) && a.symbol() != Some("#t") {
+                    return Ok(Formula::Equal(parse_term(a)?, parse_term(b)?, span.clone()));
+                }
+                return Ok(Formula::Compare(
+                    op,
+                    parse_expr(a, depth + 1)?,
+                    parse_expr(b, depth + 1)?,
+                    span.clone(),
+                ));
+            }
+            Ok(Formula::Atom(parse_application(items, span)?))
+        }
+    }
+}
+
+fn assign_op(s: &str) -> Option<AssignOp> {
+    Some(match s {
+        "assign" => AssignOp::Assign,
+        "increase" => AssignOp::Increase,
+        "decrease" => AssignOp::Decrease,
+        "scale-up" => AssignOp::ScaleUp,
+        "scale-down" => AssignOp::ScaleDown,
+        _ => return None,
+    })
+}
+
+/// Parse an effect; `depth` is the current nesting level.
+pub fn parse_effect(e: &SExpr, depth: usize) -> R<Effect> {
+    if depth > MAX_DEPTH {
+        return too_deep(&e.span);
+    }
+    let Some(items) = e.list() else {
+        return err(&e.span, "expected an effect in parentheses");
+    };
+    let span = &e.span;
+    let Some(first) = items.first() else {
+        return Ok(Effect::And(Vec::new(), span.clone()));
+    };
+    let Some(head) = first.symbol() else {
+        return err(&first.span, "expected a predicate or effect keyword");
+    };
+    let sub = |x: &SExpr| parse_effect(x, depth + 1);
+    match head {
+        "and" => {
+            let mut parts = Vec::with_capacity(items.len() - 1);
+            for x in &items[1..] {
+                parts.push(parse_effect(x, depth + 1)?);
+            }
+            Ok(Effect::And(parts, span.clone()))
+        }
+        "not" => match items {
+            [_, a] => match a.list() {
+                Some(inner) if a.head().is_some_and(|h| h != "not" && h != "and") => Ok(
+                    Effect::Delete(parse_application(inner, &a.span)?, span.clone()),
+                ),
+                _ => err(&a.span, "`not` in an effect must wrap one atom `(p ...)`"),
+            },
+            _ => err(span, "`not` takes exactly one atom"),
+        },
+        "forall" => {
+            let (vars, body) = quantified(items, span)?;
+            Ok(Effect::Forall(vars, Box::new(sub(body)?), span.clone()))
+        }
+        "when" => match items {
+            [_, c, body] => Ok(Effect::When(
+                parse_formula(c, depth + 1)?,
+                Box::new(sub(body)?),
+                span.clone(),
+            )),
+            _ => err(span, "`when` takes a condition and an effect"),
+        },
+        _ => {
+            if let Some(op) = assign_op(head) {
+                let [_, target, value] = items else {
+                    return err(span, format!("`{head}` takes a function and an expression"));
+                };
+                let Some(t) = target.list() else {
+                    return err(&target.span, "expected a function application `(f ...)`");
+                };
+                return Ok(Effect::Numeric(
+                    op,
+                    parse_application(t, &target.span)?,
+                    parse_expr(value, depth + 1)?,
+                    span.clone(),
+                ));
+            }
+            Ok(Effect::Add(parse_application(items, span)?))
+        }
+    }
+}
+
+fn arith_op(s: &str) -> Option<ArithOp> {
+    Some(match s {
+        "+" => ArithOp::Add,
+        "-" => ArithOp::Sub,
+        "*" => ArithOp::Mul,
+        "/" => ArithOp::Div,
+        _ => return None,
+    })
+}
+
+/// Parse a numeric expression; `depth` is the current nesting level.
+pub fn parse_expr(e: &SExpr, depth: usize) -> R<Expr> {
+    if depth > MAX_DEPTH {
+        return too_deep(&e.span);
+    }
+    let span = &e.span;
+    match &e.kind {
+        SExprKind::Number(v) => Ok(Expr::Number(*v, span.clone())),
+        SExprKind::Symbol(s) if s == "#t" => Ok(Expr::TimeDelta(span.clone())),
+        SExprKind::Symbol(s) if s == "total-time" => Ok(Expr::TotalTime(span.clone())),
+        SExprKind::Symbol(s) => err(
+            span,
+            format!("expected a number, `#t` or `(function ...)`, found `{s}`"),
+        ),
+        SExprKind::List(items) => {
+            let Some(first) = items.first() else {
+                return err(span, "empty expression `()`");
+            };
+            let Some(head) = first.symbol() else {
+                return err(&first.span, "expected an operator or function name");
+            };
+            if let Some(op) = arith_op(head) {
+                let mut args = Vec::with_capacity(items.len() - 1);
+                for x in &items[1..] {
+                    args.push(parse_expr(x, depth + 1)?);
+                }
+                let min = match op {
+                    ArithOp::Div => 2,
+                    _ => 1,
+                };
+                if args.len() < min {
+                    return err(span, format!("`{head}` needs at least {min} operand(s)"));
+                }
+                return Ok(Expr::Op(op, args, span.clone()));
+            }
+            if head == "total-time" && items.len() == 1 {
+                return Ok(Expr::TotalTime(span.clone()));
+            }
+            Ok(Expr::Fluent(parse_application(items, span)?))
+        }
+    }
+}
+
+/// Read a file from disk and parse it. Files larger than [`sexpr::MAX_INPUT_BYTES`] are
+/// refused before they are read.
+pub fn load_file(path: &std::path::Path) -> R<PddlFile> {
+    let name = path.display().to_string();
+    let span = Span {
+        file: std::sync::Arc::from(name.as_str()),
+        line: 1,
+        col: 1,
+        start: 0,
+        end: 0,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| {
+        Diagnostic::error(ErrorKind::Input, &span, format!("cannot read file: {e}"))
+    })?;
+    if meta.len() > sexpr::MAX_INPUT_BYTES as u64 {
+        return Err(Diagnostic::error(
+            ErrorKind::Input,
+            &span,
+            format!(
+                "file too large: {} bytes (limit {} bytes)",
+                meta.len(),
+                sexpr::MAX_INPUT_BYTES
+            ),
+        ));
+    }
+    let bytes = std::fs::read(path).map_err(|e| {
+        Diagnostic::error(ErrorKind::Input, &span, format!("cannot read file: {e}"))
+    })?;
+    parse_file(&bytes, &name)
+}

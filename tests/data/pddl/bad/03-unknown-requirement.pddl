@@ -1,0 +1,3 @@
+(define (domain d)
+  (:requirements :typing :teleportation)
+  (:predicates (p)))

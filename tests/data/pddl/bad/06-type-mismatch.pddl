@@ -1,0 +1,7 @@
+(define (domain d)
+  (:requirements :typing)
+  (:types block table)
+  (:predicates (on ?a - block ?b - block) (clear ?a - block))
+  (:action put :parameters (?a - block ?t - table)
+    :precondition (clear ?a)
+    :effect (on ?a ?t)))

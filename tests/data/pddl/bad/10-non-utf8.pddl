@@ -1,0 +1,3 @@
+(define (domain d)
+  ; commentaire: été
+  (:predicates (p)))

@@ -1,0 +1,2 @@
+(define (domain d)
+  (:predicates (p ?x) (q) (P ?y)))

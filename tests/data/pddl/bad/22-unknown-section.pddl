@@ -1,0 +1,7 @@
+(define (domain d)
+  (:requirements :typing :fluents :time :negative-preconditions)
+  (:types block)
+  (:predicates (on ?a - block ?b - block) (clear ?a - block))
+  (:functions (height ?b - block))
+  (:axiom foo)
+)

@@ -1,0 +1,1 @@
+//! Configuration: every shipped file validates; bad inputs give located diagnostics.

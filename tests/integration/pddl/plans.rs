@@ -1,0 +1,164 @@
+//! Hand-checked plans for every benchmark domain are valid; corrupted copies fail at the
+//! expected step.
+//!
+//! Layout: `tests/data/pddl/plans/<domain>/<problem>.plan` is a valid plan;
+//! `<problem>.bad.plan` is a corrupted copy. Header comments carry the test parameters:
+//! `; delta: <Δt>` (both files) and `; expect-fail-step: <index>` (bad copy; `end` means
+//! the plan executes but the goal does not hold).
+
+use super::{benchmark_domains, benchmarks_dir, repo_root};
+use hydra_exp::pddl::ground::{ground, GroundOptions};
+use hydra_exp::pddl::plan::{parse_plan, print_plan};
+use hydra_exp::pddl::validate::validate_plan;
+use hydra_exp::pddl::{parse_domain, parse_problem, Domain, Problem};
+use std::path::Path;
+
+fn header(text: &str, key: &str) -> Option<String> {
+    text.lines()
+        .filter_map(|l| l.trim().strip_prefix(';'))
+        .filter_map(|l| l.trim().strip_prefix(key))
+        .filter_map(|l| l.trim().strip_prefix(':'))
+        .map(|v| v.trim().to_string())
+        .next()
+}
+
+fn load(domain: &str, problem: &str) -> (Domain, Problem) {
+    let dir = benchmarks_dir().join(domain);
+    let dt = std::fs::read_to_string(dir.join("domain.pddl")).unwrap_or_default();
+    let pt = std::fs::read_to_string(dir.join(format!("{problem}.pddl"))).unwrap_or_default();
+    let d = parse_domain(&dt, "domain.pddl").unwrap_or_else(|e| panic!("{}", e.render(&dt)));
+    let p = parse_problem(&pt, "problem.pddl").unwrap_or_else(|e| panic!("{}", e.render(&pt)));
+    (d, p)
+}
+
+fn plan_files(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .map(|rd| rd.flatten().map(|e| e.path()).collect())
+        .unwrap_or_default();
+    v.retain(|p: &std::path::PathBuf| {
+        p.extension().is_some_and(|x| x == "plan") && !p.to_string_lossy().ends_with(".bad.plan")
+    });
+    v.sort();
+    v
+}
+
+#[test]
+fn every_benchmark_domain_has_a_valid_plan_and_a_failing_corruption() {
+    let domains = benchmark_domains();
+    assert_eq!(domains.len(), 10, "{domains:?}");
+    for domain in &domains {
+        let dir = repo_root().join("tests/data/pddl/plans").join(domain);
+        let files = plan_files(&dir);
+        assert!(!files.is_empty(), "no plan for {domain}");
+        for good in files {
+            let problem = good
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let (d, p) = load(domain, &problem);
+            let text = std::fs::read_to_string(&good).unwrap_or_default();
+            let delta: f64 = header(&text, "delta")
+                .and_then(|v| v.parse().ok())
+                .unwrap_or_else(|| panic!("{}: no `; delta:` header", good.display()));
+            let plan = parse_plan(&text, &good.display().to_string())
+                .unwrap_or_else(|e| panic!("{}", e.render(&text)));
+            let r = validate_plan(&d, &p, &plan, delta);
+            assert!(
+                r.is_valid(),
+                "{domain}/{problem}: {:?} {:?} goal={}",
+                r.error,
+                r.failure,
+                r.goal_satisfied
+            );
+            assert!(!r.trajectory.is_empty());
+
+            let bad = good.with_extension("bad.plan");
+            let btext = std::fs::read_to_string(&bad)
+                .unwrap_or_else(|_| panic!("missing corrupted copy {}", bad.display()));
+            let expect = header(&btext, "expect-fail-step")
+                .unwrap_or_else(|| panic!("{}: no `; expect-fail-step:`", bad.display()));
+            let bplan = parse_plan(&btext, &bad.display().to_string())
+                .unwrap_or_else(|e| panic!("{}", e.render(&btext)));
+            let br = validate_plan(&d, &p, &bplan, delta);
+            assert!(
+                !br.is_valid(),
+                "{domain}/{problem}: corrupted plan judged valid"
+            );
+            if expect == "end" {
+                assert!(br.failure.is_none(), "{:?}", br.failure);
+                assert!(!br.goal_satisfied);
+            } else {
+                let want: usize = expect.parse().unwrap_or(usize::MAX);
+                let f = br.failure.unwrap_or_else(|| {
+                    panic!(
+                        "{domain}/{problem}: corrupted plan executes (goal={})",
+                        br.goal_satisfied
+                    )
+                });
+                assert_eq!(f.step, Some(want), "{domain}/{problem}: {}", f.reason);
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_delta_is_rejected() {
+    let (d, p) = load("car", "p01");
+    let plan = parse_plan("0: (accelerate)\n", "p").unwrap_or_default();
+    for delta in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let r = validate_plan(&d, &p, &plan, delta);
+        assert!(
+            r.error.as_deref().is_some_and(|e| e.contains("Δt")),
+            "{delta}"
+        );
+        assert!(!r.is_valid());
+    }
+}
+
+#[test]
+fn initial_fluent_can_be_changed_after_grounding() {
+    // linear-car: `max_acceleration` is static; keep it as a fluent so it can be changed.
+    let (d, p) = load("linear-car", "p01");
+    let opts = GroundOptions {
+        keep_fluents: vec!["max_acceleration".to_string()],
+        ..GroundOptions::default()
+    };
+    let mut g = ground(&d, &p, &opts).unwrap_or_else(|e| panic!("{e}"));
+    let id = g.fluent_id("max_acceleration", &[]).unwrap_or(u32::MAX);
+    assert_eq!(g.init.fluent(id), 1.0);
+    let acc = g.action_index("accelerate", &[]).unwrap_or(usize::MAX);
+    let mut s = g.init.clone();
+    let a = g.fluent_id("a", &[]).unwrap_or(u32::MAX);
+    s.fluents[a as usize] = 1.0;
+    let running = g.atom_id("engine_running", &[]).unwrap_or(u32::MAX);
+    s.set_atom(running, true);
+    assert!(!g.holds(&g.actions[acc].precondition, &s));
+    assert!(g.set_initial_fluent(id, 5.0));
+    s.fluents[id as usize] = g.init.fluent(id);
+    assert!(g.holds(&g.actions[acc].precondition, &s));
+    // Without the option, the static function is folded away.
+    let g2 = ground(&d, &p, &GroundOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert!(g2.fluent_id("max_acceleration", &[]).is_none());
+    assert_eq!(g2.value_of(&g2.init, "max_acceleration", &[]), Some(1.0));
+}
+
+/// Prints plans found by a small BFS (used to derive the committed plans).
+#[test]
+#[ignore]
+fn find_benchmark_plans() {
+    let cases: &[(&str, &str, f64, usize, u64)] = &[
+        ("car", "p01", 1.0, 200_000, 30),
+        ("descent", "p01", 1.0, 500_000, 40),
+        ("convoys", "p01", 1.0, 200_000, 30),
+        ("cartpole", "p01", 0.02, 300_000, 30),
+        ("vending-machine", "p01", 0.1, 200_000, 80),
+    ];
+    for &(domain, problem, delta, max_nodes, max_steps) in cases {
+        let (d, p) = load(domain, problem);
+        let g = ground(&d, &p, &GroundOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+        match super::search::bfs(&g, delta, max_nodes, max_steps) {
+            Some(plan) => println!("== {domain}/{problem} delta {delta}\n{}", print_plan(&plan)),
+            None => println!("== {domain}/{problem}: not found"),
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! Simulator calibration tests (../shared/SIMULATION.md §7).
