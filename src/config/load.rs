@@ -336,7 +336,13 @@ pub fn parse_yaml(source: &Source) -> Result<Value, Diagnostic> {
         Err(e) => {
             let raw = e.to_string();
             let msg = strip_location(&raw);
-            let (line, column) = e.location().map_or((0, 0), |l| (l.line(), l.column()));
+            let (mut line, mut column) = e.location().map_or((0, 0), |l| (l.line(), l.column()));
+            if let Some(key) = msg.strip_prefix("duplicate entry with key ") {
+                // The parser points at the mapping; point at the second occurrence instead.
+                if let Some(l) = second_occurrence(&source.text, key.trim_matches('"')) {
+                    (line, column) = l;
+                }
+            }
             let mut d = Diagnostic {
                 location: Location {
                     file: source.display.clone(),
@@ -359,6 +365,20 @@ pub fn parse_yaml(source: &Source) -> Result<Value, Diagnostic> {
             Err(d)
         }
     }
+}
+
+fn second_occurrence(text: &str, key: &str) -> Option<(usize, usize)> {
+    let mut hits = text.lines().enumerate().filter_map(|(i, l)| {
+        let trimmed = l.trim_start();
+        let rest = trimmed
+            .strip_prefix(key)
+            .or_else(|| trimmed.strip_prefix(&format!("\"{key}\"")))?;
+        rest.trim_start()
+            .starts_with(':')
+            .then_some((i + 1, l.len() - trimmed.len() + 1))
+    });
+    hits.next()?;
+    hits.next()
 }
 
 fn strip_location(msg: &str) -> String {
@@ -473,7 +493,17 @@ pub fn extend_document(
             .diag(&at, format!("`extends` is {}", kind_name(&base_ref)))
             .expected("the path of a base file (a string)")]);
     };
-    let base_path = PathBuf::from(base_path);
+    // A file's `extends` is relative to that file; an inline document's was already
+    // resolved by its file's path rewrite.
+    let inline = doc
+        .origins
+        .iter()
+        .any(|o| matches!(o, Origin::File { prefix, .. } if !prefix.is_root()));
+    let base_path = if inline {
+        PathBuf::from(base_path)
+    } else {
+        normalize(&doc.dir().join(base_path))
+    };
     let base = load_chain(&base_path, Some((&doc, &at)), rewrite, chain)?;
     let mut value = base.value;
     merge(&mut value, doc.value);

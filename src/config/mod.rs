@@ -277,17 +277,10 @@ fn resolve_novelty_entry(
     };
     let mut diags = Vec::new();
     let novelty = type_novelty(&ndoc, default_name, file.injection, scenario, &mut diags);
-    if let (Some(n), true) = (&novelty, diags.is_empty()) {
+    // With an experiment-level `injection`, the onset was checked there already.
+    if let (Some(n), true, None) = (&novelty, diags.is_empty(), file.injection) {
         let mut c = Checker::new(&ndoc, KeyPath::root(), &mut diags);
         validate::check_onset(&mut c, &KeyPath::root().key("onset"), n.onset, file.battles);
-        if file.injection.is_some() {
-            // The experiment's injection replaced the file's onset: point there instead.
-            if let Some(d) = diags.last_mut() {
-                *d = doc
-                    .diag(&KeyPath::root().key("injection"), d.message.clone())
-                    .expected(d.expected.clone().unwrap_or_default());
-            }
-        }
     }
     match novelty {
         Some(n) if diags.is_empty() => Ok(NoveltyEntry {

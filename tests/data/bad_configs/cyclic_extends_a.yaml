@@ -1,0 +1,2 @@
+extends: cyclic_extends_b.yaml
+name: bad

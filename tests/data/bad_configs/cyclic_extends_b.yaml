@@ -1,0 +1,2 @@
+extends: cyclic_extends_a.yaml
+seed: 1

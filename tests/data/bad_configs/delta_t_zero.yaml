@@ -1,0 +1,5 @@
+name: bad
+seed: 1
+novelties: [../../../novelties/sam_range.yaml]
+domain: ../../../domains/military
+planner: {delta_t: 0, search: gbfs}

@@ -1,0 +1,4 @@
+name: bad
+seed: 1
+novelties: [../../../novelties/sam_range.yaml]
+domain: ../../../domains/nowhere

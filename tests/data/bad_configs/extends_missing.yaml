@@ -1,0 +1,3 @@
+extends: no_such_base.yaml
+name: bad
+seed: 1

@@ -1,0 +1,3 @@
+name: bad
+novelties: [../../../novelties/sam_range.yaml]
+domain: ../../../domains/military

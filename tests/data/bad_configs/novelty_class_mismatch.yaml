@@ -1,0 +1,4 @@
+class: goal
+variant: sam_range
+strength: {param: delta_range, unit: cells, mean: 1.0, sd: 0.5, min: 0.5, max: 3.0}
+params: {sam: SAM, range: 3}
