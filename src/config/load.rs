@@ -330,7 +330,7 @@ pub fn read_error_diag(
 }
 
 /// Parses a YAML document to a value; errors carry the parser's location.
-pub fn parse_yaml(source: &Source) -> Result<Value, Diagnostic> {
+pub fn parse_yaml(source: &Source) -> Result<Value, Box<Diagnostic>> {
     match yaml_serde::from_str::<Value>(&source.text) {
         Ok(v) => Ok(v),
         Err(e) => {
@@ -362,7 +362,7 @@ pub fn parse_yaml(source: &Source) -> Result<Value, Diagnostic> {
                     "aliases expand to too many nodes (an alias bomb?); write the values out",
                 );
             }
-            Err(d)
+            Err(Box::new(d))
         }
     }
 }
@@ -395,7 +395,7 @@ pub fn load_file(
     site: Option<(&Loaded, &KeyPath)>,
 ) -> Result<Loaded, Vec<Diagnostic>> {
     let source = read_source(path).map_err(|e| vec![read_error_diag(path, &e, site)])?;
-    let value = parse_yaml(&source).map_err(|d| vec![d])?;
+    let value = parse_yaml(&source).map_err(|d| vec![*d])?;
     let source = Arc::new(source);
     match value {
         Value::Mapping(_) => Ok(Loaded {
