@@ -1,3 +1,4 @@
 //! Campaigns: expanding an experiment's matrix into runs (pure), and later running them.
 
 pub mod expand;
+pub mod record;

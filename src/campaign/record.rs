@@ -1,0 +1,101 @@
+//! What a campaign records per battle: one [`BattleRow`] per battle (battles.parquet) and
+//! one [`TimingRow`] per battle (timings.parquet, wall-clock only).
+//!
+//! Invariant: a `BattleRow` holds nothing measured by a clock, so battles.parquet is
+//! byte-identical from run to run; wall-clock measurements live only in `TimingRow`.
+
+use serde::{Deserialize, Serialize};
+
+/// Whether a battle ran to its end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// The battle ran; its outcome is recorded.
+    Ok,
+    /// The battle failed; `error` says why, outcome columns are not meaningful.
+    Failed,
+}
+
+impl Status {
+    /// The name used in Parquet and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Failed => "failed",
+        }
+    }
+}
+
+/// One battle of one run (a row of battles.parquet; columns documented in docs/results.md).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BattleRow {
+    /// Run id (see `campaign::expand`).
+    pub run_id: String,
+    /// Experiment name.
+    pub experiment: String,
+    /// `medium` or `high`.
+    pub fidelity: String,
+    /// `baseline`, `hydra` or `oracle`.
+    pub agent: String,
+    /// Novelty label (`none` for a control campaign).
+    pub novelty: String,
+    /// Novelty class (`none` for a control campaign).
+    pub novelty_class: String,
+    /// Raw sampled strength x.
+    pub novelty_strength: Option<f64>,
+    /// Applied parameter (rounded where integer).
+    pub novelty_applied: Option<f64>,
+    /// Onset battle t_N.
+    pub t_n: Option<u32>,
+    /// Trial.
+    pub trial: u32,
+    /// Battle (0-based).
+    pub battle: u32,
+    /// The trial seed.
+    pub seed: u64,
+    /// The novelty is active in this battle.
+    pub novelty_active: bool,
+    /// The agent flagged novelty after this battle (C > T).
+    pub detected: bool,
+    /// Inconsistency score C of this battle.
+    pub inconsistency: f64,
+    /// A repair was accepted after this battle.
+    pub repaired: bool,
+    /// The accepted repair's MMOs, e.g. `red_weapon_range SAM +1`, joined by `; `.
+    pub repair_mmos: Option<String>,
+    /// Candidate models evaluated by the repair.
+    pub repair_candidates: u32,
+    /// The target was destroyed.
+    pub target_destroyed: bool,
+    /// Every friendly aircraft survived.
+    pub aircraft_survived: bool,
+    /// A no-fire (protected) entity was destroyed.
+    pub no_fire_entity_destroyed: bool,
+    /// The mission was aborted.
+    pub aborted: bool,
+    /// Why (`no_plan`, `lost_link`, `bingo`, `fire_failed`, `fuel_out`, `commanded`).
+    pub abort_reason: Option<String>,
+    /// Actions in the executed plan.
+    pub plan_length: u32,
+    /// Planner nodes expanded for this battle's plan.
+    pub nodes_expanded: u64,
+    /// `ok` or `failed`.
+    pub status: Status,
+    /// The error of a failed battle.
+    pub error: Option<String>,
+}
+
+/// Wall-clock measurements of one battle (a row of timings.parquet).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimingRow {
+    /// Run id.
+    pub run_id: String,
+    /// Battle.
+    pub battle: u32,
+    /// Planning time, seconds.
+    pub planning_s: f64,
+    /// Repair time, seconds (0 without a repair).
+    pub repair_s: f64,
+    /// Whole battle time, seconds.
+    pub battle_s: f64,
+}

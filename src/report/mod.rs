@@ -1,0 +1,3 @@
+//! Reports and result files: the only module that knows Parquet (and, later, Markdown).
+
+pub mod parquet;

@@ -1,0 +1,375 @@
+//! Parquet I/O through polars: battle rows to a DataFrame and back, and atomic writes.
+//!
+//! Invariants: column order and types are fixed by [`BATTLES_SCHEMA_VERSION`]; files are
+//! written to a temporary name in the same directory, synced, then renamed, so a crash
+//! never leaves a half-written file under the final name; the writer is single-threaded
+//! with fixed options so the bytes depend only on the rows.
+
+use std::fs::File;
+use std::io::Write;
+use std::path::Path;
+
+use polars::prelude::*;
+
+use crate::campaign::record::{BattleRow, Status, TimingRow};
+
+/// Version of the battles.parquet schema; bump when a column changes.
+pub const BATTLES_SCHEMA_VERSION: u32 = 1;
+
+/// Errors of Parquet I/O.
+#[derive(Debug, thiserror::Error)]
+pub enum ParquetError {
+    /// Polars failed.
+    #[error("{path}: {source}")]
+    Polars {
+        /// The file.
+        path: String,
+        /// The polars error.
+        source: PolarsError,
+    },
+    /// The file system failed.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// A column is missing or has the wrong type.
+    #[error("{path}: column `{column}`: {problem}")]
+    Schema {
+        /// The file.
+        path: String,
+        /// The column.
+        column: String,
+        /// What is wrong.
+        problem: String,
+    },
+}
+
+fn col<T>(name: &str, v: Vec<T>) -> Column
+where
+    Series: NamedFrom<Vec<T>, [T]>,
+{
+    Series::new(name.into(), v).into_column()
+}
+
+/// battles.parquet columns, in order.
+pub fn battles_frame(rows: &[BattleRow]) -> PolarsResult<DataFrame> {
+    let s = |f: fn(&BattleRow) -> String| rows.iter().map(f).collect::<Vec<String>>();
+    let os =
+        |f: fn(&BattleRow) -> Option<String>| rows.iter().map(f).collect::<Vec<Option<String>>>();
+    let b = |f: fn(&BattleRow) -> bool| rows.iter().map(f).collect::<Vec<bool>>();
+    let columns = vec![
+        col("run_id", s(|r| r.run_id.clone())),
+        col("experiment", s(|r| r.experiment.clone())),
+        col("fidelity", s(|r| r.fidelity.clone())),
+        col("agent", s(|r| r.agent.clone())),
+        col("novelty", s(|r| r.novelty.clone())),
+        col("novelty_class", s(|r| r.novelty_class.clone())),
+        col(
+            "novelty_strength",
+            rows.iter()
+                .map(|r| r.novelty_strength)
+                .collect::<Vec<Option<f64>>>(),
+        ),
+        col(
+            "novelty_applied",
+            rows.iter()
+                .map(|r| r.novelty_applied)
+                .collect::<Vec<Option<f64>>>(),
+        ),
+        col(
+            "t_n",
+            rows.iter().map(|r| r.t_n).collect::<Vec<Option<u32>>>(),
+        ),
+        col("trial", rows.iter().map(|r| r.trial).collect::<Vec<u32>>()),
+        col(
+            "battle",
+            rows.iter().map(|r| r.battle).collect::<Vec<u32>>(),
+        ),
+        col("seed", rows.iter().map(|r| r.seed).collect::<Vec<u64>>()),
+        col("novelty_active", b(|r| r.novelty_active)),
+        col("detected", b(|r| r.detected)),
+        col(
+            "inconsistency",
+            rows.iter().map(|r| r.inconsistency).collect::<Vec<f64>>(),
+        ),
+        col("repaired", b(|r| r.repaired)),
+        col("repair_mmos", os(|r| r.repair_mmos.clone())),
+        col(
+            "repair_candidates",
+            rows.iter()
+                .map(|r| r.repair_candidates)
+                .collect::<Vec<u32>>(),
+        ),
+        col("target_destroyed", b(|r| r.target_destroyed)),
+        col("aircraft_survived", b(|r| r.aircraft_survived)),
+        col(
+            "no_fire_entity_destroyed",
+            b(|r| r.no_fire_entity_destroyed),
+        ),
+        col("aborted", b(|r| r.aborted)),
+        col("abort_reason", os(|r| r.abort_reason.clone())),
+        col(
+            "plan_length",
+            rows.iter().map(|r| r.plan_length).collect::<Vec<u32>>(),
+        ),
+        col(
+            "nodes_expanded",
+            rows.iter().map(|r| r.nodes_expanded).collect::<Vec<u64>>(),
+        ),
+        col("status", s(|r| r.status.name().to_string())),
+        col("error", os(|r| r.error.clone())),
+    ];
+    DataFrame::new(rows.len(), columns)
+}
+
+/// timings.parquet columns, in order.
+pub fn timings_frame(rows: &[TimingRow]) -> PolarsResult<DataFrame> {
+    let f = |g: fn(&TimingRow) -> f64| rows.iter().map(g).collect::<Vec<f64>>();
+    let columns = vec![
+        col(
+            "run_id",
+            rows.iter()
+                .map(|r| r.run_id.clone())
+                .collect::<Vec<String>>(),
+        ),
+        col(
+            "battle",
+            rows.iter().map(|r| r.battle).collect::<Vec<u32>>(),
+        ),
+        col("planning_s", f(|r| r.planning_s)),
+        col("repair_s", f(|r| r.repair_s)),
+        col("battle_s", f(|r| r.battle_s)),
+    ];
+    DataFrame::new(rows.len(), columns)
+}
+
+/// Writes `df` to `path` atomically (temporary file in the same directory, fsync, rename).
+pub fn write_atomic(path: &Path, df: &mut DataFrame) -> Result<(), ParquetError> {
+    let shown = path.display().to_string();
+    let io = |source| ParquetError::Io {
+        path: shown.clone(),
+        source,
+    };
+    let tmp = path.with_extension("parquet.tmp");
+    let mut file = File::create(&tmp).map_err(io)?;
+    let result = ParquetWriter::new(&mut file)
+        .with_compression(ParquetCompression::Zstd(None))
+        .with_statistics(StatisticsOptions::full())
+        .set_parallel(false)
+        .finish(df);
+    if let Err(source) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(ParquetError::Polars {
+            path: shown,
+            source,
+        });
+    }
+    file.flush().map_err(io)?;
+    file.sync_all().map_err(io)?;
+    drop(file);
+    std::fs::rename(&tmp, path).map_err(io)
+}
+
+/// Reads a Parquet file.
+pub fn read(path: &Path) -> Result<DataFrame, ParquetError> {
+    let shown = path.display().to_string();
+    let file = File::open(path).map_err(|source| ParquetError::Io {
+        path: shown.clone(),
+        source,
+    })?;
+    ParquetReader::new(file)
+        .finish()
+        .map_err(|source| ParquetError::Polars {
+            path: shown,
+            source,
+        })
+}
+
+/// Battle rows back from a battles.parquet frame (for resume, merge and recounts).
+pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, ParquetError> {
+    let schema = |column: &str, problem: String| ParquetError::Schema {
+        path: path.to_string(),
+        column: column.to_string(),
+        problem,
+    };
+    let get = |name: &str| df.column(name).map_err(|e| schema(name, e.to_string()));
+    let strs = |name: &str| -> Result<Vec<Option<String>>, ParquetError> {
+        let c = get(name)?;
+        let ca = c.str().map_err(|e| schema(name, e.to_string()))?;
+        Ok(ca.iter().map(|v| v.map(str::to_string)).collect())
+    };
+    let bools = |name: &str| -> Result<Vec<Option<bool>>, ParquetError> {
+        Ok(get(name)?
+            .bool()
+            .map_err(|e| schema(name, e.to_string()))?
+            .iter()
+            .collect())
+    };
+    let u32s = |name: &str| -> Result<Vec<Option<u32>>, ParquetError> {
+        Ok(get(name)?
+            .u32()
+            .map_err(|e| schema(name, e.to_string()))?
+            .iter()
+            .collect())
+    };
+    let u64s = |name: &str| -> Result<Vec<Option<u64>>, ParquetError> {
+        Ok(get(name)?
+            .u64()
+            .map_err(|e| schema(name, e.to_string()))?
+            .iter()
+            .collect())
+    };
+    let f64s = |name: &str| -> Result<Vec<Option<f64>>, ParquetError> {
+        Ok(get(name)?
+            .f64()
+            .map_err(|e| schema(name, e.to_string()))?
+            .iter()
+            .collect())
+    };
+    let (run_id, experiment, fidelity, agent, novelty, class) = (
+        strs("run_id")?,
+        strs("experiment")?,
+        strs("fidelity")?,
+        strs("agent")?,
+        strs("novelty")?,
+        strs("novelty_class")?,
+    );
+    let (strength, applied, t_n, trial, battle, seed) = (
+        f64s("novelty_strength")?,
+        f64s("novelty_applied")?,
+        u32s("t_n")?,
+        u32s("trial")?,
+        u32s("battle")?,
+        u64s("seed")?,
+    );
+    let (active, detected, inconsistency, repaired, mmos, candidates) = (
+        bools("novelty_active")?,
+        bools("detected")?,
+        f64s("inconsistency")?,
+        bools("repaired")?,
+        strs("repair_mmos")?,
+        u32s("repair_candidates")?,
+    );
+    let (target, survived, nfe, aborted, reason, plan_length, nodes, status, error) = (
+        bools("target_destroyed")?,
+        bools("aircraft_survived")?,
+        bools("no_fire_entity_destroyed")?,
+        bools("aborted")?,
+        strs("abort_reason")?,
+        u32s("plan_length")?,
+        u64s("nodes_expanded")?,
+        strs("status")?,
+        strs("error")?,
+    );
+    let mut out = Vec::with_capacity(df.height());
+    for i in 0..df.height() {
+        let req = |v: &Option<String>, c: &str| {
+            v.clone()
+                .ok_or_else(|| schema(c, format!("null in row {i}")))
+        };
+        out.push(BattleRow {
+            run_id: req(&run_id[i], "run_id")?,
+            experiment: req(&experiment[i], "experiment")?,
+            fidelity: req(&fidelity[i], "fidelity")?,
+            agent: req(&agent[i], "agent")?,
+            novelty: req(&novelty[i], "novelty")?,
+            novelty_class: req(&class[i], "novelty_class")?,
+            novelty_strength: strength[i],
+            novelty_applied: applied[i],
+            t_n: t_n[i],
+            trial: trial[i].unwrap_or_default(),
+            battle: battle[i].unwrap_or_default(),
+            seed: seed[i].unwrap_or_default(),
+            novelty_active: active[i].unwrap_or_default(),
+            detected: detected[i].unwrap_or_default(),
+            inconsistency: inconsistency[i].unwrap_or(f64::NAN),
+            repaired: repaired[i].unwrap_or_default(),
+            repair_mmos: mmos[i].clone(),
+            repair_candidates: candidates[i].unwrap_or_default(),
+            target_destroyed: target[i].unwrap_or_default(),
+            aircraft_survived: survived[i].unwrap_or_default(),
+            no_fire_entity_destroyed: nfe[i].unwrap_or_default(),
+            aborted: aborted[i].unwrap_or_default(),
+            abort_reason: reason[i].clone(),
+            plan_length: plan_length[i].unwrap_or_default(),
+            nodes_expanded: nodes[i].unwrap_or_default(),
+            status: match status[i].as_deref() {
+                Some("ok") => Status::Ok,
+                Some("failed") => Status::Failed,
+                other => {
+                    return Err(schema(
+                        "status",
+                        format!("row {i}: {other:?} is not ok or failed"),
+                    ))
+                }
+            },
+            error: error[i].clone(),
+        });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(battle: u32) -> BattleRow {
+        BattleRow {
+            run_id: "0123456789abcdef".into(),
+            experiment: "t".into(),
+            fidelity: "medium".into(),
+            agent: "hydra".into(),
+            novelty: "sam_range".into(),
+            novelty_class: "agent".into(),
+            novelty_strength: Some(1.25),
+            novelty_applied: Some(1.0),
+            t_n: Some(5),
+            trial: 0,
+            battle,
+            seed: u64::MAX - 3,
+            novelty_active: battle >= 5,
+            detected: battle == 5,
+            inconsistency: if battle == 5 { 20.0 } else { 0.0 },
+            repaired: battle == 5,
+            repair_mmos: (battle == 5).then(|| "red_weapon_range SAM +1".to_string()),
+            repair_candidates: if battle == 5 { 12 } else { 0 },
+            target_destroyed: true,
+            aircraft_survived: battle != 5,
+            no_fire_entity_destroyed: false,
+            aborted: false,
+            abort_reason: None,
+            plan_length: 31,
+            nodes_expanded: 1234,
+            status: Status::Ok,
+            error: None,
+        }
+    }
+
+    #[test]
+    fn battles_round_trip_and_write_byte_identical_files() {
+        let rows: Vec<BattleRow> = (0..20).map(row).collect();
+        let dir = std::env::temp_dir().join(format!("hydra-exp-parquet-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let (a, b) = (dir.join("a.parquet"), dir.join("b.parquet"));
+        write_atomic(&a, &mut battles_frame(&rows).expect("frame")).expect("write a");
+        write_atomic(&b, &mut battles_frame(&rows).expect("frame")).expect("write b");
+        assert_eq!(std::fs::read(&a).expect("a"), std::fs::read(&b).expect("b"));
+        assert!(!dir.join("a.parquet.tmp").exists());
+        let back = battles_from_frame(&read(&a).expect("read"), "a").expect("rows");
+        assert_eq!(back, rows);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn unwritable_destination_is_an_error_not_a_panic() {
+        let rows: Vec<BattleRow> = (0..2).map(row).collect();
+        let err = write_atomic(
+            Path::new("/nonexistent-dir/x.parquet"),
+            &mut battles_frame(&rows).expect("frame"),
+        );
+        assert!(matches!(err, Err(ParquetError::Io { .. })));
+    }
+}
