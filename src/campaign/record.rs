@@ -57,8 +57,8 @@ pub struct BattleRow {
     pub novelty_active: bool,
     /// The agent flagged novelty after this battle (C > T).
     pub detected: bool,
-    /// Inconsistency score C of this battle.
-    pub inconsistency: f64,
+    /// Inconsistency score C of this battle (`None` for a failed battle).
+    pub inconsistency: Option<f64>,
     /// A repair was accepted after this battle.
     pub repaired: bool,
     /// The accepted repair's MMOs, e.g. `red_weapon_range SAM +1`, joined by `; `.

@@ -93,7 +93,9 @@ pub fn battles_frame(rows: &[BattleRow]) -> PolarsResult<DataFrame> {
         col("detected", b(|r| r.detected)),
         col(
             "inconsistency",
-            rows.iter().map(|r| r.inconsistency).collect::<Vec<f64>>(),
+            rows.iter()
+                .map(|r| r.inconsistency)
+                .collect::<Vec<Option<f64>>>(),
         ),
         col("repaired", b(|r| r.repaired)),
         col("repair_mmos", os(|r| r.repair_mmos.clone())),
@@ -285,7 +287,7 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
             seed: seed[i].unwrap_or_default(),
             novelty_active: active[i].unwrap_or_default(),
             detected: detected[i].unwrap_or_default(),
-            inconsistency: inconsistency[i].unwrap_or(f64::NAN),
+            inconsistency: inconsistency[i],
             repaired: repaired[i].unwrap_or_default(),
             repair_mmos: mmos[i].clone(),
             repair_candidates: candidates[i].unwrap_or_default(),
@@ -332,7 +334,7 @@ mod tests {
             seed: u64::MAX - 3,
             novelty_active: battle >= 5,
             detected: battle == 5,
-            inconsistency: if battle == 5 { 20.0 } else { 0.0 },
+            inconsistency: Some(if battle == 5 { 20.0 } else { 0.0 }),
             repaired: battle == 5,
             repair_mmos: (battle == 5).then(|| "red_weapon_range SAM +1".to_string()),
             repair_candidates: if battle == 5 { 12 } else { 0 },
