@@ -11,6 +11,7 @@ pub(super) fn expand(
     set: &[String],
     json: bool,
     count: bool,
+    results: Option<&Path>,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> i32 {
@@ -28,10 +29,31 @@ pub(super) fn expand(
             return super::EXIT_BAD_INPUT;
         }
     };
+    let states = match results.map(|d| crate::campaign::run::run_states(d, &runs)) {
+        None => None,
+        Some(Ok(s)) => Some(s),
+        Some(Err(e)) => {
+            let _ = writeln!(err, "error: {e}");
+            return super::EXIT_BAD_INPUT;
+        }
+    };
     if count {
         let _ = writeln!(out, "{}", runs.len());
     } else if json {
-        match serde_json::to_string_pretty(&runs) {
+        let value = match &states {
+            None => serde_json::to_value(&runs),
+            Some(s) => serde_json::to_value(&runs).map(|mut v| {
+                if let Some(list) = v.as_array_mut() {
+                    for (item, state) in list.iter_mut().zip(s) {
+                        if let Some(o) = item.as_object_mut() {
+                            o.insert("state".into(), serde_json::Value::from(*state));
+                        }
+                    }
+                }
+                v
+            }),
+        };
+        match value.and_then(|v| serde_json::to_string_pretty(&v)) {
             Ok(s) => {
                 let _ = writeln!(out, "{s}");
             }
@@ -41,7 +63,7 @@ pub(super) fn expand(
             }
         }
     } else {
-        let _ = write!(out, "{}", table(&runs));
+        let _ = write!(out, "{}", table(&runs, states.as_deref()));
         let f = &exp.file;
         let _ = writeln!(
             out,
@@ -53,13 +75,17 @@ pub(super) fn expand(
             f.trials,
             f.battles
         );
+        if let Some(s) = &states {
+            let n = |w: &str| s.iter().filter(|x| **x == w).count();
+            let _ = writeln!(out, "in {}: {} done, {} failed, {} new; --resume would run the {} new ones (a failed run keeps its record: delete its runs/<id>.json to rerun it)", results.map(|p| p.display().to_string()).unwrap_or_default(), n("done"), n("failed"), n("new"), n("new"));
+        }
     }
     super::EXIT_OK
 }
 
 /// A fixed-width table of runs.
-pub fn table(runs: &[Run]) -> String {
-    let header = [
+pub fn table(runs: &[Run], states: Option<&[&str]>) -> String {
+    let mut header = vec![
         "run_id",
         "fidelity",
         "novelty",
@@ -71,9 +97,13 @@ pub fn table(runs: &[Run]) -> String {
         "applied",
         "t_n",
     ];
-    let rows: Vec<[String; 10]> = runs
+    if states.is_some() {
+        header.push("state");
+    }
+    let rows: Vec<Vec<String>> = runs
         .iter()
-        .map(|r| {
+        .enumerate()
+        .map(|(i, r)| {
             let (s, a, t) = match &r.sampled {
                 Some(x) => (
                     format!("{:.4}", x.strength),
@@ -82,7 +112,7 @@ pub fn table(runs: &[Run]) -> String {
                 ),
                 None => ("-".into(), "-".into(), "-".into()),
             };
-            [
+            let mut row = vec![
                 r.id.to_string(),
                 r.fidelity.name().into(),
                 r.novelty.clone(),
@@ -93,7 +123,11 @@ pub fn table(runs: &[Run]) -> String {
                 s,
                 a,
                 t,
-            ]
+            ];
+            if let Some(s) = states {
+                row.push(s.get(i).copied().unwrap_or("new").to_string());
+            }
+            row
         })
         .collect();
     let mut widths: Vec<usize> = header.iter().map(|h| h.len()).collect();
@@ -112,7 +146,10 @@ pub fn table(runs: &[Run]) -> String {
         out.push_str(parts.join("  ").trim_end());
         out.push('\n');
     };
-    line(&header.map(String::from), &mut out);
+    line(
+        &header.iter().map(|h| h.to_string()).collect::<Vec<_>>(),
+        &mut out,
+    );
     for row in &rows {
         line(row, &mut out);
     }

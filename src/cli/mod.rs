@@ -4,6 +4,7 @@
 //! 0 success, 1 a run failed, 2 bad input (configuration, arguments), 3 not built yet.
 
 mod expand;
+mod plan;
 mod validate;
 
 use std::io::Write;
@@ -92,6 +93,9 @@ enum Command {
         /// Print only the number of runs.
         #[arg(long)]
         count: bool,
+        /// Mark each run done, failed or new in this results directory (what --resume would do).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Write report.md (tables and plots) from a results directory.
     #[command(after_help = "Example:\n  hydra-exp report results/paper")]
@@ -114,7 +118,7 @@ enum Command {
         /// Time step Δt.
         #[arg(long, default_value_t = 1.0)]
         delta: f64,
-        /// Search algorithm: bfs, gbfs, astar, wastar.
+        /// Search algorithm: bfs, dfs, gbfs, astar, wastar (w = 2) or wastar:W.
         #[arg(long, default_value = "gbfs")]
         search: String,
         /// Heuristic: goal_count, hadd, hmax.
@@ -126,6 +130,15 @@ enum Command {
         /// Print JSON.
         #[arg(long)]
         json: bool,
+        /// Most state expansions.
+        #[arg(long)]
+        node_limit: Option<u64>,
+        /// Most memory (MiB) the search may use for stored states (default 2048).
+        #[arg(long)]
+        memory_mb: Option<u64>,
+        /// Latest time a plan may reach (plan-time horizon).
+        #[arg(long)]
+        horizon: Option<f64>,
     },
     /// Join shard outputs into one result set equal to a single-machine run.
     #[command(
@@ -135,7 +148,7 @@ enum Command {
         /// Shard output directories.
         #[arg(required = true)]
         dirs: Vec<PathBuf>,
-        /// Merged output directory.
+        /// Merged output directory (required).
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -168,15 +181,71 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             set,
             json,
             count,
-        } => expand::expand(&file, &set, json, count, out, err),
+            out: results,
+        } => expand::expand(&file, &set, json, count, results.as_deref(), out, err),
         Command::Run { .. } => not_built(
             err,
             "run",
             "the campaign runner (simulators, agent, Parquet results)",
         ),
         Command::Report { .. } => not_built(err, "report", "the report writer"),
-        Command::Plan { .. } => not_built(err, "plan", "the PDDL+ planner and plan validator"),
-        Command::Merge { .. } => not_built(err, "merge", "merging shard outputs"),
+        Command::Plan {
+            domain,
+            problem,
+            validate,
+            delta,
+            search,
+            heuristic,
+            timeout,
+            json,
+            node_limit,
+            memory_mb,
+            horizon,
+        } => plan::plan(
+            &plan::PlanArgs {
+                domain: &domain,
+                problem: &problem,
+                validate: validate.as_ref(),
+                delta,
+                search: &search,
+                heuristic: &heuristic,
+                timeout,
+                json,
+                node_limit,
+                memory_mb,
+                horizon,
+            },
+            out,
+            err,
+        ),
+        Command::Merge { dirs, out: dir } => merge(&dirs, dir.as_deref(), out, err),
+    }
+}
+
+fn merge(
+    dirs: &[PathBuf],
+    dir: Option<&std::path::Path>,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> i32 {
+    let Some(dest) = dir else {
+        let _ = writeln!(err, "error: merge needs --out DIR for the merged results");
+        return EXIT_BAD_INPUT;
+    };
+    match crate::campaign::run::merge(dirs, dest) {
+        Ok(n) => {
+            let _ = writeln!(
+                out,
+                "merged {n} runs from {} directories into {}",
+                dirs.len(),
+                dest.display()
+            );
+            EXIT_OK
+        }
+        Err(e) => {
+            let _ = writeln!(err, "error: {e}");
+            EXIT_BAD_INPUT
+        }
     }
 }
 

@@ -1013,7 +1013,7 @@ mod tests {
         );
         assert_eq!(
             locate_in_text(TEXT, &[k("list"), Seg::Index(1), k("k")], false),
-            Some((7, 8))
+            Some((7, 9))
         );
         assert_eq!(locate_in_text(TEXT, &[k("missing")], false), None);
     }

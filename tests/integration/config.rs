@@ -309,7 +309,6 @@ fn unbuilt_commands_say_so_with_exit_3() {
     for args in [
         vec!["run", "experiments/smoke.yaml"],
         vec!["report", "results/x"],
-        vec!["merge", "a", "b"],
     ] {
         let (code, _, err) = hydra(&args);
         assert_eq!(code, 3, "{args:?}");
@@ -338,4 +337,19 @@ fn the_binary_exits_2_on_bad_input() {
         .expect("run the binary");
     assert_eq!(status.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&status.stderr).contains("gamma_one.yaml:6:10"));
+}
+
+#[test]
+fn merge_needs_out_and_existing_shards() {
+    let (code, _, err) = hydra(&["merge", "results/none-1", "results/none-2"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--out"), "{err}");
+    let (code, _, err) = hydra(&[
+        "merge",
+        "tests/data/no-such-shard",
+        "--out",
+        "/proc/hydra-exp-no",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no run.json"), "{err}");
 }
