@@ -1,6 +1,8 @@
 //! Fuzz target: arbitrary bytes through reader, parser and checks; if the input holds a
 //! domain and a problem separated by a NUL byte, they are also checked together and
-//! grounded (with a small operator limit). Any panic, overflow or hang is a bug.
+//! grounded (with a small operator limit); a third NUL-separated part is read as a timed
+//! plan and validated with Δt = 1 (at most 1000 time steps). Any panic, overflow or hang
+//! is a bug.
 #![no_main]
 
 #[path = "../../../src/pddl/mod.rs"]
@@ -27,6 +29,10 @@ fuzz_target!(|data: &[u8]| {
             }
             let _ = pddl::print::print_domain(d);
             if let Some(second) = second {
+                let (second, third) = match second.iter().position(|&b| b == 0) {
+                    Some(i) => (&second[..i], Some(&second[i + 1..])),
+                    None => (second, None),
+                };
                 if let Ok(PddlFile::Problem(p)) = parse_file(second, "fuzz-problem.pddl") {
                     let diags2 = check_problem(d, &p, CheckOptions::default());
                     let ok = !pddl::check::has_errors(&diags) && !pddl::check::has_errors(&diags2);
@@ -37,6 +43,18 @@ fuzz_target!(|data: &[u8]| {
                         };
                         if let Ok(g) = ground(d, &p, &opts) {
                             let _ = g.goal_holds(&g.init);
+                            if let Some(plan_bytes) = third {
+                                let text = String::from_utf8_lossy(plan_bytes);
+                                if let Ok(plan) = pddl::plan::parse_plan(&text, "fuzz.plan") {
+                                    let vopts = pddl::validate::ValidateOptions {
+                                        max_time_steps: 1000,
+                                        max_cascade_rounds: 100,
+                                        ..Default::default()
+                                    };
+                                    let _ =
+                                        pddl::validate::validate_grounded(&g, &plan, 1.0, &vopts);
+                                }
+                            }
                         }
                     }
                 }

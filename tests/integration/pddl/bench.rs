@@ -40,3 +40,48 @@ fn pipeline_timings_table() {
         }
     }
 }
+
+/// Successor-generation throughput on the grounded form (time steps with processes and
+/// events, plus action applicability), to size the planner's budget.
+#[test]
+#[ignore]
+fn successor_throughput() {
+    use hydra_exp::pddl::ground::{ground, GroundOptions};
+    use hydra_exp::pddl::{parse_domain, parse_problem};
+    for (domain, problem, dt) in [
+        ("cartpole", "p01", 0.02),
+        ("convoys", "p04", 1.0),
+        ("baxter", "p04", 1.0),
+    ] {
+        let dir = benchmarks_dir().join(domain);
+        let dtext = std::fs::read_to_string(dir.join("domain.pddl")).unwrap_or_default();
+        let ptext =
+            std::fs::read_to_string(dir.join(format!("{problem}.pddl"))).unwrap_or_default();
+        let d = parse_domain(&dtext, "d").unwrap_or_else(|e| panic!("{e}"));
+        let p = parse_problem(&ptext, "p").unwrap_or_else(|e| panic!("{e}"));
+        let g = ground(&d, &p, &GroundOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+        let mut scratch = g.scratch();
+        let mut s = g.init.clone();
+        let mut next = s.clone();
+        let n = 200_000;
+        let mut applicable = 0usize;
+        let t0 = std::time::Instant::now();
+        for _ in 0..n {
+            for a in &g.actions {
+                if g.holds(&a.precondition, &s) {
+                    applicable += 1;
+                    let _ = g.apply(a, &s, &mut next);
+                }
+            }
+            g.step_processes(&mut s, dt, &mut scratch);
+            let _ = g.fire_events(&mut s, 1000, &mut scratch);
+        }
+        let secs = t0.elapsed().as_secs_f64();
+        println!(
+            "{domain}/{problem}: {:.0} time steps/s (each also tests {} actions, {} applicable in total)",
+            n as f64 / secs,
+            g.actions.len(),
+            applicable
+        );
+    }
+}

@@ -46,6 +46,7 @@ fn plan_files(dir: &Path) -> Vec<std::path::PathBuf> {
 fn every_benchmark_domain_has_a_valid_plan_and_a_failing_corruption() {
     let domains = benchmark_domains();
     assert_eq!(domains.len(), 10, "{domains:?}");
+    let mut messages = String::new();
     for domain in &domains {
         let dir = repo_root().join("tests/data/pddl/plans").join(domain);
         let files = plan_files(&dir);
@@ -87,6 +88,10 @@ fn every_benchmark_domain_has_a_valid_plan_and_a_failing_corruption() {
             if expect == "end" {
                 assert!(br.failure.is_none(), "{:?}", br.failure);
                 assert!(!br.goal_satisfied);
+                messages.push_str(&format!(
+                    "{domain}/{problem}: executes, goal false at t={}\n",
+                    br.end_time
+                ));
             } else {
                 let want: usize = expect.parse().unwrap_or(usize::MAX);
                 let f = br.failure.unwrap_or_else(|| {
@@ -96,9 +101,14 @@ fn every_benchmark_domain_has_a_valid_plan_and_a_failing_corruption() {
                     )
                 });
                 assert_eq!(f.step, Some(want), "{domain}/{problem}: {}", f.reason);
+                messages.push_str(&format!(
+                    "{domain}/{problem}: step {want} at t={}: {}\n",
+                    f.time, f.reason
+                ));
             }
         }
     }
+    insta::assert_snapshot!("corrupted-plan-failures", messages);
 }
 
 #[test]
@@ -152,6 +162,11 @@ fn find_benchmark_plans() {
         ("convoys", "p01", 1.0, 200_000, 30),
         ("cartpole", "p01", 0.02, 300_000, 30),
         ("vending-machine", "p01", 0.1, 200_000, 80),
+        ("car", "p02", 1.0, 400_000, 30),
+        ("convoys", "p05", 1.0, 200_000, 30),
+        ("sleeping-beauty", "p02", 1.0, 10_000, 20),
+        ("solar-rover", "p02", 1.0, 200_000, 120),
+        ("linear-generator-processes", "p02", 10.0, 200_000, 120),
     ];
     for &(domain, problem, delta, max_nodes, max_steps) in cases {
         let (d, p) = load(domain, problem);
