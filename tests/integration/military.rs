@@ -65,3 +65,65 @@ fn sam_range_three_predicts_the_loss_on_p2() {
     );
     assert!(!r.goal_satisfied);
 }
+
+#[test]
+fn generated_reference_problem_accepts_the_reference_plan() {
+    use hydra_exp::agent::model::{Model, ModelAircraft, ModelEnemy, Zone, ZoneKind};
+    use hydra_exp::config::domain::{Cell, EnemyKind};
+    let enemy = |id: &str, kind, x, y, range: f64, objective| ModelEnemy {
+        id: id.into(),
+        kind,
+        cell: Cell { x, y },
+        hp: 1.0,
+        red_weapon_range: range,
+        objective,
+        no_fire_near: false,
+        destroyed: false,
+    };
+    let m = Model {
+        grid_width: 20,
+        grid_height: 20,
+        home: Cell { x: 1, y: 1 },
+        relay: Cell { x: 9, y: 9 },
+        comm_radius: 14.0,
+        relay_radius: 10.0,
+        aircraft: ["A1", "A2"]
+            .iter()
+            .map(|id| ModelAircraft {
+                id: id.to_string(),
+                cell: Cell { x: 1, y: 1 },
+                fuel: 40.0,
+                missiles: 2.0,
+                weapon_range: 2.0,
+            })
+            .collect(),
+        enemies: vec![
+            enemy("TGT", EnemyKind::TargetRadarStation, 16, 15, 0.0, true),
+            enemy("SAM", EnemyKind::SamSite, 10, 7, 2.0, false),
+        ],
+        zones: vec![
+            Zone::inactive(ZoneKind::Environment),
+            Zone::inactive(ZoneKind::NoFly),
+        ],
+    };
+    let (d, p) = model(&m.problem("reference"));
+    let plan = parse_plan(
+        &read("tests/data/military/reference_p2.plan"),
+        "reference_p2.plan",
+    )
+    .expect("plan parses");
+    let r = validate_plan(&d, &p, &plan, 1.0);
+    assert!(r.failure.is_none() && r.goal_satisfied, "{:?}", r.failure);
+    // A no-fire entity next to the target makes the strike impossible in the model.
+    let mut blocked = m.clone();
+    blocked.enemies[0].no_fire_near = true;
+    let (d, p) = model(&blocked.problem("blocked"));
+    let r = validate_plan(&d, &p, &plan, 1.0);
+    let failure = r.failure.expect("fire must fail");
+    assert_eq!(
+        failure.step,
+        Some(28),
+        "the 29th happening is A1's release: {}",
+        failure.reason
+    );
+}

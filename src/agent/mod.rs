@@ -1,0 +1,7 @@
+//! The HYDRA agent (PAPER.tex, "Agent Architecture", Algorithm 1): from observations to a
+//! PDDL+ model, plans, execution, inconsistency checking and model repair.
+//!
+//! Invariant: the agent sees only what `sim::observation` gives it; it never names ground
+//! truth or the active novelty.
+
+pub mod model;
