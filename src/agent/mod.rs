@@ -4,4 +4,5 @@
 //! Invariant: the agent sees only what `sim::observation` gives it; it never names ground
 //! truth or the active novelty.
 
+pub mod inconsistency;
 pub mod model;
