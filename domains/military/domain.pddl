@@ -13,7 +13,7 @@
 ; enemy_hp, no_fire_near, the zone fluents zx/zy/zone_radius, comm_radius.
 (define (domain military)
   (:requirements :typing :fluents :negative-preconditions :disjunctive-preconditions
-                 :universal-preconditions :time :processes :events)
+                 :universal-preconditions :conditional-effects :time :processes :events)
   (:types aircraft enemy zone direction - object)
   (:predicates
     (alive ?a - aircraft)
@@ -53,12 +53,12 @@
       (increase (x ?a) (dx ?d))
       (increase (y ?a) (dy ?d))))
 
-  ; A release at ?e: within weapon range, linked (directly to HOME, or through the relay),
-  ; no protected entity within collateral distance of ?e.
+  ; A release at ?e: within weapon range and linked (directly to HOME, or through the
+  ; relay). A protected entity within collateral distance of ?e dies with it.
   (:action fire
     :parameters (?a - aircraft ?e - enemy)
     :precondition (and (alive ?a) (airborne ?a) (ready ?a) (> (missiles ?a) 0)
-      (not (destroyed ?e)) (not (no_fire_near ?e))
+      (not (destroyed ?e))
       (<= (+ (* (- (x ?a) (ex ?e)) (- (x ?a) (ex ?e))) (* (- (y ?a) (ey ?e)) (- (y ?a) (ey ?e))))
           (* (weapon_range ?a) (weapon_range ?a)))
       (or (<= (+ (* (- (x ?a) (home_x)) (- (x ?a) (home_x))) (* (- (y ?a) (home_y)) (- (y ?a) (home_y))))
@@ -69,7 +69,8 @@
                    (* (relay_radius) (relay_radius))))))
     :effect (and (not (ready ?a))
       (decrease (missiles ?a) 1)
-      (decrease (enemy_hp ?e) 1)))
+      (decrease (enemy_hp ?e) 1)
+      (when (no_fire_near ?e) (increase (protected_destroyed) 1))))
 
   ; Landing at HOME ends the aircraft's mission.
   (:action land

@@ -251,7 +251,7 @@ impl Model {
         let mut goal: Vec<String> = self
             .enemies
             .iter()
-            .filter(|e| e.objective && !e.destroyed)
+            .filter(|e| e.objective && !e.destroyed && !e.no_fire_near)
             .map(|e| format!("(destroyed {})", object(&e.id)))
             .collect();
         goal.extend(
@@ -259,6 +259,9 @@ impl Model {
                 .iter()
                 .map(|a| format!("(landed {})", object(&a.id))),
         );
+        // A strike that would kill a protected entity is forbidden: such an objective left
+        // the goal above (the mission is aborted for it), and no plan may cause collateral.
+        goal.push("(<= (protected_destroyed) 0)".to_string());
         let _ = writeln!(o, "  (:goal (and {}))", goal.join(" "));
         let _ = writeln!(o, "  (:metric minimize (total-time)))");
         o
@@ -336,14 +339,14 @@ mod tests {
             "(= (red_weapon_range sam) 2) (engager sam)",
             "(objective tgt)",
             "(= (zone_radius env1) 0)",
-            "(:goal (and (destroyed tgt) (landed a1) (landed a2)))",
+            "(:goal (and (destroyed tgt) (landed a1) (landed a2) (<= (protected_destroyed) 0)))",
             "(= (fuel a1) 40)",
         ] {
             assert!(p.contains(needle), "missing {needle}:\n{p}");
         }
         let abort = m.abort_problem("abort");
         assert!(
-            abort.contains("(:goal (and (landed a1) (landed a2)))"),
+            abort.contains("(:goal (and (landed a1) (landed a2) (<= (protected_destroyed) 0)))"),
             "{abort}"
         );
     }

@@ -114,16 +114,17 @@ fn generated_reference_problem_accepts_the_reference_plan() {
     .expect("plan parses");
     let r = validate_plan(&d, &p, &plan, 1.0);
     assert!(r.failure.is_none() && r.goal_satisfied, "{:?}", r.failure);
-    // A no-fire entity next to the target makes the strike impossible in the model.
+    // A no-fire entity next to the target: the model predicts the collateral damage of the
+    // reference plan (the news report's count), and the goal no longer asks for the strike.
     let mut blocked = m.clone();
     blocked.enemies[0].no_fire_near = true;
-    let (d, p) = model(&blocked.problem("blocked"));
-    let r = validate_plan(&d, &p, &plan, 1.0);
-    let failure = r.failure.expect("fire must fail");
-    assert_eq!(
-        failure.step,
-        Some(28),
-        "the 29th happening is A1's release: {}",
-        failure.reason
+    let text = blocked.problem("blocked");
+    assert!(
+        text.contains("(:goal (and (landed a1) (landed a2) (<= (protected_destroyed) 0)))"),
+        "{text}"
     );
+    let (d, p) = model(&text);
+    let r = validate_plan(&d, &p, &plan, 1.0);
+    assert!(r.failure.is_none(), "{:?}", r.failure);
+    assert!(!r.goal_satisfied, "the release kills the protected entity");
 }
