@@ -32,7 +32,7 @@
     (clock ?a - aircraft)
     (dx ?d - direction) (dy ?d - direction)
     (ex ?e - enemy) (ey ?e - enemy)
-    (enemy_hp ?e - enemy) (red_weapon_range ?e - enemy)
+    (enemy_hp ?e - enemy) (red_weapon_range ?e - enemy) (salvos ?e - enemy)
     (zx ?z - zone) (zy ?z - zone) (zone_radius ?z - zone)
     (grid_width) (grid_height)
     (home_x) (home_y) (relay_x) (relay_y)
@@ -94,13 +94,15 @@
     :precondition (and (alive ?a) (airborne ?a))
     :effect (decrease (fuel ?a) (* #t 1)))
 
-  ; An aircraft inside a live engager's range is lost.
+  ; An aircraft inside a live engager's range is lost to one of its salvos (SIMULATION.md
+  ; §3.1: a salvo kills at most one aircraft; events of a round see each other's effects,
+  ; so two aircraft entering together cost one salvo each while salvos last).
   (:event engaged
     :parameters (?a - aircraft ?e - enemy)
-    :precondition (and (alive ?a) (airborne ?a) (engager ?e) (not (destroyed ?e))
+    :precondition (and (alive ?a) (airborne ?a) (engager ?e) (not (destroyed ?e)) (> (salvos ?e) 0)
       (<= (+ (* (- (x ?a) (ex ?e)) (- (x ?a) (ex ?e))) (* (- (y ?a) (ey ?e)) (- (y ?a) (ey ?e))))
           (* (red_weapon_range ?e) (red_weapon_range ?e))))
-    :effect (and (not (alive ?a)) (not (airborne ?a))))
+    :effect (and (not (alive ?a)) (not (airborne ?a)) (decrease (salvos ?e) 1)))
 
   (:event enemy-destroyed
     :parameters (?e - enemy)

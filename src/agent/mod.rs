@@ -4,5 +4,6 @@
 //! Invariant: the agent sees only what `sim::observation` gives it; it never names ground
 //! truth or the active novelty.
 
+pub mod expect;
 pub mod inconsistency;
 pub mod model;

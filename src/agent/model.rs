@@ -81,6 +81,8 @@ pub struct ModelEnemy {
     pub hp: f64,
     /// Believed weapon range, cells (0: not an engager).
     pub red_weapon_range: f64,
+    /// Salvos the engager can fire in a battle (magazine / salvo).
+    pub salvos: f64,
     /// Mission objective.
     pub objective: bool,
     /// A protected entity is believed within collateral distance.
@@ -210,11 +212,12 @@ impl Model {
             let n = object(&e.id);
             let _ = write!(
                 o,
-                "    (= (ex {n}) {}) (= (ey {n}) {}) (= (enemy_hp {n}) {}) (= (red_weapon_range {n}) {})",
+                "    (= (ex {n}) {}) (= (ey {n}) {}) (= (enemy_hp {n}) {}) (= (red_weapon_range {n}) {}) (= (salvos {n}) {})",
                 e.cell.x,
                 e.cell.y,
                 num(e.hp),
-                num(e.red_weapon_range)
+                num(e.red_weapon_range),
+                num(e.salvos)
             );
             if e.red_weapon_range > 0.0 {
                 let _ = write!(o, " (engager {n})");
@@ -308,6 +311,7 @@ mod tests {
                     cell: Cell { x: 16, y: 15 },
                     hp: 1.0,
                     red_weapon_range: 0.0,
+                    salvos: 0.0,
                     objective: true,
                     no_fire_near: false,
                     destroyed: false,
@@ -318,6 +322,7 @@ mod tests {
                     cell: Cell { x: 10, y: 7 },
                     hp: 1.0,
                     red_weapon_range: 2.0,
+                    salvos: 1.0,
                     objective: false,
                     no_fire_near: false,
                     destroyed: false,
@@ -336,7 +341,7 @@ mod tests {
         let p = m.problem("battle-0");
         assert_eq!(p, m.problem("battle-0"));
         for needle in [
-            "(= (red_weapon_range sam) 2) (engager sam)",
+            "(= (red_weapon_range sam) 2) (= (salvos sam) 1) (engager sam)",
             "(objective tgt)",
             "(= (zone_radius env1) 0)",
             "(:goal (and (destroyed tgt) (landed a1) (landed a2) (<= (protected_destroyed) 0)))",

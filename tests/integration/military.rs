@@ -76,6 +76,7 @@ fn generated_reference_problem_accepts_the_reference_plan() {
         cell: Cell { x, y },
         hp: 1.0,
         red_weapon_range: range,
+        salvos: if range > 0.0 { 1.0 } else { 0.0 },
         objective,
         no_fire_near: false,
         destroyed: false,

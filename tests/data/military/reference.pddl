@@ -17,7 +17,7 @@
     (alive a1) (airborne a1) (ready a1) (= (x a1) 1) (= (y a1) 1) (= (fuel a1) 40) (= (missiles a1) 2) (= (weapon_range a1) 2.0) (= (clock a1) 0)
     (alive a2) (airborne a2) (ready a2) (= (x a2) 1) (= (y a2) 1) (= (fuel a2) 40) (= (missiles a2) 2) (= (weapon_range a2) 2.0) (= (clock a2) 0)
     (= (ex tgt) 16) (= (ey tgt) 15) (= (enemy_hp tgt) 1) (= (red_weapon_range tgt) 0) (objective tgt)
-    (= (ex sam) 10) (= (ey sam) 7) (= (enemy_hp sam) 1) (= (red_weapon_range sam) 2.0) (engager sam)
+    (= (ex sam) 10) (= (ey sam) 7) (= (enemy_hp sam) 1) (= (red_weapon_range sam) 2.0) (= (salvos sam) 1) (engager sam)
     (= (ex r01) 4) (= (ey r01) 9) (= (enemy_hp r01) 1) (= (red_weapon_range r01) 0)
     (= (ex r02) 6) (= (ey r02) 14) (= (enemy_hp r02) 1) (= (red_weapon_range r02) 0)
     (= (ex r03) 3) (= (ey r03) 17) (= (enemy_hp r03) 1) (= (red_weapon_range r03) 0)
