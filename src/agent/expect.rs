@@ -151,8 +151,8 @@ mod tests {
         assert!(!a1 && a2, "one salvo, one loss: a1 {a1}, a2 {a2}");
         assert_eq!(
             g.value_of(&e.terminal, "x", &["a1"]),
-            Some(8.0),
-            "lost at the first cell in range"
+            Some(7.0),
+            "lost at (7, 7), the first cell within 3 of the SAM"
         );
         assert!(!e.skipped.is_empty(), "a1's later steps cannot apply");
         // a2 flies on but the plan gives the release to a1, so the target stands.
