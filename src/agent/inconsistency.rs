@@ -53,24 +53,60 @@ pub fn observed_hp(destroyed: bool, hp_model: f64, releases: f64) -> f64 {
 
 /// The terminal-state inconsistency `C = Σ w·|obs − exp|` with the weak-fault location check
 /// against `tau_xy` (cells).
+///
+/// Aircraft are matched to the model's aircraft by the assignment with the lowest score
+/// (all permutations up to six aircraft, identity first on ties): the model cannot know
+/// which of two aircraft in formation an engager picks (uniformly, SIMULATION.md §3.1), so
+/// "A2 lost where the model lost A1" is the same prediction, not two errors.
 pub fn terminal_score(
     obs: &TerminalSummary,
     exp: &TerminalSummary,
     w: &Weights,
     tau_xy: f64,
 ) -> Breakdown {
-    let aircraft_status = obs
-        .aircraft
-        .iter()
-        .zip(&exp.aircraft)
-        .filter(|(o, e)| o.0 != e.0)
-        .count() as f64;
-    let max_dxy = obs
-        .aircraft
-        .iter()
-        .zip(&exp.aircraft)
-        .map(|(o, e)| o.1.dist(e.1))
-        .fold(0.0, f64::max);
+    let n = obs.aircraft.len().min(exp.aircraft.len());
+    let mut best: Option<Breakdown> = None;
+    let mut order: Vec<usize> = (0..n).collect();
+    loop {
+        let b = score_with(obs, exp, &order, w, tau_xy);
+        if best.as_ref().is_none_or(|x| b.score < x.score) {
+            best = Some(b);
+        }
+        if n > 6 || !next_permutation(&mut order) {
+            break;
+        }
+    }
+    best.unwrap_or_else(|| score_with(obs, exp, &[], w, tau_xy))
+}
+
+/// Advances to the next lexicographic permutation; false after the last.
+fn next_permutation(v: &mut [usize]) -> bool {
+    let Some(i) = (1..v.len()).rev().find(|&i| v[i - 1] < v[i]) else {
+        return false;
+    };
+    let Some(j) = (i..v.len()).rev().find(|&j| v[j] > v[i - 1]) else {
+        return false;
+    };
+    v.swap(i - 1, j);
+    v[i..].reverse();
+    true
+}
+
+fn score_with(
+    obs: &TerminalSummary,
+    exp: &TerminalSummary,
+    order: &[usize],
+    w: &Weights,
+    tau_xy: f64,
+) -> Breakdown {
+    let pairs = || {
+        order
+            .iter()
+            .enumerate()
+            .map(|(e, &o)| (&obs.aircraft[o], &exp.aircraft[e]))
+    };
+    let aircraft_status = pairs().filter(|(o, e)| o.0 != e.0).count() as f64;
+    let max_dxy = pairs().map(|(o, e)| o.1.dist(e.1)).fold(0.0, f64::max);
     let aircraft_location = if max_dxy > tau_xy { 1.0 } else { 0.0 };
     let enemy_status = obs
         .enemy_hp
@@ -214,6 +250,24 @@ mod tests {
             terminal_score(&obs, &nominal(), &Weights::default(), 1.0).score,
             1.0
         );
+    }
+
+    #[test]
+    fn interchangeable_aircraft_are_matched() {
+        let mut obs = nominal();
+        obs.aircraft[1] = (true, Cell { x: 7, y: 7 });
+        let mut exp = nominal();
+        exp.aircraft[0] = (true, Cell { x: 7, y: 7 });
+        assert_eq!(
+            terminal_score(&obs, &exp, &Weights::default(), 1.0).score,
+            0.0
+        );
+        let mut v = vec![0, 1, 2];
+        let mut n = 1;
+        while next_permutation(&mut v) {
+            n += 1;
+        }
+        assert_eq!(n, 6);
     }
 
     #[test]
