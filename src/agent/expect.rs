@@ -107,6 +107,51 @@ pub fn simulate(g: &Grounded, plan: &Plan, delta: f64) -> Result<Expected, Expec
     })
 }
 
+/// The expected terminal summary of a simulated plan, in the model's entity order.
+pub fn terminal_summary(
+    g: &Grounded,
+    s: &State,
+    m: &super::model::Model,
+) -> super::inconsistency::TerminalSummary {
+    use super::model::object;
+    use crate::config::domain::Cell;
+    let aircraft = m
+        .aircraft
+        .iter()
+        .map(|a| {
+            let n = object(&a.id);
+            let lost = !g.atom_true(s, "alive", &[&n]);
+            let x = g.value_of(s, "x", &[&n]).unwrap_or(a.cell.x as f64);
+            let y = g.value_of(s, "y", &[&n]).unwrap_or(a.cell.y as f64);
+            (
+                lost,
+                Cell {
+                    x: x.round() as i64,
+                    y: y.round() as i64,
+                },
+            )
+        })
+        .collect();
+    let enemy_hp = m
+        .enemies
+        .iter()
+        .map(|e| {
+            let n = object(&e.id);
+            if g.atom_true(s, "destroyed", &[&n]) {
+                0.0
+            } else {
+                g.value_of(s, "enemy_hp", &[&n]).unwrap_or(e.hp).max(0.0)
+            }
+        })
+        .collect();
+    super::inconsistency::TerminalSummary {
+        aircraft,
+        enemy_hp,
+        protected_destroyed: g.value_of(s, "protected_destroyed", &[]).unwrap_or(0.0),
+        neutrals_destroyed: Vec::new(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

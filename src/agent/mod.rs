@@ -7,3 +7,4 @@
 pub mod expect;
 pub mod inconsistency;
 pub mod model;
+pub mod repair;

@@ -129,3 +129,171 @@ fn generated_reference_problem_accepts_the_reference_plan() {
     assert!(r.failure.is_none(), "{:?}", r.failure);
     assert!(!r.goal_satisfied, "the release kills the protected entity");
 }
+
+/// The reference model of the default scenario, as the agent holds it before any repair.
+fn reference_model() -> hydra_exp::agent::model::Model {
+    use hydra_exp::agent::model::{Model, ModelAircraft, ModelEnemy, Zone, ZoneKind};
+    use hydra_exp::config::domain::{Cell, EnemyKind};
+    let enemy = |id: &str, kind, x, y, range: f64, objective| ModelEnemy {
+        id: id.into(),
+        kind,
+        cell: Cell { x, y },
+        hp: 1.0,
+        red_weapon_range: range,
+        salvos: if range > 0.0 { 1.0 } else { 0.0 },
+        objective,
+        no_fire_near: false,
+        destroyed: false,
+    };
+    Model {
+        grid_width: 20,
+        grid_height: 20,
+        home: Cell { x: 1, y: 1 },
+        relay: Cell { x: 9, y: 9 },
+        comm_radius: 14.0,
+        relay_radius: 10.0,
+        aircraft: ["A1", "A2"]
+            .iter()
+            .map(|id| ModelAircraft {
+                id: id.to_string(),
+                cell: Cell { x: 1, y: 1 },
+                fuel: 40.0,
+                missiles: 2.0,
+                weapon_range: 2.0,
+            })
+            .collect(),
+        enemies: vec![
+            enemy("TGT", EnemyKind::TargetRadarStation, 16, 15, 0.0, true),
+            enemy("SAM", EnemyKind::SamSite, 10, 7, 2.0, false),
+        ],
+        zones: vec![
+            Zone::inactive(ZoneKind::Environment),
+            Zone::inactive(ZoneKind::NoFly),
+        ],
+    }
+}
+
+/// C of `m` on `observed` after the reference plan.
+fn score(
+    m: &hydra_exp::agent::model::Model,
+    observed: &hydra_exp::agent::inconsistency::TerminalSummary,
+) -> Option<f64> {
+    use hydra_exp::agent::{expect, inconsistency};
+    let d = pddl::parse_domain(&read("domains/military/domain.pddl"), "domain.pddl").ok()?;
+    let p = pddl::parse_problem(&m.problem("candidate"), "candidate").ok()?;
+    let g = pddl::ground(&d, &p, &pddl::GroundOptions::default()).ok()?;
+    let plan = parse_plan(&read("tests/data/military/reference_p2.plan"), "plan").ok()?;
+    let e = expect::simulate(&g, &plan, 1.0).ok()?;
+    let exp = expect::terminal_summary(&g, &e.terminal, m);
+    Some(inconsistency::terminal_score(observed, &exp, &Default::default(), 1.0).score)
+}
+
+#[test]
+fn agent_novelty_is_repaired_with_red_weapon_range_plus_one() {
+    use hydra_exp::agent::inconsistency::TerminalSummary;
+    use hydra_exp::agent::repair::{aspects, search, RepairLimits};
+    use hydra_exp::config::domain::Cell;
+    // What the simulator shows under SAM range 3 on P2 when the salvo hits (SIMULATION.md
+    // §5, agent): A2 lost at (7, 7), A1 takes over the release and lands, target destroyed.
+    let observed = TerminalSummary {
+        aircraft: vec![(false, Cell { x: 1, y: 1 }), (true, Cell { x: 7, y: 7 })],
+        enemy_hp: vec![0.0, 1.0],
+        protected_destroyed: 0.0,
+        neutrals_destroyed: vec![],
+    };
+    let m = reference_model();
+    let before = score(&m, &observed).expect("scores");
+    assert_eq!(before, 20.0, "Table 1: agent inconsistency 20");
+    let mmos =
+        hydra_exp::config::load_mmo_file(std::path::Path::new("domains/military/mmo.yaml"), None)
+            .expect("mmo.yaml");
+    let a = aspects(&mmos.mmos, &m);
+    let r = search(
+        &m,
+        &a,
+        before,
+        RepairLimits {
+            threshold: 0.5,
+            budget: 200,
+            max_depth: 3,
+        },
+        &mut |c| score(c, &observed),
+    );
+    assert!(r.accepted);
+    assert_eq!(r.mmos, vec!["red_weapon_range SAM +1".to_string()]);
+    // The repaired model explains the loss; only the reassigned release stays unexplained:
+    // 20 → 1, a 95 % reduction (Table 1: 95 in the current battle).
+    assert_eq!(r.after, 1.0);
+}
+
+#[test]
+fn hardening_is_repaired_with_enemy_hp_plus_one() {
+    use hydra_exp::agent::inconsistency::{observed_hp, TerminalSummary};
+    use hydra_exp::agent::repair::{aspects, search, RepairLimits};
+    use hydra_exp::config::domain::Cell;
+    // Target HP 2: one release leaves it standing (BDA intact).
+    let observed = TerminalSummary {
+        aircraft: vec![(false, Cell { x: 1, y: 1 }), (false, Cell { x: 1, y: 1 })],
+        enemy_hp: vec![observed_hp(false, 1.0, 1.0), 1.0],
+        protected_destroyed: 0.0,
+        neutrals_destroyed: vec![],
+    };
+    let m = reference_model();
+    let before = score(&m, &observed).expect("scores");
+    assert_eq!(before, 1.0, "Table 1: relation inconsistency 1");
+    let mmos =
+        hydra_exp::config::load_mmo_file(std::path::Path::new("domains/military/mmo.yaml"), None)
+            .expect("mmo.yaml");
+    let r = search(
+        &m,
+        &aspects(&mmos.mmos, &m),
+        before,
+        RepairLimits {
+            threshold: 0.5,
+            budget: 200,
+            max_depth: 3,
+        },
+        &mut |c| score(c, &observed),
+    );
+    assert_eq!(r.mmos, vec!["enemy_hp TGT +1".to_string()]);
+    assert_eq!(r.after, 0.0);
+}
+
+#[test]
+fn object_novelty_is_repaired_with_a_no_fire_entity() {
+    use hydra_exp::agent::inconsistency::TerminalSummary;
+    use hydra_exp::agent::repair::{aspects, search, RepairLimits};
+    use hydra_exp::config::domain::Cell;
+    // The target died with a hidden protected entity: the news report counts one.
+    let observed = TerminalSummary {
+        aircraft: vec![(false, Cell { x: 1, y: 1 }), (false, Cell { x: 1, y: 1 })],
+        enemy_hp: vec![0.0, 1.0],
+        protected_destroyed: 1.0,
+        neutrals_destroyed: vec![],
+    };
+    let m = reference_model();
+    let before = score(&m, &observed).expect("scores");
+    assert_eq!(before, 1.0, "Table 1: object inconsistency 1");
+    let mmos =
+        hydra_exp::config::load_mmo_file(std::path::Path::new("domains/military/mmo.yaml"), None)
+            .expect("mmo.yaml");
+    let r = search(
+        &m,
+        &aspects(&mmos.mmos, &m),
+        before,
+        RepairLimits {
+            threshold: 0.5,
+            budget: 200,
+            max_depth: 3,
+        },
+        &mut |c| score(c, &observed),
+    );
+    assert_eq!(r.mmos, vec!["no_fire_near TGT +1".to_string()]);
+    assert_eq!(r.after, 0.0);
+    assert!(
+        r.model
+            .problem("next")
+            .contains("(:goal (and (landed a1) (landed a2)"),
+        "the strike is forbidden next battle"
+    );
+}

@@ -1,0 +1,646 @@
+//! Meta-model repair (PAPER.tex, "Meta Model Repair", Algorithm 1): a best-first search
+//! over sequences of model manipulation operators (MMOs) for the model that best explains
+//! what was observed.
+//!
+//! A candidate is a vector of steps per *aspect* (one MMO on one entity or zone slot:
+//! "red_weapon_range SAM"). Candidates are ordered by (1) inconsistency, (2) the number of
+//! aspects changed — one aspect changed a lot beats several changed a little — (3) the total
+//! number of steps, then (4) the order of generation, so the search is deterministic. An
+//! aspect's steps never change sign, as in HYDRA's public repair. The search stops when a
+//! candidate is at or below the detection threshold, or when its budget of evaluated
+//! candidates is spent (never seconds: results must not depend on the machine).
+//!
+//! Invariants: the search knows models and MMOs, not simulators: a candidate's
+//! inconsistency comes from the caller's evaluator (re-simulating the executed plan on the
+//! candidate model); the initial state is never inside an environment zone; a repair is
+//! accepted only if it strictly lowers the inconsistency.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use super::model::{Model, Zone, ZoneKind};
+use crate::config::domain::{EntityClass, Mmo, MmoKind, ZoneKind as MmoZone};
+
+/// One aspect a repair may change.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Aspect {
+    /// A numeric entity variable: `variable entity` changes by `delta` per step.
+    Numeric {
+        /// MMO id.
+        mmo: String,
+        /// Model variable.
+        variable: String,
+        /// Entity id.
+        entity: String,
+        /// Step.
+        delta: f64,
+        /// Bounds of the variable.
+        min: f64,
+        /// Bounds of the variable.
+        max: f64,
+    },
+    /// A boolean entity fact, cast to 0/1: one step sets it, the opposite step clears it.
+    Boolean {
+        /// MMO id.
+        mmo: String,
+        /// Model variable.
+        variable: String,
+        /// Entity id.
+        entity: String,
+    },
+    /// A zone slot's position along x (`axis` 0) or y (`axis` 1), `step` cells per step.
+    ZonePosition {
+        /// MMO id.
+        mmo: String,
+        /// Zone slot index in the model.
+        slot: usize,
+        /// 0 = x (column), 1 = y (row).
+        axis: usize,
+        /// Cells per step.
+        step: f64,
+    },
+    /// A zone slot's radius, `step` cells per step, within bounds.
+    ZoneRadius {
+        /// MMO id.
+        mmo: String,
+        /// Zone slot index.
+        slot: usize,
+        /// Cells per step.
+        step: f64,
+        /// Smallest radius of an active zone.
+        min: f64,
+        /// Largest radius.
+        max: f64,
+    },
+}
+
+impl Aspect {
+    /// "red_weapon_range SAM", "environment_zone env1 col".
+    pub fn label(&self, model: &Model) -> String {
+        match self {
+            Aspect::Numeric {
+                variable, entity, ..
+            }
+            | Aspect::Boolean {
+                variable, entity, ..
+            } => format!("{variable} {entity}"),
+            Aspect::ZonePosition {
+                mmo, slot, axis, ..
+            } => {
+                let name = model.zone_names().get(*slot).cloned().unwrap_or_default();
+                format!("{mmo} {name} {}", if *axis == 0 { "col" } else { "row" })
+            }
+            Aspect::ZoneRadius { mmo, slot, .. } => {
+                let name = model.zone_names().get(*slot).cloned().unwrap_or_default();
+                format!("{mmo} {name} radius")
+            }
+        }
+    }
+
+    fn unit(&self) -> f64 {
+        match self {
+            Aspect::Numeric { delta, .. } => *delta,
+            Aspect::Boolean { .. } => 1.0,
+            Aspect::ZonePosition { step, .. } | Aspect::ZoneRadius { step, .. } => *step,
+        }
+    }
+
+    /// Applies `steps` steps to `m`; false if the result leaves the bounds or is invalid.
+    fn apply(&self, m: &mut Model, steps: i32) -> bool {
+        let k = f64::from(steps);
+        match self {
+            Aspect::Numeric {
+                variable,
+                entity,
+                delta,
+                min,
+                max,
+                ..
+            } => {
+                let Some(slot) = numeric_slot(m, variable, entity) else {
+                    return false;
+                };
+                let v = *slot + k * delta;
+                if v < *min - 1e-9 || v > *max + 1e-9 {
+                    return false;
+                }
+                *slot = v;
+                // One communication radius MMO moves both radii together.
+                if variable == "comm_radius" {
+                    m.relay_radius = (m.relay_radius + k * delta).max(0.0);
+                }
+                true
+            }
+            Aspect::Boolean {
+                variable, entity, ..
+            } => {
+                let Some(e) = m.enemies.iter_mut().find(|e| &e.id == entity) else {
+                    return false;
+                };
+                if variable != "no_fire_near" || steps.abs() != 1 {
+                    return false;
+                }
+                let v = steps > 0;
+                if e.no_fire_near == v {
+                    return false;
+                }
+                e.no_fire_near = v;
+                true
+            }
+            Aspect::ZonePosition {
+                slot, axis, step, ..
+            } => {
+                let home = m.home;
+                let Some(z) = m.zones.get_mut(*slot) else {
+                    return false;
+                };
+                if !z.active() {
+                    return false;
+                }
+                if *axis == 0 {
+                    z.x += k * step;
+                } else {
+                    z.y += k * step;
+                }
+                !covers(z, home)
+            }
+            Aspect::ZoneRadius {
+                slot,
+                step,
+                min,
+                max,
+                ..
+            } => {
+                let home = m.home;
+                let Some(z) = m.zones.get_mut(*slot) else {
+                    return false;
+                };
+                if !z.active() {
+                    return false;
+                }
+                let r = z.radius + k * step;
+                if r < *min - 1e-9 || r > *max + 1e-9 {
+                    return false;
+                }
+                z.radius = r;
+                !covers(z, home)
+            }
+        }
+    }
+}
+
+fn covers(z: &Zone, c: crate::config::domain::Cell) -> bool {
+    let dx = z.x - c.x as f64;
+    let dy = z.y - c.y as f64;
+    dx * dx + dy * dy <= z.radius * z.radius
+}
+
+fn numeric_slot<'m>(m: &'m mut Model, variable: &str, entity: &str) -> Option<&'m mut f64> {
+    match variable {
+        "comm_radius" => Some(&mut m.comm_radius),
+        "red_weapon_range" => m
+            .enemies
+            .iter_mut()
+            .find(|e| e.id == entity)
+            .map(|e| &mut e.red_weapon_range),
+        "enemy_hp" => m
+            .enemies
+            .iter_mut()
+            .find(|e| e.id == entity)
+            .map(|e| &mut e.hp),
+        "weapon_range" => m
+            .aircraft
+            .iter_mut()
+            .find(|a| a.id == entity)
+            .map(|a| &mut a.weapon_range),
+        _ => None,
+    }
+}
+
+/// Instantiates the MMO set on a model: one aspect per (MMO, entity) or (MMO, zone slot).
+pub fn aspects(mmos: &[Mmo], m: &Model) -> Vec<Aspect> {
+    let mut out = Vec::new();
+    for mmo in mmos {
+        match mmo.kind {
+            MmoKind::Numeric | MmoKind::Boolean => {
+                let (Some(variable), Some(class)) = (&mmo.variable, mmo.applies_to) else {
+                    continue;
+                };
+                let entities: Vec<String> = match class {
+                    EntityClass::Aircraft => m.aircraft.iter().map(|a| a.id.clone()).collect(),
+                    EntityClass::Home => vec!["HOME".to_string()],
+                    EntityClass::Enemy => m.enemies.iter().map(|e| e.id.clone()).collect(),
+                    EntityClass::EnemyEngager => m
+                        .enemies
+                        .iter()
+                        .filter(|e| e.red_weapon_range > 0.0)
+                        .map(|e| e.id.clone())
+                        .collect(),
+                    EntityClass::Objective => m
+                        .enemies
+                        .iter()
+                        .filter(|e| e.objective)
+                        .map(|e| e.id.clone())
+                        .collect(),
+                    EntityClass::Neutral => Vec::new(),
+                };
+                for entity in entities {
+                    out.push(if mmo.kind == MmoKind::Boolean {
+                        Aspect::Boolean {
+                            mmo: mmo.id.clone(),
+                            variable: variable.clone(),
+                            entity,
+                        }
+                    } else {
+                        let b = mmo.bounds.unwrap_or(crate::config::domain::Bounds {
+                            min: f64::MIN,
+                            max: f64::MAX,
+                        });
+                        Aspect::Numeric {
+                            mmo: mmo.id.clone(),
+                            variable: variable.clone(),
+                            entity,
+                            delta: mmo.delta.unwrap_or(1.0),
+                            min: b.min,
+                            max: b.max,
+                        }
+                    });
+                }
+            }
+            MmoKind::Zone => {
+                let want = match mmo.zone {
+                    Some(MmoZone::Environment) => ZoneKind::Environment,
+                    Some(MmoZone::NoFly) => ZoneKind::NoFly,
+                    None => continue,
+                };
+                let step = mmo.position_step.unwrap_or(1) as f64;
+                let b = mmo
+                    .bounds
+                    .unwrap_or(crate::config::domain::Bounds { min: 0.5, max: 3.0 });
+                for (slot, z) in m.zones.iter().enumerate() {
+                    if z.kind != want || !z.active() {
+                        continue;
+                    }
+                    for axis in 0..2 {
+                        out.push(Aspect::ZonePosition {
+                            mmo: mmo.id.clone(),
+                            slot,
+                            axis,
+                            step,
+                        });
+                    }
+                    out.push(Aspect::ZoneRadius {
+                        mmo: mmo.id.clone(),
+                        slot,
+                        step: mmo.radius_step.unwrap_or(0.5),
+                        min: b.min,
+                        max: b.max,
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The outcome of a repair search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Repair {
+    /// The repaired model (equal to the input when nothing better was found).
+    pub model: Model,
+    /// Inconsistency of the input model.
+    pub before: f64,
+    /// Inconsistency of the repaired model.
+    pub after: f64,
+    /// The MMOs applied, e.g. "red_weapon_range SAM +1".
+    pub mmos: Vec<String>,
+    /// Candidate models evaluated.
+    pub candidates: u32,
+    /// Whether the repair was accepted (strictly lower inconsistency).
+    pub accepted: bool,
+}
+
+/// Search limits and acceptance.
+#[derive(Debug, Clone, Copy)]
+pub struct RepairLimits {
+    /// Stop as soon as a candidate's inconsistency is at or below this.
+    pub threshold: f64,
+    /// Candidates evaluated at most.
+    pub budget: u32,
+    /// Total steps at most.
+    pub max_depth: u32,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+struct Key {
+    score: Ordered,
+    aspects: usize,
+    steps: u32,
+    serial: u64,
+}
+
+/// f64 with a total order (NaN last), for the open list.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Ordered(f64);
+
+impl Eq for Ordered {}
+impl PartialOrd for Ordered {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Ordered {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&o.0)
+    }
+}
+
+fn describe(aspects: &[Aspect], steps: &[i32], model: &Model) -> Vec<String> {
+    aspects
+        .iter()
+        .zip(steps)
+        .filter(|(_, &k)| k != 0)
+        .map(|(a, &k)| {
+            let amount = f64::from(k) * a.unit();
+            let sign = if amount >= 0.0 { "+" } else { "" };
+            format!("{} {sign}{amount}", a.label(model))
+        })
+        .collect()
+}
+
+/// Algorithm 1: searches for the candidate model that best explains the observation.
+/// `evaluate` returns a candidate's inconsistency (`None`: the candidate cannot be scored).
+pub fn search(
+    model: &Model,
+    aspects: &[Aspect],
+    before: f64,
+    limits: RepairLimits,
+    evaluate: &mut dyn FnMut(&Model) -> Option<f64>,
+) -> Repair {
+    let n = aspects.len();
+    let mut open: BTreeMap<Key, Vec<i32>> = BTreeMap::new();
+    let mut seen: BTreeSet<Vec<i32>> = BTreeSet::new();
+    let root = vec![0i32; n];
+    seen.insert(root.clone());
+    let mut serial = 0u64;
+    let mut best: (f64, usize, u32, Vec<i32>, Model) = (before, 0, 0, root.clone(), model.clone());
+    let mut candidates = 0u32;
+    open.insert(
+        Key {
+            score: Ordered(before),
+            aspects: 0,
+            steps: 0,
+            serial,
+        },
+        root,
+    );
+    // Once a candidate reaches the threshold at `s` steps, the search finishes the
+    // candidates of at most `s` steps, so that among equally short explanations the
+    // preferred one (fewest aspects, then fewest steps) wins over the first one found.
+    let mut bound = limits.max_depth;
+    'search: while let Some((_, steps)) = open.pop_first() {
+        let depth: u32 = steps.iter().map(|k| k.unsigned_abs()).sum();
+        if depth >= bound {
+            continue;
+        }
+        for i in 0..n {
+            for dir in [1i32, -1] {
+                // An aspect's steps never change sign.
+                if steps[i] * dir < 0 {
+                    continue;
+                }
+                let mut child = steps.clone();
+                child[i] += dir;
+                if !seen.insert(child.clone()) {
+                    continue;
+                }
+                let mut m = model.clone();
+                let valid = aspects
+                    .iter()
+                    .zip(&child)
+                    .all(|(a, &k)| k == 0 || a.apply(&mut m, k));
+                if !valid {
+                    continue;
+                }
+                if candidates >= limits.budget {
+                    break 'search;
+                }
+                candidates += 1;
+                let Some(score) = evaluate(&m) else { continue };
+                let touched = child.iter().filter(|&&k| k != 0).count();
+                let total: u32 = child.iter().map(|k| k.unsigned_abs()).sum();
+                let better = (Ordered(score), touched, total) < (Ordered(best.0), best.1, best.2);
+                if better {
+                    best = (score, touched, total, child.clone(), m);
+                }
+                serial += 1;
+                open.insert(
+                    Key {
+                        score: Ordered(score),
+                        aspects: touched,
+                        steps: total,
+                        serial,
+                    },
+                    child,
+                );
+                if best.0 <= limits.threshold && best.0 < before {
+                    bound = bound.min(best.2);
+                }
+            }
+        }
+    }
+    let accepted = best.0 < before;
+    Repair {
+        mmos: if accepted {
+            describe(aspects, &best.3, model)
+        } else {
+            Vec::new()
+        },
+        model: if accepted { best.4 } else { model.clone() },
+        before,
+        after: if accepted { best.0 } else { before },
+        candidates,
+        accepted,
+    }
+}
+
+/// Adds an environment or no-fly zone at `centre` with radius `radius` in the first free slot
+/// of that kind (a zone MMO needs a zone to move; repair places new zones where the
+/// observation deviated). Never covers HOME; false when no slot is free.
+pub fn place_zone(m: &mut Model, kind: ZoneKind, centre: (f64, f64), radius: f64) -> bool {
+    let home = m.home;
+    let Some(z) = m.zones.iter_mut().find(|z| z.kind == kind && !z.active()) else {
+        return false;
+    };
+    let candidate = Zone {
+        kind,
+        x: centre.0,
+        y: centre.1,
+        radius,
+    };
+    if covers(&candidate, home) {
+        return false;
+    }
+    *z = candidate;
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::agent::model::{ModelAircraft, ModelEnemy};
+    use crate::config::domain::{Bounds, Cell, EnemyKind};
+
+    fn model() -> Model {
+        let enemy = |id: &str, kind, x, y, range: f64, objective| ModelEnemy {
+            id: id.into(),
+            kind,
+            cell: Cell { x, y },
+            hp: 1.0,
+            red_weapon_range: range,
+            salvos: if range > 0.0 { 1.0 } else { 0.0 },
+            objective,
+            no_fire_near: false,
+            destroyed: false,
+        };
+        Model {
+            grid_width: 20,
+            grid_height: 20,
+            home: Cell { x: 1, y: 1 },
+            relay: Cell { x: 9, y: 9 },
+            comm_radius: 14.0,
+            relay_radius: 10.0,
+            aircraft: vec![ModelAircraft {
+                id: "A1".into(),
+                cell: Cell { x: 1, y: 1 },
+                fuel: 40.0,
+                missiles: 2.0,
+                weapon_range: 2.0,
+            }],
+            enemies: vec![
+                enemy("TGT", EnemyKind::TargetRadarStation, 16, 15, 0.0, true),
+                enemy("SAM", EnemyKind::SamSite, 10, 7, 2.0, false),
+            ],
+            zones: vec![Zone::inactive(ZoneKind::Environment)],
+        }
+    }
+
+    fn mmos() -> Vec<Mmo> {
+        let numeric = |id: &str, variable: &str, class, delta, min, max| Mmo {
+            id: id.into(),
+            kind: MmoKind::Numeric,
+            description: String::new(),
+            variable: Some(variable.into()),
+            applies_to: Some(class),
+            delta: Some(delta),
+            integer: false,
+            bounds: Some(Bounds { min, max }),
+            zone: None,
+            position_step: None,
+            radius_step: None,
+        };
+        vec![
+            numeric(
+                "red_weapon_range",
+                "red_weapon_range",
+                EntityClass::EnemyEngager,
+                1.0,
+                0.5,
+                8.0,
+            ),
+            numeric(
+                "enemy_hp",
+                "enemy_hp",
+                EntityClass::Objective,
+                1.0,
+                1.0,
+                6.0,
+            ),
+        ]
+    }
+
+    fn limits() -> RepairLimits {
+        RepairLimits {
+            threshold: 0.5,
+            budget: 200,
+            max_depth: 3,
+        }
+    }
+
+    #[test]
+    fn finds_the_range_repair_a_synthetic_evaluator_asks_for() {
+        let m = model();
+        let a = aspects(&mmos(), &m);
+        assert_eq!(a.len(), 2);
+        let mut eval = |c: &Model| {
+            Some(20.0 * (c.enemies[1].red_weapon_range - 3.0).abs() + (c.enemies[0].hp - 1.0).abs())
+        };
+        let r = search(&m, &a, 20.0, limits(), &mut eval);
+        assert!(r.accepted);
+        assert_eq!(r.mmos, vec!["red_weapon_range SAM +1".to_string()]);
+        assert_eq!(r.after, 0.0);
+        assert!(
+            r.candidates <= 4,
+            "stops at the threshold: {}",
+            r.candidates
+        );
+    }
+
+    #[test]
+    fn prefers_one_aspect_changed_a_lot_and_respects_the_budget() {
+        let m = model();
+        let a = aspects(&mmos(), &m);
+        // Both "hp +2" and "hp +1, range +1" explain it equally: one aspect wins.
+        let mut eval = |c: &Model| {
+            let hp = c.enemies[0].hp - 1.0;
+            let r = c.enemies[1].red_weapon_range - 2.0;
+            Some(if (hp == 2.0 && r == 0.0) || (hp == 1.0 && r == 1.0) {
+                0.0
+            } else {
+                5.0
+            })
+        };
+        let r = search(&m, &a, 5.0, limits(), &mut eval);
+        assert_eq!(r.mmos, vec!["enemy_hp TGT +2".to_string()]);
+        let mut never = |_: &Model| Some(5.0);
+        let r = search(
+            &m,
+            &a,
+            5.0,
+            RepairLimits {
+                budget: 7,
+                ..limits()
+            },
+            &mut never,
+        );
+        assert!(!r.accepted);
+        assert_eq!(r.candidates, 7);
+        assert_eq!(r.model, m);
+    }
+
+    #[test]
+    fn zones_never_cover_home() {
+        let mut m = model();
+        assert!(!place_zone(&mut m, ZoneKind::Environment, (1.0, 2.0), 1.5));
+        assert!(place_zone(&mut m, ZoneKind::Environment, (3.0, 1.0), 1.0));
+        let zone_mmo = Mmo {
+            id: "environment_zone".into(),
+            kind: MmoKind::Zone,
+            description: String::new(),
+            variable: None,
+            applies_to: None,
+            delta: None,
+            integer: false,
+            bounds: Some(Bounds { min: 0.5, max: 3.0 }),
+            zone: Some(MmoZone::Environment),
+            position_step: Some(1),
+            radius_step: Some(0.5),
+        };
+        let a = aspects(&[zone_mmo], &m);
+        assert_eq!(a.len(), 3);
+        let mut toward_home = m.clone();
+        assert!(
+            !a[0].apply(&mut toward_home, -1),
+            "moving the zone onto HOME is refused"
+        );
+    }
+}
