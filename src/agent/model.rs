@@ -12,7 +12,7 @@
 
 use std::fmt::Write as _;
 
-use crate::config::domain::{Cell, EnemyKind};
+use crate::config::domain::{Cell, EnemyKind, Scenario};
 
 /// The kind of a modelled zone.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -141,6 +141,67 @@ fn num(x: f64) -> String {
 }
 
 impl Model {
+    /// The default model of a scenario: what the agent's designers knew before any novelty —
+    /// the surveyed ground entities with their nominal HP, ranges and salvos, the aircraft
+    /// at HOME, the relay, and `zone_slots` inactive zones of each kind. Hidden entities
+    /// (enemy aircraft) are not part of it. An entity with a known neutral within
+    /// `collateral` (Chebyshev) cells gets `no_fire_near`.
+    pub fn from_scenario(s: &Scenario, collateral: i64, zone_slots: usize) -> Self {
+        let enemies = s
+            .enemy
+            .iter()
+            .map(|e| {
+                let (range, salvos) = e.engager.as_ref().map_or((0.0, 0.0), |g| {
+                    (g.range, (g.magazine / g.salvo.max(1)) as f64)
+                });
+                ModelEnemy {
+                    id: e.id.clone(),
+                    kind: e.kind,
+                    cell: e.cell,
+                    hp: e.hp as f64,
+                    red_weapon_range: range,
+                    salvos,
+                    objective: e.objective,
+                    no_fire_near: s
+                        .neutral
+                        .iter()
+                        .any(|n| n.cell.chebyshev(e.cell) <= collateral),
+                    destroyed: false,
+                }
+            })
+            .collect();
+        let mut zones = vec![Zone::inactive(ZoneKind::Environment); zone_slots];
+        zones.extend(vec![Zone::inactive(ZoneKind::NoFly); zone_slots]);
+        Model {
+            grid_width: s.grid.width,
+            grid_height: s.grid.height,
+            home: s.home.cell,
+            relay: s.drone.relay,
+            comm_radius: 0.0,
+            relay_radius: 0.0,
+            aircraft: s
+                .aircraft
+                .iter()
+                .map(|a| ModelAircraft {
+                    id: a.id.clone(),
+                    cell: s.home.cell,
+                    fuel: f64::from(a.fuel),
+                    missiles: f64::from(a.missiles),
+                    weapon_range: a.weapon_range,
+                })
+                .collect(),
+            enemies,
+            zones,
+        }
+    }
+
+    /// Sets the communication radii (they live in the fidelity preset, not the scenario).
+    pub fn with_comms(mut self, home_radius: f64, relay_radius: f64) -> Self {
+        self.comm_radius = home_radius;
+        self.relay_radius = relay_radius;
+        self
+    }
+
     /// Zone slot names in order: `env1…`, then `nfz1…`.
     pub fn zone_names(&self) -> Vec<String> {
         let mut env = 0;
@@ -287,52 +348,10 @@ mod tests {
     use super::*;
 
     fn reference() -> Model {
-        Model {
-            grid_width: 20,
-            grid_height: 20,
-            home: Cell { x: 1, y: 1 },
-            relay: Cell { x: 9, y: 9 },
-            comm_radius: 14.0,
-            relay_radius: 10.0,
-            aircraft: ["A1", "A2"]
-                .iter()
-                .map(|id| ModelAircraft {
-                    id: id.to_string(),
-                    cell: Cell { x: 1, y: 1 },
-                    fuel: 40.0,
-                    missiles: 2.0,
-                    weapon_range: 2.0,
-                })
-                .collect(),
-            enemies: vec![
-                ModelEnemy {
-                    id: "TGT".into(),
-                    kind: EnemyKind::TargetRadarStation,
-                    cell: Cell { x: 16, y: 15 },
-                    hp: 1.0,
-                    red_weapon_range: 0.0,
-                    salvos: 0.0,
-                    objective: true,
-                    no_fire_near: false,
-                    destroyed: false,
-                },
-                ModelEnemy {
-                    id: "SAM".into(),
-                    kind: EnemyKind::SamSite,
-                    cell: Cell { x: 10, y: 7 },
-                    hp: 1.0,
-                    red_weapon_range: 2.0,
-                    salvos: 1.0,
-                    objective: false,
-                    no_fire_near: false,
-                    destroyed: false,
-                },
-            ],
-            zones: vec![
-                Zone::inactive(ZoneKind::Environment),
-                Zone::inactive(ZoneKind::NoFly),
-            ],
-        }
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/military/scenario.yaml");
+        let s = crate::config::load_scenario(&path, None).expect("scenario");
+        Model::from_scenario(&s, 1, 1).with_comms(14.0, 10.0)
     }
 
     #[test]

@@ -487,41 +487,13 @@ pub fn place_zone(m: &mut Model, kind: ZoneKind, centre: (f64, f64), radius: f64
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agent::model::{ModelAircraft, ModelEnemy};
-    use crate::config::domain::{Bounds, Cell, EnemyKind};
+    use crate::config::domain::Bounds;
 
     fn model() -> Model {
-        let enemy = |id: &str, kind, x, y, range: f64, objective| ModelEnemy {
-            id: id.into(),
-            kind,
-            cell: Cell { x, y },
-            hp: 1.0,
-            red_weapon_range: range,
-            salvos: if range > 0.0 { 1.0 } else { 0.0 },
-            objective,
-            no_fire_near: false,
-            destroyed: false,
-        };
-        Model {
-            grid_width: 20,
-            grid_height: 20,
-            home: Cell { x: 1, y: 1 },
-            relay: Cell { x: 9, y: 9 },
-            comm_radius: 14.0,
-            relay_radius: 10.0,
-            aircraft: vec![ModelAircraft {
-                id: "A1".into(),
-                cell: Cell { x: 1, y: 1 },
-                fuel: 40.0,
-                missiles: 2.0,
-                weapon_range: 2.0,
-            }],
-            enemies: vec![
-                enemy("TGT", EnemyKind::TargetRadarStation, 16, 15, 0.0, true),
-                enemy("SAM", EnemyKind::SamSite, 10, 7, 2.0, false),
-            ],
-            zones: vec![Zone::inactive(ZoneKind::Environment)],
-        }
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/military/scenario.yaml");
+        let s = crate::config::load_scenario(&path, None).expect("scenario");
+        Model::from_scenario(&s, 1, 1).with_comms(14.0, 10.0)
     }
 
     fn mmos() -> Vec<Mmo> {

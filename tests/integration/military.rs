@@ -68,45 +68,7 @@ fn sam_range_three_predicts_the_loss_on_p2() {
 
 #[test]
 fn generated_reference_problem_accepts_the_reference_plan() {
-    use hydra_exp::agent::model::{Model, ModelAircraft, ModelEnemy, Zone, ZoneKind};
-    use hydra_exp::config::domain::{Cell, EnemyKind};
-    let enemy = |id: &str, kind, x, y, range: f64, objective| ModelEnemy {
-        id: id.into(),
-        kind,
-        cell: Cell { x, y },
-        hp: 1.0,
-        red_weapon_range: range,
-        salvos: if range > 0.0 { 1.0 } else { 0.0 },
-        objective,
-        no_fire_near: false,
-        destroyed: false,
-    };
-    let m = Model {
-        grid_width: 20,
-        grid_height: 20,
-        home: Cell { x: 1, y: 1 },
-        relay: Cell { x: 9, y: 9 },
-        comm_radius: 14.0,
-        relay_radius: 10.0,
-        aircraft: ["A1", "A2"]
-            .iter()
-            .map(|id| ModelAircraft {
-                id: id.to_string(),
-                cell: Cell { x: 1, y: 1 },
-                fuel: 40.0,
-                missiles: 2.0,
-                weapon_range: 2.0,
-            })
-            .collect(),
-        enemies: vec![
-            enemy("TGT", EnemyKind::TargetRadarStation, 16, 15, 0.0, true),
-            enemy("SAM", EnemyKind::SamSite, 10, 7, 2.0, false),
-        ],
-        zones: vec![
-            Zone::inactive(ZoneKind::Environment),
-            Zone::inactive(ZoneKind::NoFly),
-        ],
-    };
+    let m = reference_model();
     let (d, p) = model(&m.problem("reference"));
     let plan = parse_plan(
         &read("tests/data/military/reference_p2.plan"),
@@ -130,46 +92,33 @@ fn generated_reference_problem_accepts_the_reference_plan() {
     assert!(!r.goal_satisfied, "the release kills the protected entity");
 }
 
-/// The reference model of the default scenario, as the agent holds it before any repair.
+/// The default model of the reference scenario, as the agent holds it before any repair.
 fn reference_model() -> hydra_exp::agent::model::Model {
-    use hydra_exp::agent::model::{Model, ModelAircraft, ModelEnemy, Zone, ZoneKind};
-    use hydra_exp::config::domain::{Cell, EnemyKind};
-    let enemy = |id: &str, kind, x, y, range: f64, objective| ModelEnemy {
-        id: id.into(),
-        kind,
-        cell: Cell { x, y },
-        hp: 1.0,
-        red_weapon_range: range,
-        salvos: if range > 0.0 { 1.0 } else { 0.0 },
-        objective,
-        no_fire_near: false,
-        destroyed: false,
-    };
-    Model {
-        grid_width: 20,
-        grid_height: 20,
-        home: Cell { x: 1, y: 1 },
-        relay: Cell { x: 9, y: 9 },
-        comm_radius: 14.0,
-        relay_radius: 10.0,
-        aircraft: ["A1", "A2"]
+    let s = hydra_exp::config::load_scenario(
+        std::path::Path::new("domains/military/scenario.yaml"),
+        None,
+    )
+    .expect("scenario");
+    hydra_exp::agent::model::Model::from_scenario(&s, 1, 2).with_comms(14.0, 10.0)
+}
+
+/// An observed terminal state: aircraft outcomes, the objective's HP, the news count; every
+/// other enemy as the model believes it.
+fn observed(
+    m: &hydra_exp::agent::model::Model,
+    aircraft: Vec<(bool, hydra_exp::config::domain::Cell)>,
+    target_hp: f64,
+    news: f64,
+) -> hydra_exp::agent::inconsistency::TerminalSummary {
+    hydra_exp::agent::inconsistency::TerminalSummary {
+        aircraft,
+        enemy_hp: m
+            .enemies
             .iter()
-            .map(|id| ModelAircraft {
-                id: id.to_string(),
-                cell: Cell { x: 1, y: 1 },
-                fuel: 40.0,
-                missiles: 2.0,
-                weapon_range: 2.0,
-            })
+            .map(|e| if e.objective { target_hp } else { e.hp })
             .collect(),
-        enemies: vec![
-            enemy("TGT", EnemyKind::TargetRadarStation, 16, 15, 0.0, true),
-            enemy("SAM", EnemyKind::SamSite, 10, 7, 2.0, false),
-        ],
-        zones: vec![
-            Zone::inactive(ZoneKind::Environment),
-            Zone::inactive(ZoneKind::NoFly),
-        ],
+        protected_destroyed: news,
+        neutrals_destroyed: vec![],
     }
 }
 
@@ -190,18 +139,17 @@ fn score(
 
 #[test]
 fn agent_novelty_is_repaired_with_red_weapon_range_plus_one() {
-    use hydra_exp::agent::inconsistency::TerminalSummary;
     use hydra_exp::agent::repair::{aspects, search, RepairLimits};
     use hydra_exp::config::domain::Cell;
     // What the simulator shows under SAM range 3 on P2 when the salvo hits (SIMULATION.md
     // §5, agent): A2 lost at (7, 7), A1 takes over the release and lands, target destroyed.
-    let observed = TerminalSummary {
-        aircraft: vec![(false, Cell { x: 1, y: 1 }), (true, Cell { x: 7, y: 7 })],
-        enemy_hp: vec![0.0, 1.0],
-        protected_destroyed: 0.0,
-        neutrals_destroyed: vec![],
-    };
     let m = reference_model();
+    let observed = observed(
+        &m,
+        vec![(false, Cell { x: 1, y: 1 }), (true, Cell { x: 7, y: 7 })],
+        0.0,
+        0.0,
+    );
     let before = score(&m, &observed).expect("scores");
     assert_eq!(before, 20.0, "Table 1: agent inconsistency 20");
     let mmos =
@@ -228,17 +176,17 @@ fn agent_novelty_is_repaired_with_red_weapon_range_plus_one() {
 
 #[test]
 fn hardening_is_repaired_with_enemy_hp_plus_one() {
-    use hydra_exp::agent::inconsistency::{observed_hp, TerminalSummary};
+    use hydra_exp::agent::inconsistency::observed_hp;
     use hydra_exp::agent::repair::{aspects, search, RepairLimits};
     use hydra_exp::config::domain::Cell;
     // Target HP 2: one release leaves it standing (BDA intact).
-    let observed = TerminalSummary {
-        aircraft: vec![(false, Cell { x: 1, y: 1 }), (false, Cell { x: 1, y: 1 })],
-        enemy_hp: vec![observed_hp(false, 1.0, 1.0), 1.0],
-        protected_destroyed: 0.0,
-        neutrals_destroyed: vec![],
-    };
     let m = reference_model();
+    let observed = observed(
+        &m,
+        vec![(false, Cell { x: 1, y: 1 }), (false, Cell { x: 1, y: 1 })],
+        observed_hp(false, 1.0, 1.0),
+        0.0,
+    );
     let before = score(&m, &observed).expect("scores");
     assert_eq!(before, 1.0, "Table 1: relation inconsistency 1");
     let mmos =
@@ -261,17 +209,16 @@ fn hardening_is_repaired_with_enemy_hp_plus_one() {
 
 #[test]
 fn object_novelty_is_repaired_with_a_no_fire_entity() {
-    use hydra_exp::agent::inconsistency::TerminalSummary;
     use hydra_exp::agent::repair::{aspects, search, RepairLimits};
     use hydra_exp::config::domain::Cell;
     // The target died with a hidden protected entity: the news report counts one.
-    let observed = TerminalSummary {
-        aircraft: vec![(false, Cell { x: 1, y: 1 }), (false, Cell { x: 1, y: 1 })],
-        enemy_hp: vec![0.0, 1.0],
-        protected_destroyed: 1.0,
-        neutrals_destroyed: vec![],
-    };
     let m = reference_model();
+    let observed = observed(
+        &m,
+        vec![(false, Cell { x: 1, y: 1 }), (false, Cell { x: 1, y: 1 })],
+        0.0,
+        1.0,
+    );
     let before = score(&m, &observed).expect("scores");
     assert_eq!(before, 1.0, "Table 1: object inconsistency 1");
     let mmos =
