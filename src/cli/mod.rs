@@ -119,7 +119,7 @@ enum Command {
         #[arg(long, default_value_t = 1.0)]
         delta: f64,
         /// Search algorithm: bfs, dfs, gbfs, astar, wastar (w = 2) or wastar:W.
-        #[arg(long, default_value = "gbfs")]
+        #[arg(long, default_value = "wastar")]
         search: String,
         /// Heuristic: goal_count, hadd, hmax.
         #[arg(long, default_value = "hadd")]

@@ -73,9 +73,14 @@ fn load_pair(a: &PlanArgs<'_>, err: &mut dyn Write) -> Result<(Domain, Problem),
         }
     };
     let dd = check_domain(&domain, CheckOptions::default());
-    let pd = check_problem(&domain, &problem, CheckOptions::default());
-    if has_errors(&dd) || has_errors(&pd) {
+    if has_errors(&dd) {
+        // The problem is not checked against a broken domain: its errors would only echo
+        // the domain's.
         report(err, &dd, a.domain);
+        return Err(super::EXIT_BAD_INPUT);
+    }
+    let pd = check_problem(&domain, &problem, CheckOptions::default());
+    if has_errors(&pd) {
         report(err, &pd, a.problem);
         return Err(super::EXIT_BAD_INPUT);
     }

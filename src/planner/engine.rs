@@ -1,0 +1,605 @@
+//! A compiled form of the grounded model's successor functions, for speed.
+//!
+//! Owns: straight-line numeric programs per operator (every distinct sub-expression of an
+//! operator's conditions and effects computed once, into a register; constant
+//! sub-expressions folded), and the happening functions [`Engine::holds`],
+//! [`Engine::apply`], [`Engine::step_processes`] and [`Engine::fire_events`].
+//!
+//! Invariant: each function returns bit-for-bit the state that the `Grounded` function of
+//! the same name returns (`crate::pddl::ground`), which is what the validator executes.
+//! That holds because every value is the same IEEE operation on the same operands (common
+//! sub-expressions and folded constants are pure), and effects are applied in the library's
+//! order: conditional deletes, then the unconditional deletes, adds and numeric updates in
+//! list order, then conditional adds and numeric updates; processes add their
+//! increases/decreases in process order from one pre-state, then their other effects;
+//! events fire in id order, rounds until a round changes nothing. [`cross_check`] tests the
+//! invariant on a model by running both side by side.
+
+use crate::pddl::ast::{AssignOp, CmpOp};
+use crate::pddl::ground::{
+    cmp_values, CondNode, Condition, ExprId, ExprNode, GroundOperator, Grounded, NodeId,
+    SimpleEffect, State,
+};
+use std::collections::HashMap;
+
+/// One instruction; its result is the register with the instruction's index.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Instr {
+    Const(f64),
+    Fluent(u32),
+    Delta,
+    Add(u32, u32),
+    Sub(u32, u32),
+    Mul(u32, u32),
+    Div(u32, u32),
+    Neg(u32),
+}
+
+/// Hash-consing key of an instruction (constants by bit pattern).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Key {
+    Const(u64),
+    Fluent(u32),
+    Delta,
+    Bin(u8, u32, u32),
+    Neg(u32),
+}
+
+#[derive(Debug, Clone, Default)]
+pub(super) struct Prog {
+    pub(super) instrs: Vec<Instr>,
+}
+
+impl Prog {
+    #[inline]
+    fn run(&self, s: &State, dt: f64, regs: &mut Vec<f64>) {
+        regs.clear();
+        for ins in &self.instrs {
+            // Operand registers are always earlier instructions (construction invariant),
+            // so indexing cannot fail.
+            let v = match *ins {
+                Instr::Const(c) => c,
+                Instr::Fluent(f) => s.fluent(f),
+                Instr::Delta => dt,
+                Instr::Add(a, b) => regs[a as usize] + regs[b as usize],
+                Instr::Sub(a, b) => regs[a as usize] - regs[b as usize],
+                Instr::Mul(a, b) => regs[a as usize] * regs[b as usize],
+                Instr::Div(a, b) => regs[a as usize] / regs[b as usize],
+                Instr::Neg(a) => -regs[a as usize],
+            };
+            regs.push(v);
+        }
+    }
+}
+
+struct Builder<'g> {
+    g: &'g Grounded,
+    prog: Prog,
+    memo: HashMap<Key, u32>,
+    by_expr: HashMap<ExprId, u32>,
+}
+
+impl<'g> Builder<'g> {
+    fn new(g: &'g Grounded) -> Builder<'g> {
+        Builder {
+            g,
+            prog: Prog::default(),
+            memo: HashMap::new(),
+            by_expr: HashMap::new(),
+        }
+    }
+
+    fn push(&mut self, key: Key, ins: Instr) -> u32 {
+        if let Some(&r) = self.memo.get(&key) {
+            return r;
+        }
+        let r = self.prog.instrs.len() as u32;
+        self.prog.instrs.push(ins);
+        self.memo.insert(key, r);
+        r
+    }
+
+    fn konst(&self, r: u32) -> Option<f64> {
+        match self.prog.instrs.get(r as usize) {
+            Some(Instr::Const(c)) => Some(*c),
+            _ => None,
+        }
+    }
+
+    fn expr(&mut self, e: ExprId) -> u32 {
+        if let Some(&r) = self.by_expr.get(&e) {
+            return r;
+        }
+        let r = match self.g.exprs.get(e as usize).copied() {
+            Some(ExprNode::Const(c)) => self.push(Key::Const(c.to_bits()), Instr::Const(c)),
+            None => self.push(Key::Const(f64::NAN.to_bits()), Instr::Const(f64::NAN)),
+            Some(ExprNode::Fluent(f)) => self.push(Key::Fluent(f), Instr::Fluent(f)),
+            Some(ExprNode::Delta) => self.push(Key::Delta, Instr::Delta),
+            Some(ExprNode::Neg(a)) => {
+                let a = self.expr(a);
+                match self.konst(a) {
+                    Some(c) => {
+                        let v = -c;
+                        self.push(Key::Const(v.to_bits()), Instr::Const(v))
+                    }
+                    None => self.push(Key::Neg(a), Instr::Neg(a)),
+                }
+            }
+            Some(
+                node @ (ExprNode::Add(a, b)
+                | ExprNode::Sub(a, b)
+                | ExprNode::Mul(a, b)
+                | ExprNode::Div(a, b)),
+            ) => {
+                let a = self.expr(a);
+                let b = self.expr(b);
+                let (tag, ins, f): (u8, Instr, fn(f64, f64) -> f64) = match node {
+                    ExprNode::Add(..) => (0, Instr::Add(a, b), |x, y| x + y),
+                    ExprNode::Sub(..) => (1, Instr::Sub(a, b), |x, y| x - y),
+                    ExprNode::Mul(..) => (2, Instr::Mul(a, b), |x, y| x * y),
+                    _ => (3, Instr::Div(a, b), |x, y| x / y),
+                };
+                match (self.konst(a), self.konst(b)) {
+                    (Some(x), Some(y)) => {
+                        let v = f(x, y);
+                        self.push(Key::Const(v.to_bits()), Instr::Const(v))
+                    }
+                    _ => self.push(Key::Bin(tag, a, b), ins),
+                }
+            }
+        };
+        self.by_expr.insert(e, r);
+        r
+    }
+
+    fn cond(&mut self, c: &Condition) -> CCond {
+        CCond {
+            pos: c.pos.clone(),
+            neg: c.neg.clone(),
+            cmps: c
+                .numeric
+                .iter()
+                .map(|n| (n.op, self.expr(n.lhs), self.expr(n.rhs)))
+                .collect(),
+            complex: c.complex.clone(),
+        }
+    }
+
+    fn effect(&mut self, e: &SimpleEffect) -> CEff {
+        CEff {
+            add: e.add.clone(),
+            del: e.del.clone(),
+            numeric: e
+                .numeric
+                .iter()
+                .map(|n| (n.fluent, n.op, self.expr(n.value)))
+                .collect(),
+        }
+    }
+}
+
+/// A compiled condition: atoms, comparisons on registers of a program, complex parts.
+#[derive(Debug, Clone)]
+pub(super) struct CCond {
+    pub(super) pos: Vec<u32>,
+    pub(super) neg: Vec<u32>,
+    pub(super) cmps: Vec<(CmpOp, u32, u32)>,
+    pub(super) complex: Vec<NodeId>,
+}
+
+/// A compiled effect: numeric updates take their value from a register.
+#[derive(Debug, Clone)]
+pub(super) struct CEff {
+    pub(super) add: Vec<u32>,
+    pub(super) del: Vec<u32>,
+    pub(super) numeric: Vec<(u32, AssignOp, u32)>,
+}
+
+/// A compiled action, process or event.
+#[derive(Debug, Clone)]
+pub(super) struct COp {
+    pub(super) pre: CCond,
+    pub(super) pre_prog: Prog,
+    conflict: bool,
+    /// Values of the effects and the conditional effects' conditions.
+    pub(super) eff_prog: Prog,
+    pub(super) effect: CEff,
+    pub(super) conditional: Vec<(CCond, CEff)>,
+    /// Whether the (process) effect has parts other than increases/decreases.
+    has_other: bool,
+}
+
+/// Actions, then processes, then events, compiled (for the relaxation heuristics).
+pub(super) fn compile_all(g: &Grounded) -> Vec<COp> {
+    g.actions
+        .iter()
+        .chain(&g.processes)
+        .chain(&g.events)
+        .map(|o| compile_op(g, o))
+        .collect()
+}
+
+fn compile_op(g: &Grounded, op: &GroundOperator) -> COp {
+    let mut b = Builder::new(g);
+    let pre = b.cond(&op.precondition);
+    let pre_prog = std::mem::take(&mut b.prog);
+    let mut b = Builder::new(g);
+    let effect = b.effect(&op.effect);
+    let conditional = op
+        .conditional
+        .iter()
+        .map(|c| (b.cond(&c.condition), b.effect(&c.effect)))
+        .collect();
+    let has_other = !op.effect.add.is_empty()
+        || !op.effect.del.is_empty()
+        || op
+            .effect
+            .numeric
+            .iter()
+            .any(|n| !matches!(n.op, AssignOp::Increase | AssignOp::Decrease));
+    COp {
+        pre,
+        pre_prog,
+        conflict: op.conflict.is_some(),
+        eff_prog: b.prog,
+        effect,
+        conditional,
+        has_other,
+    }
+}
+
+#[inline]
+fn apply_op(op: AssignOp, slot: &mut f64, v: f64) {
+    match op {
+        AssignOp::Assign => *slot = v,
+        AssignOp::Increase => *slot += v,
+        AssignOp::Decrease => *slot -= v,
+        AssignOp::ScaleUp => *slot *= v,
+        AssignOp::ScaleDown => *slot /= v,
+    }
+}
+
+/// Why a happening failed (the details are in the library's error; the search only needs
+/// to discard the successor).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Failed {
+    /// Conflicting numeric effects.
+    Conflict,
+    /// The cascade did not settle.
+    CascadeLimit,
+}
+
+/// Compiled actions, processes and events of one model, with their scratch registers.
+pub struct Engine<'g> {
+    g: &'g Grounded,
+    actions: Vec<COp>,
+    processes: Vec<COp>,
+    events: Vec<COp>,
+    regs: Vec<f64>,
+    cregs: Vec<f64>,
+    cond_ok: Vec<bool>,
+    active: Vec<bool>,
+    pre: State,
+    tmp: State,
+}
+
+impl<'g> Engine<'g> {
+    /// Compile `g`.
+    pub fn new(g: &'g Grounded) -> Engine<'g> {
+        Engine {
+            g,
+            actions: g.actions.iter().map(|o| compile_op(g, o)).collect(),
+            processes: g.processes.iter().map(|o| compile_op(g, o)).collect(),
+            events: g.events.iter().map(|o| compile_op(g, o)).collect(),
+            regs: Vec::new(),
+            cregs: Vec::new(),
+            cond_ok: Vec::new(),
+            active: Vec::new(),
+            pre: g.init.clone(),
+            tmp: g.init.clone(),
+        }
+    }
+
+    fn node(&self, n: NodeId, s: &State) -> bool {
+        match self.g.nodes.get(n as usize) {
+            Some(CondNode::True) => true,
+            Some(CondNode::False) | None => false,
+            Some(CondNode::Atom(a)) => s.atom(*a),
+            Some(CondNode::NotAtom(a)) => !s.atom(*a),
+            Some(CondNode::And(start, len)) => {
+                self.kids(*start, *len).iter().all(|&k| self.node(k, s))
+            }
+            Some(CondNode::Or(start, len)) => {
+                self.kids(*start, *len).iter().any(|&k| self.node(k, s))
+            }
+            Some(CondNode::Not(k)) => !self.node(*k, s),
+            Some(CondNode::Cmp(c)) => self.g.compare(c, s),
+        }
+    }
+
+    fn kids(&self, start: u32, len: u32) -> &[NodeId] {
+        let (a, b) = (start as usize, start as usize + len as usize);
+        self.g.kids.get(a..b).unwrap_or(&[])
+    }
+
+    /// Condition check; `regs` must hold the condition's program run on `s`.
+    #[inline]
+    fn cond_with(&self, c: &CCond, s: &State, regs: &[f64]) -> bool {
+        let tol = self.g.eq_tolerance;
+        c.cmps
+            .iter()
+            .all(|&(op, l, r)| cmp_values(op, regs[l as usize], regs[r as usize], tol))
+            && c.complex.iter().all(|&n| self.node(n, s))
+    }
+
+    #[inline]
+    fn atoms_hold(c: &CCond, s: &State) -> bool {
+        c.pos.iter().all(|&a| s.atom(a)) && c.neg.iter().all(|&a| !s.atom(a))
+    }
+
+    #[inline]
+    fn op_holds(&mut self, op: &COp, s: &State) -> bool {
+        if !Self::atoms_hold(&op.pre, s) {
+            return false;
+        }
+        if op.pre.cmps.is_empty() && op.pre.complex.is_empty() {
+            return true;
+        }
+        let mut regs = std::mem::take(&mut self.cregs);
+        op.pre_prog.run(s, 0.0, &mut regs);
+        let ok = self.cond_with(&op.pre, s, &regs);
+        self.cregs = regs;
+        ok
+    }
+
+    /// Whether action `i`'s precondition holds in `s`.
+    #[inline]
+    pub fn action_holds(&mut self, i: usize, s: &State) -> bool {
+        let actions = std::mem::take(&mut self.actions);
+        let ok = actions.get(i).is_some_and(|op| self.op_holds(op, s));
+        self.actions = actions;
+        ok
+    }
+
+    /// Number of actions.
+    pub fn action_count(&self) -> usize {
+        self.actions.len()
+    }
+
+    /// Like [`Grounded::apply`] for action or event `op` (precondition not checked).
+    fn apply_op(&mut self, op: &COp, pre: &State, out: &mut State) -> Result<(), Failed> {
+        if op.conflict {
+            return Err(Failed::Conflict);
+        }
+        out.clone_from(pre);
+        let mut regs = std::mem::take(&mut self.regs);
+        op.eff_prog.run(pre, 0.0, &mut regs);
+        self.cond_ok.clear();
+        for (c, _) in &op.conditional {
+            let ok = Self::atoms_hold(c, pre) && self.cond_with(c, pre, &regs);
+            self.cond_ok.push(ok);
+        }
+        for ((_, e), &ok) in op.conditional.iter().zip(&self.cond_ok) {
+            if ok {
+                for &a in &e.del {
+                    out.set_atom(a, false);
+                }
+            }
+        }
+        for &a in &op.effect.del {
+            out.set_atom(a, false);
+        }
+        for &a in &op.effect.add {
+            out.set_atom(a, true);
+        }
+        for &(f, o, r) in &op.effect.numeric {
+            if let Some(slot) = out.fluents.get_mut(f as usize) {
+                apply_op(o, slot, regs[r as usize]);
+            }
+        }
+        for ((_, e), &ok) in op.conditional.iter().zip(&self.cond_ok) {
+            if ok {
+                for &a in &e.add {
+                    out.set_atom(a, true);
+                }
+                for &(f, o, r) in &e.numeric {
+                    if let Some(slot) = out.fluents.get_mut(f as usize) {
+                        apply_op(o, slot, regs[r as usize]);
+                    }
+                }
+            }
+        }
+        self.regs = regs;
+        Ok(())
+    }
+
+    /// Like [`Grounded::apply`] for action `i`.
+    pub fn apply_action(&mut self, i: usize, pre: &State, out: &mut State) -> Result<(), Failed> {
+        let actions = std::mem::take(&mut self.actions);
+        let r = match actions.get(i) {
+            Some(op) => self.apply_op(op, pre, out),
+            None => Err(Failed::Conflict),
+        };
+        self.actions = actions;
+        r
+    }
+
+    /// Like [`Grounded::fire_events`].
+    pub fn fire_events(&mut self, state: &mut State, max_rounds: usize) -> Result<(), Failed> {
+        if self.events.is_empty() {
+            return Ok(());
+        }
+        let events = std::mem::take(&mut self.events);
+        let mut tmp = std::mem::replace(
+            &mut self.tmp,
+            State {
+                atoms: Vec::new(),
+                fluents: Vec::new(),
+            },
+        );
+        let mut result = Err(Failed::CascadeLimit);
+        'rounds: for _ in 0..max_rounds {
+            let mut changed = false;
+            for e in &events {
+                if !self.op_holds(e, state) {
+                    continue;
+                }
+                if let Err(f) = self.apply_op(e, state, &mut tmp) {
+                    result = Err(f);
+                    break 'rounds;
+                }
+                if !tmp.same_as(state) {
+                    std::mem::swap(state, &mut tmp);
+                    changed = true;
+                }
+            }
+            if !changed {
+                result = Ok(());
+                break;
+            }
+        }
+        self.events = events;
+        self.tmp = tmp;
+        result
+    }
+
+    /// Like [`Grounded::step_processes`].
+    pub fn step_processes(&mut self, state: &mut State, dt: f64) {
+        if self.processes.is_empty() {
+            return;
+        }
+        let processes = std::mem::take(&mut self.processes);
+        let mut pre = std::mem::replace(
+            &mut self.pre,
+            State {
+                atoms: Vec::new(),
+                fluents: Vec::new(),
+            },
+        );
+        pre.clone_from(state);
+        let mut regs = std::mem::take(&mut self.regs);
+        self.active.clear();
+        let mut any = false;
+        for p in &processes {
+            let on = self.op_holds(p, &pre);
+            self.active.push(on);
+            if !on {
+                continue;
+            }
+            any = true;
+            p.eff_prog.run(&pre, dt, &mut regs);
+            for &(f, o, r) in &p.effect.numeric {
+                if matches!(o, AssignOp::Increase | AssignOp::Decrease) {
+                    if let Some(slot) = state.fluents.get_mut(f as usize) {
+                        apply_op(o, slot, regs[r as usize]);
+                    }
+                }
+            }
+        }
+        if any {
+            for (p, &on) in processes.iter().zip(&self.active) {
+                if !on || !p.has_other {
+                    continue;
+                }
+                for &a in &p.effect.del {
+                    state.set_atom(a, false);
+                }
+                for &a in &p.effect.add {
+                    state.set_atom(a, true);
+                }
+                if p.effect
+                    .numeric
+                    .iter()
+                    .any(|&(_, o, _)| !matches!(o, AssignOp::Increase | AssignOp::Decrease))
+                {
+                    p.eff_prog.run(&pre, dt, &mut regs);
+                    for &(f, o, r) in &p.effect.numeric {
+                        if !matches!(o, AssignOp::Increase | AssignOp::Decrease) {
+                            if let Some(slot) = state.fluents.get_mut(f as usize) {
+                                apply_op(o, slot, regs[r as usize]);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        self.regs = regs;
+        self.pre = pre;
+        self.processes = processes;
+    }
+}
+
+/// Run the library's successor functions and the engine's side by side over the first
+/// `max_states` states of a breadth-first exploration (time step `delta`) and compare every
+/// successor bit for bit. Returns the number of successors compared, or a description of
+/// the first difference.
+pub fn cross_check(g: &Grounded, delta: f64, max_states: usize) -> Result<usize, String> {
+    let mut engine = Engine::new(g);
+    let mut scratch = g.scratch();
+    let rounds = 1000;
+    let mut init_lib = g.init.clone();
+    let lib0 = g.fire_events(&mut init_lib, rounds, &mut scratch).is_ok();
+    let mut init_eng = g.init.clone();
+    let eng0 = engine.fire_events(&mut init_eng, rounds).is_ok();
+    if lib0 != eng0 || (lib0 && !init_lib.same_as(&init_eng)) {
+        return Err("initial events differ".to_string());
+    }
+    let mut queue = std::collections::VecDeque::from([init_lib]);
+    let mut seen = std::collections::HashSet::new();
+    let mut compared = 0;
+    let mut visited = 0;
+    let (mut a, mut b) = (g.init.clone(), g.init.clone());
+    while let Some(s) = queue.pop_front() {
+        visited += 1;
+        if visited > max_states {
+            break;
+        }
+        for (i, op) in g.actions.iter().enumerate() {
+            let hl = g.holds(&op.precondition, &s);
+            if hl != engine.action_holds(i, &s) {
+                return Err(format!("precondition of {} differs", op.display_name()));
+            }
+            if !hl {
+                continue;
+            }
+            let rl = g.apply(op, &s, &mut a).is_ok()
+                && g.fire_events(&mut a, rounds, &mut scratch).is_ok();
+            let re = engine.apply_action(i, &s, &mut b).is_ok()
+                && engine.fire_events(&mut b, rounds).is_ok();
+            if rl != re || (rl && !a.same_as(&b)) {
+                return Err(format!("successor by {} differs", op.display_name()));
+            }
+            compared += 1;
+            if rl
+                && seen.insert((
+                    a.atoms.clone(),
+                    a.fluents.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                ))
+            {
+                queue.push_back(a.clone());
+            }
+        }
+        a.clone_from(&s);
+        b.clone_from(&s);
+        g.step_processes(&mut a, delta, &mut scratch);
+        engine.step_processes(&mut b, delta);
+        if !a.same_as(&b) {
+            return Err("process step differs".to_string());
+        }
+        let rl = g.fire_events(&mut a, rounds, &mut scratch).is_ok();
+        let re = engine.fire_events(&mut b, rounds).is_ok();
+        if rl != re || (rl && !a.same_as(&b)) {
+            return Err("events after the process step differ".to_string());
+        }
+        compared += 1;
+        if rl
+            && seen.insert((
+                a.atoms.clone(),
+                a.fluents.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            ))
+        {
+            queue.push_back(a.clone());
+        }
+    }
+    Ok(compared)
+}

@@ -1,0 +1,719 @@
+//! Heuristics: goal count, and an interval-based numeric relaxation in the spirit of
+//! ENHSP's h_max / h_add for hybrid planning, plus the [`Heuristic`] trait through which a
+//! domain can supply its own estimate.
+//!
+//! The relaxation (see docs/planner.md) replaces each fluent by an interval and each atom
+//! by "reached true" / "reached false" flags that only grow. A *layer* applies, in
+//! parallel and from the same snapshot, every action and every process whose precondition
+//! is satisfiable in the relaxed state; the processes stand for one time-passing step, their
+//! `#t` effects evaluated with `#t = Δt`. Numeric effects widen intervals: the increases
+//! and decreases of one layer add up (`[lo + Σ min(0, δ), hi + Σ max(0, δ)]`), and
+//! assignments join their value. After each layer (and before the first) events are
+//! applied to a relaxed fixed point at no cost, as events cost no step in the real search.
+//! Layer `n` therefore over-approximates every state reachable in `n` steps, so the index
+//! of the first layer in which the goal is satisfiable (h_max) never over-estimates the
+//! number of steps left; h_add sums, over the goal's conjuncts, the layer in which each
+//! first becomes satisfiable (more informed, not admissible). If a layer changes nothing
+//! and the goal is still unsatisfiable, the state is a dead end. After
+//! `max_relaxed_layers` layers every bound that still moves is widened to ±∞, which makes
+//! the fixpoint finite; the goal's layer then counts from there. Before the numeric layers,
+//! an atoms-only pass (comparisons assumed satisfiable) proves cheap dead ends.
+//!
+//! Operators are evaluated through the compiled programs of [`super::engine`] (shared
+//! sub-expressions once per operator), over intervals instead of points.
+
+use super::engine::{compile_all, CCond, CEff, COp, Instr, Prog};
+use super::PlanOptions;
+use crate::pddl::ast::{AssignOp, CmpOp};
+use crate::pddl::ground::{CondNode, Condition, ExprNode, Grounded, NodeId, State};
+
+/// A state evaluator: an estimate of the remaining steps to the goal, `None` for a state
+/// from which the goal is unreachable (a dead end; the search drops it).
+pub trait Heuristic {
+    /// Estimate for state `s` of model `g`.
+    fn estimate(&mut self, g: &Grounded, s: &State) -> Option<f64>;
+}
+
+/// Built-in heuristics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HeuristicKind {
+    /// 0 everywhere.
+    Blind,
+    /// Number of unsatisfied goal conjuncts.
+    GoalCount,
+    /// Interval relaxation, sum of the conjuncts' first layers.
+    Hadd,
+    /// Interval relaxation, first layer in which the whole goal is satisfiable.
+    Hmax,
+}
+
+impl HeuristicKind {
+    /// Parse `blind`, `goal_count` (or `goalcount`, `gc`), `hadd`, `hmax`.
+    pub fn parse(s: &str) -> Option<HeuristicKind> {
+        match s.trim().to_lowercase().replace('-', "_").as_str() {
+            "blind" | "none" => Some(HeuristicKind::Blind),
+            "goal_count" | "goalcount" | "gc" => Some(HeuristicKind::GoalCount),
+            "hadd" | "h_add" => Some(HeuristicKind::Hadd),
+            "hmax" | "h_max" => Some(HeuristicKind::Hmax),
+            _ => None,
+        }
+    }
+}
+
+/// The built-in heuristic `kind` for `g`.
+pub fn build(kind: HeuristicKind, g: &Grounded, opts: &PlanOptions) -> Box<dyn Heuristic> {
+    match kind {
+        HeuristicKind::Blind => Box::new(Blind),
+        HeuristicKind::GoalCount => Box::new(GoalCount),
+        HeuristicKind::Hadd => Box::new(Relaxation::new(g, opts, true)),
+        HeuristicKind::Hmax => Box::new(Relaxation::new(g, opts, false)),
+    }
+}
+
+/// h = 0.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Blind;
+
+impl Heuristic for Blind {
+    fn estimate(&mut self, _g: &Grounded, _s: &State) -> Option<f64> {
+        Some(0.0)
+    }
+}
+
+/// Number of goal conjuncts (atoms, negated atoms, comparisons, complex parts) false in `s`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct GoalCount;
+
+impl Heuristic for GoalCount {
+    fn estimate(&mut self, g: &Grounded, s: &State) -> Option<f64> {
+        let c = &g.goal;
+        let n = c.pos.iter().filter(|&&a| !s.atom(a)).count()
+            + c.neg.iter().filter(|&&a| s.atom(a)).count()
+            + c.numeric.iter().filter(|n| !g.compare(n, s)).count()
+            + c.complex
+                .iter()
+                .filter(|&&n| {
+                    !g.holds(
+                        &Condition {
+                            complex: vec![n],
+                            ..Condition::default()
+                        },
+                        s,
+                    )
+                })
+                .count();
+        Some(n as f64)
+    }
+}
+
+/// A closed interval; `NaN` bounds stand for an undefined value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Iv {
+    lo: f64,
+    hi: f64,
+}
+
+impl Iv {
+    fn point(v: f64) -> Iv {
+        Iv { lo: v, hi: v }
+    }
+    fn undefined(self) -> bool {
+        self.lo.is_nan() || self.hi.is_nan()
+    }
+}
+
+fn mul(a: Iv, b: Iv) -> Iv {
+    let p = [a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi];
+    // 0 · ∞ is NaN in floating point; as a bound it contributes 0.
+    let fix = |x: f64| if x.is_nan() { 0.0 } else { x };
+    Iv {
+        lo: p.iter().copied().map(fix).fold(f64::INFINITY, f64::min),
+        hi: p.iter().copied().map(fix).fold(f64::NEG_INFINITY, f64::max),
+    }
+}
+
+fn div(a: Iv, b: Iv) -> Iv {
+    if b.lo > 0.0 || b.hi < 0.0 {
+        mul(
+            a,
+            Iv {
+                lo: 1.0 / b.hi,
+                hi: 1.0 / b.lo,
+            },
+        )
+    } else {
+        Iv {
+            lo: f64::NEG_INFINITY,
+            hi: f64::INFINITY,
+        }
+    }
+}
+
+/// Relaxed-reachability heuristic (h_add or h_max; see the module docs).
+pub struct Relaxation {
+    additive: bool,
+    /// While false, comparisons count as satisfiable (the cheap atoms-only pre-pass).
+    numeric: bool,
+    delta: f64,
+    max_layers: usize,
+    /// Per action, process, event: enabled in an earlier layer of this evaluation (then it
+    /// stays enabled: the relaxed state only grows).
+    enabled: Vec<bool>,
+    pos: Vec<bool>,
+    neg: Vec<bool>,
+    iv: Vec<Iv>,
+    /// Scratch: accumulated increase/decrease bounds and assignment joins of a layer.
+    acc_lo: Vec<f64>,
+    acc_hi: Vec<f64>,
+    join: Vec<Option<Iv>>,
+    snapshot: Vec<Iv>,
+    goal_layer: Vec<Option<usize>>,
+    /// Compiled actions, processes, events (in that order, as `enabled`).
+    ops: Vec<COp>,
+    regs: Vec<Iv>,
+}
+
+impl Relaxation {
+    /// The relaxation for `g` with the options' Δt and layer limit.
+    pub fn new(g: &Grounded, opts: &PlanOptions, additive: bool) -> Relaxation {
+        let n_atoms = g.atoms.len();
+        let n_fl = g.fluents.len();
+        let n_ops = g.actions.len() + g.processes.len() + g.events.len();
+        let n_goal =
+            g.goal.pos.len() + g.goal.neg.len() + g.goal.numeric.len() + g.goal.complex.len();
+        Relaxation {
+            additive,
+            numeric: true,
+            delta: opts.delta,
+            max_layers: opts.max_relaxed_layers.max(1),
+            enabled: vec![false; n_ops],
+            pos: vec![false; n_atoms],
+            neg: vec![false; n_atoms],
+            iv: vec![Iv::point(f64::NAN); n_fl],
+            acc_lo: vec![0.0; n_fl],
+            acc_hi: vec![0.0; n_fl],
+            join: vec![None; n_fl],
+            snapshot: vec![Iv::point(f64::NAN); n_fl],
+            goal_layer: vec![None; n_goal],
+            ops: compile_all(g),
+            regs: Vec::new(),
+        }
+    }
+
+    fn eval(&self, g: &Grounded, e: u32, dt: f64) -> Iv {
+        match g.exprs.get(e as usize) {
+            Some(ExprNode::Const(v)) => Iv::point(*v),
+            Some(ExprNode::Fluent(f)) => self
+                .iv
+                .get(*f as usize)
+                .copied()
+                .unwrap_or(Iv::point(f64::NAN)),
+            Some(ExprNode::Delta) => Iv::point(dt),
+            Some(ExprNode::Add(a, b)) => {
+                let (a, b) = (self.eval(g, *a, dt), self.eval(g, *b, dt));
+                Iv {
+                    lo: a.lo + b.lo,
+                    hi: a.hi + b.hi,
+                }
+            }
+            Some(ExprNode::Sub(a, b)) => {
+                let (a, b) = (self.eval(g, *a, dt), self.eval(g, *b, dt));
+                Iv {
+                    lo: a.lo - b.hi,
+                    hi: a.hi - b.lo,
+                }
+            }
+            Some(ExprNode::Mul(a, b)) => mul(self.eval(g, *a, dt), self.eval(g, *b, dt)),
+            Some(ExprNode::Div(a, b)) => div(self.eval(g, *a, dt), self.eval(g, *b, dt)),
+            Some(ExprNode::Neg(a)) => {
+                let a = self.eval(g, *a, dt);
+                Iv {
+                    lo: -a.hi,
+                    hi: -a.lo,
+                }
+            }
+            None => Iv::point(f64::NAN),
+        }
+    }
+
+    fn cmp(&self, g: &Grounded, c: &crate::pddl::ground::Comparison) -> bool {
+        if !self.numeric {
+            return true;
+        }
+        let a = self.eval(g, c.lhs, 0.0);
+        let b = self.eval(g, c.rhs, 0.0);
+        cmp_iv(c.op, a, b)
+    }
+
+    /// Relaxed satisfiability of a compiled condition whose program ran into `regs`.
+    fn holds_c(&self, g: &Grounded, c: &CCond, regs: &[Iv]) -> bool {
+        c.pos
+            .iter()
+            .all(|&a| self.pos.get(a as usize).copied().unwrap_or(false))
+            && c.neg
+                .iter()
+                .all(|&a| self.neg.get(a as usize).copied().unwrap_or(false))
+            && c.cmps.iter().all(
+                |&(op, l, r)| match (regs.get(l as usize), regs.get(r as usize)) {
+                    (Some(&a), Some(&b)) => cmp_iv(op, a, b),
+                    _ => false,
+                },
+            )
+            && c.complex.iter().all(|&n| self.node(g, n))
+    }
+
+    /// Interval evaluation of a compiled program (every shared sub-expression once).
+    fn run_iv(&self, prog: &Prog, dt: f64, regs: &mut Vec<Iv>) {
+        regs.clear();
+        for ins in &prog.instrs {
+            let r = |i: u32| regs.get(i as usize).copied().unwrap_or(Iv::point(f64::NAN));
+            let v = match *ins {
+                Instr::Const(c) => Iv::point(c),
+                Instr::Fluent(f) => self
+                    .iv
+                    .get(f as usize)
+                    .copied()
+                    .unwrap_or(Iv::point(f64::NAN)),
+                Instr::Delta => Iv::point(dt),
+                Instr::Add(a, b) => {
+                    let (a, b) = (r(a), r(b));
+                    Iv {
+                        lo: a.lo + b.lo,
+                        hi: a.hi + b.hi,
+                    }
+                }
+                Instr::Sub(a, b) => {
+                    let (a, b) = (r(a), r(b));
+                    Iv {
+                        lo: a.lo - b.hi,
+                        hi: a.hi - b.lo,
+                    }
+                }
+                Instr::Mul(a, b) => mul(r(a), r(b)),
+                Instr::Div(a, b) => div(r(a), r(b)),
+                Instr::Neg(a) => {
+                    let a = r(a);
+                    Iv {
+                        lo: -a.hi,
+                        hi: -a.lo,
+                    }
+                }
+            };
+            regs.push(v);
+        }
+    }
+
+    /// Whether compiled operator `op`'s precondition is relaxed-satisfiable.
+    fn enabled_c(&mut self, g: &Grounded, op: &COp) -> bool {
+        let c = &op.pre;
+        let atoms = c
+            .pos
+            .iter()
+            .all(|&a| self.pos.get(a as usize).copied().unwrap_or(false))
+            && c.neg
+                .iter()
+                .all(|&a| self.neg.get(a as usize).copied().unwrap_or(false));
+        if !atoms {
+            return false;
+        }
+        if c.cmps.is_empty() && c.complex.is_empty() {
+            return true;
+        }
+        let mut regs = std::mem::take(&mut self.regs);
+        self.run_iv(&op.pre_prog, 0.0, &mut regs);
+        let ok = self.holds_c(g, c, &regs);
+        self.regs = regs;
+        ok
+    }
+
+    /// Apply compiled operator `op`'s effects (values from the current intervals) into the
+    /// layer's accumulators. Returns whether an atom flag changed.
+    fn apply_c(&mut self, g: &Grounded, op: &COp, dt: f64) -> bool {
+        let mut regs = std::mem::take(&mut self.regs);
+        self.run_iv(&op.eff_prog, dt, &mut regs);
+        let mut changed = self.effect_c(&op.effect, &regs);
+        for (c, e) in &op.conditional {
+            if self.holds_c(g, c, &regs) {
+                changed |= self.effect_c(e, &regs);
+            }
+        }
+        self.regs = regs;
+        changed
+    }
+
+    fn effect_c(&mut self, e: &CEff, regs: &[Iv]) -> bool {
+        let mut changed = false;
+        for &a in &e.add {
+            if let Some(p) = self.pos.get_mut(a as usize) {
+                changed |= !*p;
+                *p = true;
+            }
+        }
+        for &a in &e.del {
+            if let Some(p) = self.neg.get_mut(a as usize) {
+                changed |= !*p;
+                *p = true;
+            }
+        }
+        for &(f, op, r) in &e.numeric {
+            let v = regs.get(r as usize).copied().unwrap_or(Iv::point(f64::NAN));
+            self.numeric_effect(f as usize, op, v);
+        }
+        changed
+    }
+
+    fn numeric_effect(&mut self, f: usize, op: AssignOp, v: Iv) {
+        let Some(cur) = self.snapshot.get(f).copied() else {
+            return;
+        };
+        let target = match op {
+            AssignOp::Increase | AssignOp::Decrease => {
+                if v.undefined() {
+                    return;
+                }
+                let v = if op == AssignOp::Decrease {
+                    Iv {
+                        lo: -v.hi,
+                        hi: -v.lo,
+                    }
+                } else {
+                    v
+                };
+                if let (Some(l), Some(h)) = (self.acc_lo.get_mut(f), self.acc_hi.get_mut(f)) {
+                    *l += v.lo.min(0.0);
+                    *h += v.hi.max(0.0);
+                }
+                return;
+            }
+            AssignOp::Assign => v,
+            AssignOp::ScaleUp => mul(cur, v),
+            AssignOp::ScaleDown => div(cur, v),
+        };
+        if target.undefined() {
+            return;
+        }
+        if let Some(j) = self.join.get_mut(f) {
+            *j = Some(match *j {
+                None => target,
+                Some(o) => Iv {
+                    lo: o.lo.min(target.lo),
+                    hi: o.hi.max(target.hi),
+                },
+            });
+        }
+    }
+}
+
+/// Relaxed comparison of intervals `a op b`.
+fn cmp_iv(op: CmpOp, a: Iv, b: Iv) -> bool {
+    {
+        if a.undefined() || b.undefined() {
+            return false;
+        }
+        // d = a - b ranges over [lo, hi]; a small tolerance keeps the relaxation permissive
+        // (an over-approximation) where the real comparison uses `eq_tolerance`.
+        let (lo, hi) = (a.lo - b.hi, a.hi - b.lo);
+        let tol = 1e-6 * 1f64.max(a.lo.abs().max(a.hi.abs()).max(b.lo.abs()).max(b.hi.abs()));
+        let tol = if tol.is_finite() { tol } else { 0.0 };
+        // Strict comparisons need a gap larger than the real tolerance, so `lo < 0` is
+        // already permissive enough.
+        match op {
+            CmpOp::Lt => lo < 0.0,
+            CmpOp::Le => lo <= tol,
+            CmpOp::Gt => hi > 0.0,
+            CmpOp::Ge => hi >= -tol,
+            CmpOp::Eq => lo <= tol && hi >= -tol,
+        }
+    }
+}
+
+impl Relaxation {
+    fn node(&self, g: &Grounded, n: NodeId) -> bool {
+        match g.nodes.get(n as usize) {
+            Some(CondNode::True) => true,
+            Some(CondNode::False) | None => false,
+            Some(CondNode::Atom(a)) => self.pos.get(*a as usize).copied().unwrap_or(false),
+            Some(CondNode::NotAtom(a)) => self.neg.get(*a as usize).copied().unwrap_or(false),
+            Some(CondNode::And(s, l)) => kids(g, *s, *l).iter().all(|&k| self.node(g, k)),
+            Some(CondNode::Or(s, l)) => kids(g, *s, *l).iter().any(|&k| self.node(g, k)),
+            // A negated sub-formula is not tracked: relaxed as satisfiable.
+            Some(CondNode::Not(_)) => true,
+            Some(CondNode::Cmp(c)) => self.cmp(g, c),
+        }
+    }
+
+    fn holds(&self, g: &Grounded, c: &Condition) -> bool {
+        c.pos
+            .iter()
+            .all(|&a| self.pos.get(a as usize).copied().unwrap_or(false))
+            && c.neg
+                .iter()
+                .all(|&a| self.neg.get(a as usize).copied().unwrap_or(false))
+            && c.numeric.iter().all(|n| self.cmp(g, n))
+            && c.complex.iter().all(|&n| self.node(g, n))
+    }
+
+    /// Fold the layer's accumulators into the intervals. Returns whether a bound moved.
+    fn commit(&mut self, widen: bool) -> bool {
+        let mut moved = false;
+        for f in 0..self.iv.len() {
+            let old = self.snapshot[f];
+            let mut lo = old.lo + self.acc_lo[f];
+            let mut hi = old.hi + self.acc_hi[f];
+            if let Some(j) = self.join[f] {
+                if old.undefined() {
+                    lo = j.lo;
+                    hi = j.hi;
+                } else {
+                    lo = lo.min(j.lo);
+                    hi = hi.max(j.hi);
+                }
+            }
+            if lo.is_nan() || hi.is_nan() {
+                lo = old.lo;
+                hi = old.hi;
+            }
+            let cur = self.iv[f];
+            if cur.undefined() && !(lo.is_nan() || hi.is_nan()) {
+                moved = true;
+            } else {
+                if lo < cur.lo {
+                    moved = true;
+                    if widen {
+                        lo = f64::NEG_INFINITY;
+                    }
+                }
+                if hi > cur.hi {
+                    moved = true;
+                    if widen {
+                        hi = f64::INFINITY;
+                    }
+                }
+                lo = lo.min(cur.lo);
+                hi = hi.max(cur.hi);
+            }
+            self.iv[f] = Iv { lo, hi };
+            self.acc_lo[f] = 0.0;
+            self.acc_hi[f] = 0.0;
+            self.join[f] = None;
+        }
+        moved
+    }
+
+    /// Events towards a relaxed fixed point, at most [`EVENT_ROUNDS`] rounds per layer (the
+    /// rest continues before the next layer). Returns whether anything changed.
+    fn events(&mut self, g: &Grounded, widen: bool) -> bool {
+        let base = g.actions.len() + g.processes.len();
+        let mut any = false;
+        for _ in 0..EVENT_ROUNDS {
+            self.snapshot.clone_from(&self.iv);
+            let mut changed = false;
+            let ops = std::mem::take(&mut self.ops);
+            for (idx, e) in ops.iter().enumerate().skip(base) {
+                if !self.enabled[idx] {
+                    if !self.enabled_c(g, e) {
+                        continue;
+                    }
+                    self.enabled[idx] = true;
+                }
+                changed |= self.apply_c(g, e, 0.0);
+            }
+            self.ops = ops;
+            changed |= self.commit(widen);
+            if !changed {
+                break;
+            }
+            any = true;
+        }
+        any
+    }
+
+    /// Record goal conjuncts that first become satisfiable in `layer`; whether all are.
+    fn goal_check(&mut self, g: &Grounded, layer: usize) -> bool {
+        let c = &g.goal;
+        let mut i = 0;
+        let mut all = true;
+        for &a in &c.pos {
+            if self.goal_layer[i].is_none() && self.pos.get(a as usize).copied().unwrap_or(false) {
+                self.goal_layer[i] = Some(layer);
+            }
+            all &= self.goal_layer[i].is_some();
+            i += 1;
+        }
+        for &a in &c.neg {
+            if self.goal_layer[i].is_none() && self.neg.get(a as usize).copied().unwrap_or(false) {
+                self.goal_layer[i] = Some(layer);
+            }
+            all &= self.goal_layer[i].is_some();
+            i += 1;
+        }
+        for n in &c.numeric {
+            if self.goal_layer[i].is_none() && self.cmp(g, n) {
+                self.goal_layer[i] = Some(layer);
+            }
+            all &= self.goal_layer[i].is_some();
+            i += 1;
+        }
+        for &n in &c.complex {
+            if self.goal_layer[i].is_none() && self.node(g, n) {
+                self.goal_layer[i] = Some(layer);
+            }
+            all &= self.goal_layer[i].is_some();
+            i += 1;
+        }
+        all
+    }
+
+    fn value(&self, layer: usize) -> f64 {
+        if self.additive {
+            self.goal_layer
+                .iter()
+                .map(|l| l.unwrap_or(layer) as f64)
+                .sum()
+        } else {
+            layer as f64
+        }
+    }
+}
+
+/// Relaxed event rounds per layer. Real cascades are short; capping the rounds bounds the
+/// cost of events whose interval effects keep widening (e.g. cartpole's force event, whose
+/// assigned accelerations feed each other). Dead ends are only declared when neither the
+/// events nor the layer changed anything, so the cap never makes a dead end unsound.
+const EVENT_ROUNDS: usize = 4;
+
+fn kids(g: &Grounded, start: u32, len: u32) -> &[NodeId] {
+    let (a, b) = (start as usize, start as usize + len as usize);
+    g.kids.get(a..b).unwrap_or(&[])
+}
+
+impl Relaxation {
+    fn reset(&mut self, s: &State) {
+        self.enabled.iter_mut().for_each(|e| *e = false);
+        for (i, (p, n)) in self.pos.iter_mut().zip(self.neg.iter_mut()).enumerate() {
+            let t = s.atom(i as u32);
+            *p = t;
+            *n = !t;
+        }
+        for (iv, &v) in self.iv.iter_mut().zip(&s.fluents) {
+            *iv = Iv::point(v);
+        }
+        self.goal_layer.iter_mut().for_each(|l| *l = None);
+    }
+
+    /// Whether the goal's atoms are reachable when every comparison counts as satisfiable
+    /// (numbers ignored). Cheap: it converges within #atoms layers, and it catches dead
+    /// ends (e.g. a `failure` atom nothing deletes) before the numeric layers would need
+    /// to widen.
+    fn atoms_reachable(&mut self, g: &Grounded, s: &State) -> bool {
+        self.reset(s);
+        self.numeric = false;
+        let ops = g.actions.len() + g.processes.len() + g.events.len();
+        let mut ok = false;
+        for _ in 0..=self.pos.len() + 1 {
+            if self.goal_check(g, 0) {
+                ok = true;
+                break;
+            }
+            let mut changed = false;
+            for i in 0..ops {
+                let op = if i < g.actions.len() {
+                    g.actions.get(i)
+                } else if i < g.actions.len() + g.processes.len() {
+                    g.processes.get(i - g.actions.len())
+                } else {
+                    g.events.get(i - g.actions.len() - g.processes.len())
+                };
+                let Some(op) = op else { continue };
+                if self.enabled[i] || !self.holds(g, &op.precondition) {
+                    continue;
+                }
+                self.enabled[i] = true;
+                changed = true;
+                for &a in &op.effect.add {
+                    self.pos[a as usize] = true;
+                }
+                for &a in &op.effect.del {
+                    self.neg[a as usize] = true;
+                }
+                for c in &op.conditional {
+                    for &a in &c.effect.add {
+                        self.pos[a as usize] = true;
+                    }
+                    for &a in &c.effect.del {
+                        self.neg[a as usize] = true;
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        self.numeric = true;
+        ok
+    }
+}
+
+impl Heuristic for Relaxation {
+    fn estimate(&mut self, g: &Grounded, s: &State) -> Option<f64> {
+        if !self.atoms_reachable(g, s) {
+            return None;
+        }
+        self.enabled.iter_mut().for_each(|e| *e = false);
+        for (i, (p, n)) in self.pos.iter_mut().zip(self.neg.iter_mut()).enumerate() {
+            let t = s.atom(i as u32);
+            *p = t;
+            *n = !t;
+        }
+        for (iv, &v) in self.iv.iter_mut().zip(&s.fluents) {
+            *iv = Iv::point(v);
+        }
+        self.goal_layer.iter_mut().for_each(|l| *l = None);
+        let n_act = g.actions.len();
+        let mut widen = false;
+        let mut layer = 0usize;
+        let mut stalls = 0;
+        loop {
+            let events_moved = self.events(g, widen);
+            if self.goal_check(g, layer) {
+                return Some(self.value(layer));
+            }
+            // One layer: all enabled actions and processes, from the same snapshot.
+            self.snapshot.clone_from(&self.iv);
+            let mut changed = false;
+            let ops = std::mem::take(&mut self.ops);
+            let n_timed = g.actions.len() + g.processes.len();
+            for (i, op) in ops.iter().enumerate().take(n_timed) {
+                if !self.enabled[i] {
+                    if !self.enabled_c(g, op) {
+                        continue;
+                    }
+                    self.enabled[i] = true;
+                    changed = true;
+                }
+                let dt = if i < n_act { 0.0 } else { self.delta };
+                changed |= self.apply_c(g, op, dt);
+            }
+            self.ops = ops;
+            changed |= self.commit(widen);
+            layer += 1;
+            if !changed && !events_moved {
+                // Nothing moved: events may still move once more (they ran before this
+                // layer), so require two quiet layers before declaring a dead end.
+                stalls += 1;
+                if stalls >= 2 {
+                    return None;
+                }
+            } else {
+                stalls = 0;
+            }
+            if layer >= self.max_layers {
+                if widen && layer >= self.max_layers + 64 {
+                    // Widening should have converged long ago; give up informatively.
+                    return Some(self.value(layer));
+                }
+                widen = true;
+            }
+        }
+    }
+}

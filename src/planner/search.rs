@@ -1,0 +1,405 @@
+//! Search algorithms over [`Space`]: breadth-first, depth-first, greedy best-first, A* and
+//! weighted A*, with duplicate detection in a [`Store`] and node/time/memory limits.
+//!
+//! Every successor costs 1 (an action or a wait step), so BFS finds plans with the fewest
+//! steps and A* with a consistent heuristic likewise. The goal is tested when a state is
+//! generated for BFS, DFS and GBFS (the first goal state found is returned) and when it is
+//! expanded for A* and weighted A* (so A* keeps its optimality). States are never
+//! re-opened. Ties in the open list are broken by (lower h, then insertion order), which
+//! makes the search deterministic. A state the heuristic calls a dead end is stored (so it
+//! is not evaluated again) but never opened.
+//!
+//! Limits: node limit (expansions), wall-clock time (checked every 256 expansions; it only
+//! ends a search) and an estimate of the bytes stored (states, nodes, open list, hash
+//! table), checked before each insertion.
+
+use super::heuristic::Heuristic;
+use super::space::{Space, Store, Successor, WAIT};
+use super::{make_plan, Happening, Limit, Outcome, PlanError, PlanOptions, SearchResult, Stats};
+use crate::pddl::ground::{Grounded, State};
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, VecDeque};
+use std::time::Instant;
+
+/// Search algorithm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SearchKind {
+    /// Breadth-first (fewest steps; Nyx's default).
+    Bfs,
+    /// Depth-first (first successor first: actions in index order, then the wait).
+    Dfs,
+    /// Greedy best-first on h.
+    Gbfs,
+    /// A* on g + h.
+    Astar,
+    /// Weighted A* on g + w·h (w ≥ 1).
+    WeightedAstar(f64),
+}
+
+impl SearchKind {
+    /// Parse `bfs`, `dfs`, `gbfs`, `astar`, `wastar` (weight 2) or `wastar:W`.
+    pub fn parse(s: &str) -> Option<SearchKind> {
+        let s = s.trim().to_lowercase();
+        match s.as_str() {
+            "bfs" => Some(SearchKind::Bfs),
+            "dfs" => Some(SearchKind::Dfs),
+            "gbfs" => Some(SearchKind::Gbfs),
+            "astar" | "a*" => Some(SearchKind::Astar),
+            "wastar" | "wa*" => Some(SearchKind::WeightedAstar(2.0)),
+            _ => s
+                .strip_prefix("wastar:")
+                .and_then(|w| w.parse::<f64>().ok())
+                .map(SearchKind::WeightedAstar),
+        }
+    }
+
+    fn uses_heuristic(self) -> bool {
+        !matches!(self, SearchKind::Bfs | SearchKind::Dfs)
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    parent: u32,
+    action: u32,
+    g: u32,
+}
+
+/// Open-list entry of the best-first searches: smallest (f, h, seq) first.
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    f: f64,
+    h: f64,
+    seq: u64,
+    id: u32,
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Entry {}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Entry {
+    fn cmp(&self, o: &Self) -> Ordering {
+        // BinaryHeap is a max-heap: reverse so the smallest key pops first.
+        o.f.total_cmp(&self.f)
+            .then(o.h.total_cmp(&self.h))
+            .then(o.seq.cmp(&self.seq))
+    }
+}
+
+const NODE_BYTES: usize = std::mem::size_of::<Node>();
+const ENTRY_BYTES: usize = std::mem::size_of::<Entry>();
+
+struct Search<'a, 'g> {
+    opts: &'a PlanOptions,
+    space: Space<'g>,
+    store: Store,
+    nodes: Vec<Node>,
+    stats: Stats,
+    start: Instant,
+    per_state: usize,
+}
+
+impl Search<'_, '_> {
+    /// Estimated bytes in use; `open_cap` is the open list's capacity.
+    fn memory(&self, open_cap: usize) -> usize {
+        self.store.bytes() + NODE_BYTES * self.nodes.capacity() + ENTRY_BYTES * open_cap
+    }
+
+    /// Whether one more state fits in the memory limit, given the open list's length and
+    /// capacity (a full open list doubles on its next push).
+    fn fits(&self, open_len: usize, open_cap: usize) -> bool {
+        match self.opts.memory_limit {
+            None => true,
+            Some(limit) => {
+                let grow = if open_len == open_cap {
+                    ENTRY_BYTES * open_cap.max(4)
+                } else {
+                    0
+                };
+                self.memory(open_cap) + self.per_state + grow <= limit
+            }
+        }
+    }
+
+    fn check_limits(&self) -> Option<Limit> {
+        if self
+            .opts
+            .node_limit
+            .is_some_and(|n| self.stats.expanded >= n)
+        {
+            return Some(Limit::Nodes);
+        }
+        if self.stats.expanded & 255 == 0 {
+            if let Some(t) = self.opts.time_limit {
+                if self.start.elapsed() >= t {
+                    return Some(Limit::Time);
+                }
+            }
+        }
+        None
+    }
+
+    fn path(&self, mut id: u32) -> Vec<Happening> {
+        let delta = self.opts.delta;
+        let mut out = Vec::new();
+        while let Some(n) = self.nodes.get(id as usize) {
+            if n.parent == u32::MAX {
+                break;
+            }
+            let parent_k = self.store.k(n.parent);
+            let time = parent_k as f64 * delta;
+            out.push(if n.action == WAIT {
+                Happening::Wait { time }
+            } else {
+                Happening::Action {
+                    action: n.action as usize,
+                    time,
+                }
+            });
+            id = n.parent;
+        }
+        out.reverse();
+        out
+    }
+}
+
+/// Run the search selected by `opts` with heuristic `h` (unused by BFS and DFS).
+pub fn run(
+    g: &Grounded,
+    opts: &PlanOptions,
+    h: &mut dyn Heuristic,
+) -> Result<SearchResult, PlanError> {
+    let space = Space::new(g, opts.delta, opts.max_cascade_rounds, opts.horizon);
+    let store = Store::new(g, opts.epsilon, space.timed_key());
+    let per_state = store.bytes_per_state() + NODE_BYTES + ENTRY_BYTES;
+    let mut s = Search {
+        opts,
+        space,
+        store,
+        nodes: Vec::new(),
+        stats: Stats::default(),
+        start: Instant::now(),
+        per_state,
+    };
+    let outcome = match s.space.initial() {
+        None => Outcome::Unsolvable,
+        Some(init) => {
+            let (id, _) = s.store.insert(&init, 0);
+            s.nodes.push(Node {
+                parent: u32::MAX,
+                action: WAIT,
+                g: 0,
+            });
+            if opts.search.uses_heuristic() {
+                best_first(&mut s, g, h, id, &init)
+            } else if g.goal_holds(&init) {
+                Ok(id)
+            } else if opts.search == SearchKind::Bfs {
+                blind(&mut s, g, id, false)
+            } else {
+                blind(&mut s, g, id, true)
+            }
+            .map_or_else(
+                |stop| match stop {
+                    Some(l) => Outcome::LimitReached(l),
+                    None => Outcome::Unsolvable,
+                },
+                |goal| {
+                    let path = s.path(goal);
+                    Outcome::Solved(make_plan(g, path, opts.delta, s.store.k(goal)))
+                },
+            )
+        }
+    };
+    s.stats.stored = s.store.len() as u64;
+    s.stats.memory_bytes = s.memory(0);
+    s.stats.search_time = s.start.elapsed();
+    Ok(SearchResult {
+        outcome,
+        stats: s.stats,
+    })
+}
+
+/// Generate the successors of `id` into `out` (new states only). Returns a goal id if one
+/// was generated and `goal_on_generation`.
+fn expand_into(
+    s: &mut Search<'_, '_>,
+    g: &Grounded,
+    id: u32,
+    goal_on_generation: bool,
+    out: &mut Vec<u32>,
+    open_len: usize,
+) -> Result<Option<u32>, Limit> {
+    s.store.load(id, &mut s.space.cur);
+    let k = s.store.k(id);
+    let depth = s.nodes.get(id as usize).map_or(0, |n| n.g);
+    s.stats.expanded += 1;
+    let mut goal = None;
+    let mut out_of_memory = false;
+    let Search {
+        space,
+        store,
+        nodes,
+        stats,
+        ..
+    } = s;
+    let limit = s.opts.memory_limit;
+    let failed = space.expand(k, |succ: Successor, st: &State| {
+        stats.generated += 1;
+        if goal.is_some() || out_of_memory {
+            return;
+        }
+        // State ids are u32: the id space is a memory limit too.
+        if store.len() >= (u32::MAX - 1) as usize {
+            out_of_memory = true;
+            return;
+        }
+        if let Some(limit) = limit {
+            let used = store.bytes() + NODE_BYTES * nodes.capacity() + ENTRY_BYTES * open_len;
+            let grow = store.next_insert_bytes()
+                + if nodes.len() == nodes.capacity() {
+                    NODE_BYTES * nodes.capacity().max(4)
+                } else {
+                    NODE_BYTES
+                };
+            if used + grow + ENTRY_BYTES > limit {
+                out_of_memory = true;
+                return;
+            }
+        }
+        let (nid, new) = store.insert(st, succ.k);
+        if !new {
+            stats.duplicates += 1;
+            return;
+        }
+        nodes.push(Node {
+            parent: id,
+            action: succ.action,
+            g: depth + 1,
+        });
+        if goal_on_generation && g.goal_holds(st) {
+            goal = Some(nid);
+            return;
+        }
+        out.push(nid);
+    });
+    s.stats.failed_successors += failed;
+    if out_of_memory && goal.is_none() {
+        return Err(Limit::Memory);
+    }
+    Ok(goal)
+}
+
+/// BFS (FIFO) or DFS (LIFO, first successor explored first).
+fn blind(s: &mut Search<'_, '_>, g: &Grounded, init: u32, dfs: bool) -> Result<u32, Option<Limit>> {
+    let mut queue: VecDeque<u32> = VecDeque::from([init]);
+    let mut succ = Vec::new();
+    loop {
+        let next = if dfs {
+            queue.pop_back()
+        } else {
+            queue.pop_front()
+        };
+        let Some(id) = next else {
+            return Err(None);
+        };
+        if let Some(l) = s.check_limits() {
+            return Err(Some(l));
+        }
+        succ.clear();
+        if !s.fits(queue.len(), queue.capacity()) {
+            return Err(Some(Limit::Memory));
+        }
+        let open_len = queue.capacity();
+        match expand_into(s, g, id, true, &mut succ, open_len) {
+            Ok(Some(goal)) => return Ok(goal),
+            Ok(None) => {}
+            Err(l) => return Err(Some(l)),
+        }
+        if dfs {
+            queue.extend(succ.iter().rev());
+        } else {
+            queue.extend(succ.iter());
+        }
+    }
+}
+
+/// GBFS, A* or weighted A*.
+fn best_first(
+    s: &mut Search<'_, '_>,
+    g: &Grounded,
+    h: &mut dyn Heuristic,
+    init: u32,
+    init_state: &State,
+) -> Result<u32, Option<Limit>> {
+    let (wg, wh, goal_on_generation) = match s.opts.search {
+        super::SearchKind::Gbfs => (0.0, 1.0, true),
+        super::SearchKind::Astar => (1.0, 1.0, false),
+        super::SearchKind::WeightedAstar(w) => (1.0, w, false),
+        _ => (0.0, 1.0, true),
+    };
+    s.stats.evaluated += 1;
+    let h0 = h.estimate(g, init_state);
+    s.stats.initial_h = h0;
+    if goal_on_generation && g.goal_holds(init_state) {
+        return Ok(init);
+    }
+    let Some(h0) = h0 else {
+        return Err(None);
+    };
+    let mut open = BinaryHeap::new();
+    let mut seq = 0u64;
+    open.push(Entry {
+        f: wh * h0,
+        h: h0,
+        seq,
+        id: init,
+    });
+    let mut succ = Vec::new();
+    let mut eval_state = g.init.clone();
+    while let Some(e) = open.pop() {
+        if !goal_on_generation {
+            s.store.load(e.id, &mut eval_state);
+            if g.goal_holds(&eval_state) {
+                return Ok(e.id);
+            }
+        }
+        if let Some(l) = s.check_limits() {
+            return Err(Some(l));
+        }
+        succ.clear();
+        let open_len = open.capacity();
+        match expand_into(s, g, e.id, goal_on_generation, &mut succ, open_len) {
+            Ok(Some(goal)) => return Ok(goal),
+            Ok(None) => {}
+            Err(l) => return Err(Some(l)),
+        }
+        for &id in &succ {
+            s.store.load(id, &mut eval_state);
+            s.stats.evaluated += 1;
+            let Some(hv) = h.estimate(g, &eval_state) else {
+                continue;
+            };
+            let depth = s.nodes.get(id as usize).map_or(0, |n| n.g) as f64;
+            seq += 1;
+            open.push(Entry {
+                f: wg * depth + wh * hv,
+                h: hv,
+                seq,
+                id,
+            });
+        }
+        if !s.fits(open.len(), open.capacity()) {
+            return Err(Some(Limit::Memory));
+        }
+    }
+    Err(None)
+}

@@ -1,0 +1,384 @@
+//! The search space: successor generation under discretised time and the store of
+//! visited states with ε-duplicate detection.
+//!
+//! Successor semantics are those of [`crate::pddl::validate`], reproduced call for call
+//! with the [`Grounded`] functions (in their compiled form, [`super::engine`], which is
+//! bit-identical) so that states (and their floating-point values) are bit-identical to the
+//! validator's replay of the plan:
+//! - the initial state is `init` after events fire to a fixed point (validator step 1);
+//! - an *action* successor applies one applicable ground action at the current time and
+//!   then fires events to a fixed point (step 3: happenings at one time point run in
+//!   order, each followed by events, so several actions at one time are allowed);
+//! - the *wait* successor lets Δt pass: [`Grounded::step_processes`], then events to a fixed
+//!   point, at time `(k + 1)·Δt` (step 2).
+//!
+//! A successor whose event cascade does not settle within the round limit, or whose
+//! effects conflict, is discarded (the validator would reject such a plan).
+//!
+//! The store keeps every state once, as raw words (atom bitset, then fluent bit patterns).
+//! Duplicates are detected on a *key*: the atoms, each fluent quantised to `trunc(v/ε)`
+//! (exact bits if ε = 0, `-0` = `+0`, all NaNs equal), and the time step when a horizon is
+//! set (otherwise time is not part of the key: no condition can read the clock, so two
+//! states with equal atoms and fluents have the same futures). The hash is a fixed
+//! multiplicative hash, so lookups are deterministic.
+
+use super::engine::Engine;
+use crate::pddl::ground::{Grounded, Scratch, State};
+
+/// Marks a wait successor in [`Successor::action`].
+pub const WAIT: u32 = u32::MAX;
+
+/// Generates successors of states; owns the scratch buffers so that expansion never
+/// allocates.
+pub struct Space<'g> {
+    g: &'g Grounded,
+    delta: f64,
+    rounds: usize,
+    /// Last time step a state may have (`None` = unbounded).
+    max_k: Option<u64>,
+    scratch: Scratch,
+    engine: Engine<'g>,
+    /// The state being expanded.
+    pub cur: State,
+    /// The successor being built.
+    pub next: State,
+}
+
+/// What produced a successor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Successor {
+    /// Action index, or [`WAIT`].
+    pub action: u32,
+    /// Time step of the successor.
+    pub k: u64,
+}
+
+impl<'g> Space<'g> {
+    /// A space over `g` with time step `delta`, cascade limit `rounds` and an optional
+    /// horizon (latest time a state may have).
+    pub fn new(g: &'g Grounded, delta: f64, rounds: usize, horizon: Option<f64>) -> Space<'g> {
+        // A tiny slack so that a horizon on the grid (e.g. 5 with Δt 0.1) is included.
+        let max_k = horizon.map(|h| ((h / delta) * (1.0 + 1e-12) + 1e-9).floor() as u64);
+        Space {
+            g,
+            delta,
+            rounds,
+            max_k,
+            scratch: g.scratch(),
+            engine: Engine::new(g),
+            cur: g.init.clone(),
+            next: g.init.clone(),
+        }
+    }
+
+    /// The grounded model.
+    pub fn grounded(&self) -> &'g Grounded {
+        self.g
+    }
+
+    /// Whether time is part of the duplicate key (a horizon is set).
+    pub fn timed_key(&self) -> bool {
+        self.max_k.is_some()
+    }
+
+    /// The initial state: `init`, then events at time 0. `None` if the cascade fails.
+    pub fn initial(&mut self) -> Option<State> {
+        let mut s = self.g.init.clone();
+        self.g
+            .fire_events(&mut s, self.rounds, &mut self.scratch)
+            .ok()?;
+        Some(s)
+    }
+
+    /// Call `emit(successor, &state)` for every successor of `self.cur` at time step `k`:
+    /// actions in index order, then the wait step. Returns how many successors failed.
+    pub fn expand(&mut self, k: u64, mut emit: impl FnMut(Successor, &State)) -> u64 {
+        let mut failed = 0;
+        for i in 0..self.engine.action_count() {
+            if !self.engine.action_holds(i, &self.cur) {
+                continue;
+            }
+            if self
+                .engine
+                .apply_action(i, &self.cur, &mut self.next)
+                .is_err()
+                || self
+                    .engine
+                    .fire_events(&mut self.next, self.rounds)
+                    .is_err()
+            {
+                failed += 1;
+                continue;
+            }
+            emit(
+                Successor {
+                    action: i as u32,
+                    k,
+                },
+                &self.next,
+            );
+        }
+        if self.max_k.is_none_or(|m| k < m) {
+            self.next.clone_from(&self.cur);
+            self.engine.step_processes(&mut self.next, self.delta);
+            if self
+                .engine
+                .fire_events(&mut self.next, self.rounds)
+                .is_err()
+            {
+                failed += 1;
+            } else {
+                emit(
+                    Successor {
+                        action: WAIT,
+                        k: k + 1,
+                    },
+                    &self.next,
+                );
+            }
+        }
+        failed
+    }
+}
+
+/// Visited states, stored once each, with an open-addressing hash table over their keys.
+pub struct Store {
+    atom_words: usize,
+    fluents: usize,
+    words: usize,
+    /// `1/ε`, or 0 for exact comparison.
+    inv_eps: f64,
+    timed: bool,
+    data: Vec<u64>,
+    ks: Vec<u64>,
+    hashes: Vec<u64>,
+    table: Vec<u32>,
+    mask: usize,
+}
+
+const EMPTY: u32 = u32::MAX;
+
+#[inline]
+fn mix(h: u64, w: u64) -> u64 {
+    (h.rotate_left(5) ^ w).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95)
+}
+
+impl Store {
+    /// An empty store for states of `g`.
+    pub fn new(g: &Grounded, epsilon: f64, timed: bool) -> Store {
+        let atom_words = g.init.atoms.len();
+        let fluents = g.init.fluents.len();
+        Store {
+            atom_words,
+            fluents,
+            words: atom_words + fluents,
+            inv_eps: if epsilon > 0.0 { 1.0 / epsilon } else { 0.0 },
+            timed,
+            data: Vec::new(),
+            ks: Vec::new(),
+            hashes: Vec::new(),
+            table: vec![EMPTY; 1024],
+            mask: 1023,
+        }
+    }
+
+    /// Estimated bytes per stored state (data, time, hash, two table slots).
+    pub fn bytes_per_state(&self) -> usize {
+        8 * self.words + 8 + 8 + 2 * 4 * 2
+    }
+
+    /// Bytes in use (by capacity).
+    pub fn bytes(&self) -> usize {
+        8 * (self.data.capacity() + self.ks.capacity() + self.hashes.capacity())
+            + 4 * self.table.capacity()
+    }
+
+    /// Bytes the next insertion may add: the vectors that are full double, the table
+    /// doubles when it reaches half load, otherwise one state's worth.
+    pub fn next_insert_bytes(&self) -> usize {
+        let mut b = 8 * self.words + 16;
+        if self.data.len() + self.words > self.data.capacity() {
+            b += 8 * self.data.capacity().max(self.words);
+        }
+        if self.ks.len() == self.ks.capacity() {
+            b += 16 * self.ks.capacity().max(4);
+        }
+        if (self.ks.len() + 1) * 2 > self.table.len() {
+            b += 4 * 2 * self.table.len();
+        }
+        b
+    }
+
+    /// Number of stored states.
+    pub fn len(&self) -> usize {
+        self.ks.len()
+    }
+
+    /// Whether nothing is stored.
+    pub fn is_empty(&self) -> bool {
+        self.ks.is_empty()
+    }
+
+    #[inline]
+    fn quantise(&self, v: f64) -> u64 {
+        // Key layout (ε > 0): buckets of |v/ε| < 4.6e18 as i64 (so in [0, 2^62) or
+        // (2^64 - 2^62, 2^64)); NaN at 3·2^62; larger values at 2^62 + bits/2 (in
+        // [2^62, 3·2^62)), i.e. compared exactly, so huge values never collapse into one
+        // saturated bucket.
+        if v.is_nan() {
+            // (With ε = 0 the key is the bit pattern and the canonical NaN is unambiguous.)
+            return if self.inv_eps > 0.0 {
+                3 << 62
+            } else {
+                0x7ff8_0000_0000_0000
+            };
+        }
+        if self.inv_eps > 0.0 {
+            let x = v * self.inv_eps;
+            // Truncation is one instruction, unlike `round` (a libm call on baseline x86-64).
+            if x.abs() < 4.6e18 {
+                return (x as i64) as u64;
+            }
+            return (1 << 62) + (v.to_bits() >> 1);
+        }
+        // `+ 0.0` turns -0 into +0.
+        (v + 0.0).to_bits()
+    }
+
+    fn hash(&self, s: &State, k: u64) -> u64 {
+        let mut h = 0u64;
+        for &w in &s.atoms {
+            h = mix(h, w);
+        }
+        for &v in &s.fluents {
+            h = mix(h, self.quantise(v));
+        }
+        if self.timed {
+            h = mix(h, k);
+        }
+        // Final avalanche so that the low bits used as the table index are well mixed.
+        h ^= h >> 29;
+        h = h.wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        h ^ (h >> 32)
+    }
+
+    fn same_key(&self, id: usize, s: &State, k: u64) -> bool {
+        let base = id * self.words;
+        let Some(row) = self.data.get(base..base + self.words) else {
+            return false;
+        };
+        if self.timed && self.ks.get(id) != Some(&k) {
+            return false;
+        }
+        let (atoms, fluents) = row.split_at(self.atom_words);
+        atoms == s.atoms.as_slice()
+            && fluents
+                .iter()
+                .zip(&s.fluents)
+                .all(|(&a, &b)| self.quantise(f64::from_bits(a)) == self.quantise(b))
+    }
+
+    /// Insert `s` (at time step `k`) unless a duplicate is stored. Returns the state's id and
+    /// whether it is new.
+    pub fn insert(&mut self, s: &State, k: u64) -> (u32, bool) {
+        let h = self.hash(s, k);
+        let mut i = (h as usize) & self.mask;
+        loop {
+            let slot = self.table.get(i).copied().unwrap_or(EMPTY);
+            if slot == EMPTY {
+                break;
+            }
+            let id = slot as usize;
+            if self.hashes.get(id) == Some(&h) && self.same_key(id, s, k) {
+                return (slot, false);
+            }
+            i = (i + 1) & self.mask;
+        }
+        let id = self.ks.len() as u32;
+        self.data.extend_from_slice(&s.atoms);
+        self.data.extend(s.fluents.iter().map(|v| v.to_bits()));
+        self.ks.push(k);
+        self.hashes.push(h);
+        if let Some(slot) = self.table.get_mut(i) {
+            *slot = id;
+        }
+        if self.ks.len() * 2 > self.table.len() {
+            self.grow();
+        }
+        (id, true)
+    }
+
+    fn grow(&mut self) {
+        let n = self.table.len() * 2;
+        self.table = vec![EMPTY; n];
+        self.mask = n - 1;
+        for (id, &h) in self.hashes.iter().enumerate() {
+            let mut i = (h as usize) & self.mask;
+            while self.table.get(i).is_some_and(|&x| x != EMPTY) {
+                i = (i + 1) & self.mask;
+            }
+            if let Some(slot) = self.table.get_mut(i) {
+                *slot = id as u32;
+            }
+        }
+    }
+
+    /// Copy stored state `id` into `out` (which has the model's shape).
+    pub fn load(&self, id: u32, out: &mut State) {
+        let base = id as usize * self.words;
+        if let Some(row) = self.data.get(base..base + self.words) {
+            let (atoms, fluents) = row.split_at(self.atom_words);
+            out.atoms.copy_from_slice(atoms);
+            for (o, &b) in out.fluents.iter_mut().zip(fluents) {
+                *o = f64::from_bits(b);
+            }
+        }
+    }
+
+    /// Time step of stored state `id`.
+    pub fn k(&self, id: u32) -> u64 {
+        self.ks.get(id as usize).copied().unwrap_or(0)
+    }
+
+    /// Number of fluents per state.
+    pub fn fluent_count(&self) -> usize {
+        self.fluents
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn store(eps: f64) -> Store {
+        Store {
+            atom_words: 0,
+            fluents: 0,
+            words: 0,
+            inv_eps: if eps > 0.0 { 1.0 / eps } else { 0.0 },
+            timed: false,
+            data: Vec::new(),
+            ks: Vec::new(),
+            hashes: Vec::new(),
+            table: vec![EMPTY; 16],
+            mask: 15,
+        }
+    }
+
+    #[test]
+    fn quantisation_buckets() {
+        let s = store(1e-3);
+        assert_eq!(s.quantise(0.0101), s.quantise(0.0109));
+        assert_ne!(s.quantise(0.0101), s.quantise(0.0111));
+        assert_eq!(s.quantise(-0.0), s.quantise(0.0));
+        assert_eq!(s.quantise(f64::NAN), s.quantise(-f64::NAN));
+        // Huge values are compared exactly, never in one saturated bucket.
+        assert_ne!(s.quantise(1e300), s.quantise(2e300));
+        assert_ne!(s.quantise(1e300), s.quantise(-1e300));
+        assert_ne!(s.quantise(f64::NAN), s.quantise(-2.0));
+        let exact = store(0.0);
+        assert_ne!(exact.quantise(0.1 + 0.2), exact.quantise(0.3));
+        assert_eq!(exact.quantise(-0.0), exact.quantise(0.0));
+        assert_ne!(exact.quantise(f64::NAN), exact.quantise(-2.0));
+    }
+}

@@ -1,0 +1,4 @@
+(define (problem finite)
+  (:domain unreachable)
+  (:init (= (clock) 0))
+  (:goal (treasure)))

@@ -1,0 +1,4 @@
+(define (problem infinite)
+  (:domain unreachable)
+  (:init (ticking) (= (clock) 0))
+  (:goal (treasure)))
