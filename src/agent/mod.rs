@@ -5,6 +5,7 @@
 //! truth or the active novelty.
 
 pub mod expect;
+pub mod heuristic;
 pub mod inconsistency;
 pub mod model;
 pub mod repair;

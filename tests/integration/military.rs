@@ -244,3 +244,80 @@ fn object_novelty_is_repaired_with_a_no_fire_entity() {
         "the strike is forbidden next battle"
     );
 }
+
+#[test]
+fn the_domain_heuristic_plans_the_reference_mission_quickly() {
+    use hydra_exp::agent::heuristic::MilitaryHeuristic;
+    use hydra_exp::planner::{HeuristicKind, Outcome, PlanOptions, Planner, SearchKind};
+    let m = reference_model();
+    let d =
+        pddl::parse_domain(&read("domains/military/domain.pddl"), "domain.pddl").expect("domain");
+    let p = pddl::parse_problem(&m.problem("reference"), "reference").expect("problem");
+    let planner = Planner::from_model(&d, &p, &pddl::GroundOptions::default()).expect("grounds");
+    let mut h = MilitaryHeuristic::new(planner.grounded(), &m).expect("binds");
+    let opts = PlanOptions {
+        delta: 1.0,
+        search: SearchKind::Gbfs,
+        heuristic: HeuristicKind::Hadd,
+        node_limit: Some(200_000),
+        ..PlanOptions::default()
+    };
+    let r = planner.plan_with(&opts, &mut h).expect("plans");
+    let Outcome::Solved(found) = &r.outcome else {
+        panic!(
+            "no plan: {:?} after {} expansions",
+            r.outcome, r.stats.expanded
+        )
+    };
+    let report = validate_plan(&d, &p, &found.plan, 1.0);
+    assert!(report.is_valid(), "{:?}", report.failure);
+    assert!(r.stats.expanded < 20_000, "{} expansions", r.stats.expanded);
+    assert!(found.makespan <= 31.0, "makespan {}", found.makespan);
+}
+
+#[test]
+fn repaired_models_plan_around_the_larger_sam_range() {
+    use hydra_exp::agent::heuristic::MilitaryHeuristic;
+    use hydra_exp::planner::{HeuristicKind, Outcome, PlanOptions, Planner, SearchKind};
+    for range in [3.0, 4.0] {
+        let mut m = reference_model();
+        m.enemies[1].red_weapon_range = range;
+        let d = pddl::parse_domain(&read("domains/military/domain.pddl"), "domain.pddl")
+            .expect("domain");
+        let p = pddl::parse_problem(&m.problem("repaired"), "repaired").expect("problem");
+        let planner =
+            Planner::from_model(&d, &p, &pddl::GroundOptions::default()).expect("grounds");
+        let mut h = MilitaryHeuristic::new(planner.grounded(), &m).expect("binds");
+        let opts = PlanOptions {
+            delta: 1.0,
+            search: SearchKind::Gbfs,
+            heuristic: HeuristicKind::Hadd,
+            node_limit: Some(200_000),
+            ..PlanOptions::default()
+        };
+        let r = planner.plan_with(&opts, &mut h).expect("plans");
+        let Outcome::Solved(found) = &r.outcome else {
+            panic!(
+                "range {range}: {:?} after {} expansions",
+                r.outcome, r.stats.expanded
+            )
+        };
+        let report = validate_plan(&d, &p, &found.plan, 1.0);
+        assert!(
+            report.is_valid() && report.goal_satisfied,
+            "range {range}: {:?}",
+            report.failure
+        );
+        // SIMULATION.md §2: P3 takes 31 ticks, P4 33; fuel (40) bounds the makespan.
+        assert!(
+            found.makespan <= 40.0,
+            "range {range}: makespan {} after {} expansions",
+            found.makespan,
+            r.stats.expanded
+        );
+        eprintln!(
+            "range {range}: makespan {} in {} expansions",
+            found.makespan, r.stats.expanded
+        );
+    }
+}
