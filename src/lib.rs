@@ -1,8 +1,14 @@
 //! hydra-exp: a declarative experiment pipeline reproducing HYDRA (novelty-accommodating
 //! multi-agent PDDL+ planning). See ARCHITECTURE.md for the module map and invariants.
 
+pub mod agent;
 pub mod campaign;
 pub mod cli;
 pub mod config;
+pub mod metrics;
+pub mod novelty;
 pub mod pddl;
+pub mod planner;
+pub mod report;
 pub mod rng;
+pub mod sim;

@@ -7,5 +7,7 @@
 pub mod expect;
 pub mod heuristic;
 pub mod inconsistency;
+pub mod mission;
 pub mod model;
 pub mod repair;
+pub mod stack;

@@ -5,6 +5,7 @@
 
 mod expand;
 mod plan;
+mod run;
 mod validate;
 
 use std::io::Write;
@@ -183,10 +184,28 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             count,
             out: results,
         } => expand::expand(&file, &set, json, count, results.as_deref(), out, err),
-        Command::Run { .. } => not_built(
+        Command::Run {
+            file,
+            set,
+            jobs,
+            out: dir,
+            shard,
+            resume,
+            fail_fast,
+            quiet,
+        } => run::run(
+            run::RunArgs {
+                file: &file,
+                set: &set,
+                jobs,
+                out: dir.as_deref(),
+                shard: shard.as_deref(),
+                resume,
+                fail_fast,
+                quiet,
+            },
+            out,
             err,
-            "run",
-            "the campaign runner (simulators, agent, Parquet results)",
         ),
         Command::Report { .. } => not_built(err, "report", "the report writer"),
         Command::Plan {

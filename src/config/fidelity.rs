@@ -425,6 +425,8 @@ pub struct Translation {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HighEngagers {
+    /// Patrol fighter speed on its ring, m/s.
+    pub patrol_speed_mps: f64,
     /// Patrol fighter AAM range, m.
     pub patrol_range_m: f64,
     /// Patrol fighter base Pk.

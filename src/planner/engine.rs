@@ -259,6 +259,182 @@ fn apply_op(op: AssignOp, slot: &mut f64, v: f64) {
     }
 }
 
+/// `out = src` without reallocating (`State`'s derived `clone_from` allocates a fresh
+/// copy every time, which was a tenth of the expansion time on small states).
+#[inline]
+pub(super) fn copy_state(out: &mut State, src: &State) {
+    if out.atoms.len() == src.atoms.len() && out.fluents.len() == src.fluents.len() {
+        out.atoms.copy_from_slice(&src.atoms);
+        out.fluents.copy_from_slice(&src.fluents);
+    } else {
+        out.clone_from(src);
+    }
+}
+
+/// Atoms and fluents an operator reads (conditions, effect values) or writes (effects).
+#[derive(Debug, Default)]
+struct Footprint {
+    reads_atoms: Vec<u32>,
+    reads_fluents: Vec<u32>,
+    writes_atoms: Vec<u32>,
+    writes_fluents: Vec<u32>,
+}
+
+fn prog_fluents(p: &Prog, out: &mut Vec<u32>) {
+    out.extend(p.instrs.iter().filter_map(|i| match i {
+        Instr::Fluent(f) => Some(*f),
+        _ => None,
+    }));
+}
+
+fn expr_fluents(g: &Grounded, e: ExprId, out: &mut Vec<u32>) {
+    // Iterative, so that a deep expression cannot overflow the stack.
+    let mut stack = vec![e];
+    while let Some(e) = stack.pop() {
+        match g.exprs.get(e as usize) {
+            Some(ExprNode::Fluent(f)) => out.push(*f),
+            Some(ExprNode::Add(a, b) | ExprNode::Sub(a, b))
+            | Some(ExprNode::Mul(a, b) | ExprNode::Div(a, b)) => {
+                stack.push(*a);
+                stack.push(*b);
+            }
+            Some(ExprNode::Neg(a)) => stack.push(*a),
+            _ => {}
+        }
+    }
+}
+
+fn node_reads(g: &Grounded, n: NodeId, fp: &mut Footprint) {
+    let mut stack = vec![n];
+    while let Some(n) = stack.pop() {
+        match g.nodes.get(n as usize) {
+            Some(CondNode::Atom(a) | CondNode::NotAtom(a)) => fp.reads_atoms.push(*a),
+            Some(CondNode::And(start, len) | CondNode::Or(start, len)) => {
+                let (a, b) = (*start as usize, *start as usize + *len as usize);
+                stack.extend(g.kids.get(a..b).unwrap_or(&[]));
+            }
+            Some(CondNode::Not(k)) => stack.push(*k),
+            Some(CondNode::Cmp(c)) => {
+                expr_fluents(g, c.lhs, &mut fp.reads_fluents);
+                expr_fluents(g, c.rhs, &mut fp.reads_fluents);
+            }
+            _ => {}
+        }
+    }
+}
+
+fn cond_reads(g: &Grounded, c: &CCond, fp: &mut Footprint) {
+    fp.reads_atoms.extend(&c.pos);
+    fp.reads_atoms.extend(&c.neg);
+    for &n in &c.complex {
+        node_reads(g, n, fp);
+    }
+}
+
+fn effect_writes(e: &CEff, fp: &mut Footprint) {
+    fp.writes_atoms.extend(&e.add);
+    fp.writes_atoms.extend(&e.del);
+    fp.writes_fluents.extend(e.numeric.iter().map(|&(f, _, _)| f));
+}
+
+fn footprint(g: &Grounded, op: &COp) -> Footprint {
+    let mut fp = Footprint::default();
+    cond_reads(g, &op.pre, &mut fp);
+    prog_fluents(&op.pre_prog, &mut fp.reads_fluents);
+    prog_fluents(&op.eff_prog, &mut fp.reads_fluents);
+    effect_writes(&op.effect, &mut fp);
+    for (c, e) in &op.conditional {
+        cond_reads(g, c, &mut fp);
+        effect_writes(e, &mut fp);
+    }
+    for v in [
+        &mut fp.reads_atoms,
+        &mut fp.reads_fluents,
+        &mut fp.writes_atoms,
+        &mut fp.writes_fluents,
+    ] {
+        v.sort_unstable();
+        v.dedup();
+    }
+    fp
+}
+
+/// Which events a happening can wake: those whose footprint (everything they read or
+/// write) meets what the happening writes.
+///
+/// Why this is exact: every state the search expands is an event fixed point (the cascade
+/// that produced it ended with a round that changed nothing), so in it every event either
+/// does not hold or changes nothing when applied. An event whose footprint has the same
+/// values as in that fixed point still holds or not alike, and writes the same values over
+/// the same (unchanged) locations, so it still changes nothing: skipping it is
+/// indistinguishable from checking it. Only events whose footprint a happening since the
+/// fixed point has written can behave differently.
+struct Wakes {
+    /// Per action, the events it wakes (sorted).
+    actions: Vec<Vec<u32>>,
+    /// Per event, the events it wakes when it fires (sorted).
+    events: Vec<Vec<u32>>,
+    /// The events a time step (any process) wakes (sorted).
+    wait: Vec<u32>,
+}
+
+impl Wakes {
+    fn new(g: &Grounded, actions: &[COp], processes: &[COp], events: &[COp]) -> Wakes {
+        let mut by_atom: Vec<Vec<u32>> = vec![Vec::new(); g.atoms.len()];
+        let mut by_fluent: Vec<Vec<u32>> = vec![Vec::new(); g.init.fluents.len()];
+        let event_fps: Vec<Footprint> = events.iter().map(|e| footprint(g, e)).collect();
+        for (i, fp) in event_fps.iter().enumerate() {
+            for &a in fp.reads_atoms.iter().chain(&fp.writes_atoms) {
+                if let Some(v) = by_atom.get_mut(a as usize) {
+                    v.push(i as u32);
+                }
+            }
+            for &f in fp.reads_fluents.iter().chain(&fp.writes_fluents) {
+                if let Some(v) = by_fluent.get_mut(f as usize) {
+                    v.push(i as u32);
+                }
+            }
+        }
+        let woken = |fp: &Footprint| -> Vec<u32> {
+            let mut out: Vec<u32> = fp
+                .writes_atoms
+                .iter()
+                .filter_map(|&a| by_atom.get(a as usize))
+                .chain(
+                    fp.writes_fluents
+                        .iter()
+                        .filter_map(|&f| by_fluent.get(f as usize)),
+                )
+                .flatten()
+                .copied()
+                .collect();
+            out.sort_unstable();
+            out.dedup();
+            out
+        };
+        let mut wait_fp = Footprint::default();
+        for p in processes {
+            let fp = footprint(g, p);
+            wait_fp.writes_atoms.extend(fp.writes_atoms);
+            wait_fp.writes_fluents.extend(fp.writes_fluents);
+        }
+        Wakes {
+            actions: actions.iter().map(|a| woken(&footprint(g, a))).collect(),
+            events: event_fps.iter().map(&woken).collect(),
+            wait: woken(&wait_fp),
+        }
+    }
+}
+
+/// What produced a state handed to [`Engine::fire_events_after`] from an event fixed point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cause {
+    /// Action `i` was applied.
+    Action(usize),
+    /// A time step passed ([`Engine::step_processes`]).
+    Wait,
+}
+
 /// Why a happening failed (the details are in the library's error; the search only needs
 /// to discard the successor).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -281,16 +457,25 @@ pub struct Engine<'g> {
     active: Vec<bool>,
     pre: State,
     tmp: State,
+    wakes: Wakes,
+    /// Bitset of the events the running cascade must check.
+    dirty: Vec<u64>,
 }
 
 impl<'g> Engine<'g> {
     /// Compile `g`.
     pub fn new(g: &'g Grounded) -> Engine<'g> {
+        let actions: Vec<COp> = g.actions.iter().map(|o| compile_op(g, o)).collect();
+        let processes: Vec<COp> = g.processes.iter().map(|o| compile_op(g, o)).collect();
+        let events: Vec<COp> = g.events.iter().map(|o| compile_op(g, o)).collect();
+        let wakes = Wakes::new(g, &actions, &processes, &events);
         Engine {
             g,
-            actions: g.actions.iter().map(|o| compile_op(g, o)).collect(),
-            processes: g.processes.iter().map(|o| compile_op(g, o)).collect(),
-            events: g.events.iter().map(|o| compile_op(g, o)).collect(),
+            dirty: vec![0; events.len().div_ceil(64)],
+            wakes,
+            actions,
+            processes,
+            events,
             regs: Vec::new(),
             cregs: Vec::new(),
             cond_ok: Vec::new(),
@@ -371,7 +556,7 @@ impl<'g> Engine<'g> {
         if op.conflict {
             return Err(Failed::Conflict);
         }
-        out.clone_from(pre);
+        copy_state(out, pre);
         let mut regs = std::mem::take(&mut self.regs);
         op.eff_prog.run(pre, 0.0, &mut regs);
         self.cond_ok.clear();
@@ -426,6 +611,41 @@ impl<'g> Engine<'g> {
 
     /// Like [`Grounded::fire_events`].
     pub fn fire_events(&mut self, state: &mut State, max_rounds: usize) -> Result<(), Failed> {
+        let n = self.events.len();
+        for (w, word) in self.dirty.iter_mut().enumerate() {
+            let left = n - w * 64;
+            *word = if left >= 64 { !0 } else { (1u64 << left) - 1 };
+        }
+        self.cascade(state, max_rounds)
+    }
+
+    /// Like [`Grounded::fire_events`] on `state`, which `cause` produced from a state at an
+    /// event fixed point (any state the search stores), with the same result: only the
+    /// events `cause` (or a firing event) can wake are checked, the others provably change
+    /// nothing (see [`Wakes`]).
+    pub fn fire_events_after(
+        &mut self,
+        state: &mut State,
+        max_rounds: usize,
+        cause: Cause,
+    ) -> Result<(), Failed> {
+        self.dirty.fill(0);
+        let woken = match cause {
+            Cause::Action(i) => self.wakes.actions.get(i),
+            Cause::Wait => Some(&self.wakes.wait),
+        };
+        for &j in woken.into_iter().flatten() {
+            if let Some(w) = self.dirty.get_mut(j as usize / 64) {
+                *w |= 1 << (j % 64);
+            }
+        }
+        self.cascade(state, max_rounds)
+    }
+
+    /// Rounds of the events whose bit is set in `self.dirty`, in id order, until a round
+    /// changes nothing; an event that fires sets the bits of the events it wakes (later
+    /// ones are checked in the same round, earlier ones in the next, as in a full round).
+    fn cascade(&mut self, state: &mut State, max_rounds: usize) -> Result<(), Failed> {
         if self.events.is_empty() {
             return Ok(());
         }
@@ -437,20 +657,38 @@ impl<'g> Engine<'g> {
                 fluents: Vec::new(),
             },
         );
+        let mut dirty = std::mem::take(&mut self.dirty);
         let mut result = Err(Failed::CascadeLimit);
         'rounds: for _ in 0..max_rounds {
             let mut changed = false;
-            for e in &events {
-                if !self.op_holds(e, state) {
-                    continue;
-                }
-                if let Err(f) = self.apply_op(e, state, &mut tmp) {
-                    result = Err(f);
-                    break 'rounds;
-                }
-                if !tmp.same_as(state) {
-                    std::mem::swap(state, &mut tmp);
-                    changed = true;
+            for w in 0..dirty.len() {
+                let mut m = dirty[w];
+                while m != 0 {
+                    let b = m.trailing_zeros();
+                    let i = w * 64 + b as usize;
+                    if let Some(e) = events.get(i) {
+                        if self.op_holds(e, state) {
+                            if let Err(f) = self.apply_op(e, state, &mut tmp) {
+                                result = Err(f);
+                                break 'rounds;
+                            }
+                            if !tmp.same_as(state) {
+                                std::mem::swap(state, &mut tmp);
+                                changed = true;
+                                for &j in self.wakes.events.get(i).into_iter().flatten() {
+                                    if let Some(d) = dirty.get_mut(j as usize / 64) {
+                                        *d |= 1 << (j % 64);
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    // Re-read the word: this event may have woken later ones in it.
+                    m = if b == 63 {
+                        0
+                    } else {
+                        dirty[w] & (!0u64 << (b + 1))
+                    };
                 }
             }
             if !changed {
@@ -460,6 +698,7 @@ impl<'g> Engine<'g> {
         }
         self.events = events;
         self.tmp = tmp;
+        self.dirty = dirty;
         result
     }
 
@@ -476,7 +715,7 @@ impl<'g> Engine<'g> {
                 fluents: Vec::new(),
             },
         );
-        pre.clone_from(state);
+        copy_state(&mut pre, state);
         let mut regs = std::mem::take(&mut self.regs);
         self.active.clear();
         let mut any = false;

@@ -14,7 +14,7 @@
 //! table), checked before each insertion.
 
 use super::heuristic::Heuristic;
-use super::space::{Space, Store, Successor, WAIT};
+use super::space::{Batch, Space, Store, Successor, WAIT};
 use super::{make_plan, Happening, Limit, Outcome, PlanError, PlanOptions, SearchResult, Stats};
 use crate::pddl::ground::{Grounded, State};
 use std::cmp::Ordering;
@@ -105,6 +105,8 @@ struct Search<'a, 'g> {
     stats: Stats,
     start: Instant,
     per_state: usize,
+    /// Successors of the expansion in progress.
+    batch: Batch,
 }
 
 impl Search<'_, '_> {
@@ -188,6 +190,7 @@ pub fn run(
         stats: Stats::default(),
         start: Instant::now(),
         per_state,
+        batch: Batch::default(),
     };
     let outcome = match s.space.initial() {
         None => Outcome::Unsolvable,
@@ -249,18 +252,34 @@ fn expand_into(
         store,
         nodes,
         stats,
+        batch,
         ..
     } = s;
     let limit = s.opts.memory_limit;
-    let failed = space.expand(k, |succ: Successor, st: &State| {
-        stats.generated += 1;
-        if goal.is_some() || out_of_memory {
-            return;
+    batch.clear();
+    let failed = space.expand(k, |succ: Successor, st: &State| batch.push(succ, st));
+    stats.generated += batch.len() as u64;
+    for i in 0..batch.len() {
+        if let Some((succ, st)) = batch.get(i) {
+            let h = store.key_hash(st, succ.k);
+            batch.hashes.push(h);
         }
+    }
+    // A separate loop of independent loads, so that the misses overlap (interleaved with
+    // the long hash computations they would not).
+    let sink = batch
+        .hashes
+        .iter()
+        .fold(0u64, |acc, &h| acc ^ store.touch(h));
+    std::hint::black_box(sink);
+    for (i, &h) in batch.hashes.iter().enumerate() {
+        let Some((succ, st)) = batch.get(i) else {
+            break;
+        };
         // State ids are u32: the id space is a memory limit too.
         if store.len() >= (u32::MAX - 1) as usize {
             out_of_memory = true;
-            return;
+            break;
         }
         if let Some(limit) = limit {
             let used = store.bytes() + NODE_BYTES * nodes.capacity() + ENTRY_BYTES * open_len;
@@ -272,13 +291,13 @@ fn expand_into(
                 };
             if used + grow + ENTRY_BYTES > limit {
                 out_of_memory = true;
-                return;
+                break;
             }
         }
-        let (nid, new) = store.insert(st, succ.k);
+        let (nid, new) = store.insert_hashed(st, succ.k, h);
         if !new {
             stats.duplicates += 1;
-            return;
+            continue;
         }
         nodes.push(Node {
             parent: id,
@@ -287,10 +306,10 @@ fn expand_into(
         });
         if goal_on_generation && g.goal_holds(st) {
             goal = Some(nid);
-            return;
+            break;
         }
         out.push(nid);
-    });
+    }
     s.stats.failed_successors += failed;
     if out_of_memory && goal.is_none() {
         return Err(Limit::Memory);

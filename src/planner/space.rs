@@ -22,7 +22,7 @@
 //! states with equal atoms and fluents have the same futures). The hash is a fixed
 //! multiplicative hash, so lookups are deterministic.
 
-use super::engine::Engine;
+use super::engine::{copy_state, Cause, Engine};
 use crate::pddl::ground::{Grounded, Scratch, State};
 
 /// Marks a wait successor in [`Successor::action`].
@@ -92,6 +92,9 @@ impl<'g> Space<'g> {
 
     /// Call `emit(successor, &state)` for every successor of `self.cur` at time step `k`:
     /// actions in index order, then the wait step. Returns how many successors failed.
+    /// `self.cur` must be an event fixed point (every state [`Space::initial`] returns or
+    /// `expand` emits is one), which lets the cascades check only the events a happening
+    /// can wake ([`Engine::fire_events_after`]).
     pub fn expand(&mut self, k: u64, mut emit: impl FnMut(Successor, &State)) -> u64 {
         let mut failed = 0;
         for i in 0..self.engine.action_count() {
@@ -104,7 +107,7 @@ impl<'g> Space<'g> {
                 .is_err()
                 || self
                     .engine
-                    .fire_events(&mut self.next, self.rounds)
+                    .fire_events_after(&mut self.next, self.rounds, Cause::Action(i))
                     .is_err()
             {
                 failed += 1;
@@ -119,11 +122,11 @@ impl<'g> Space<'g> {
             );
         }
         if self.max_k.is_none_or(|m| k < m) {
-            self.next.clone_from(&self.cur);
+            copy_state(&mut self.next, &self.cur);
             self.engine.step_processes(&mut self.next, self.delta);
             if self
                 .engine
-                .fire_events(&mut self.next, self.rounds)
+                .fire_events_after(&mut self.next, self.rounds, Cause::Wait)
                 .is_err()
             {
                 failed += 1;
@@ -141,6 +144,49 @@ impl<'g> Space<'g> {
     }
 }
 
+/// The successors of one expansion, kept so that they can be hashed and their store
+/// memory touched together before they are inserted. The states are reused buffers, so
+/// collecting allocates only while the largest expansion so far grows.
+#[derive(Default)]
+pub struct Batch {
+    succ: Vec<Successor>,
+    states: Vec<State>,
+    /// Key hashes, filled by the caller.
+    pub hashes: Vec<u64>,
+}
+
+impl Batch {
+    /// Forget the successors (keeping the buffers).
+    pub fn clear(&mut self) {
+        self.succ.clear();
+        self.hashes.clear();
+    }
+
+    /// Append a successor.
+    pub fn push(&mut self, succ: Successor, st: &State) {
+        match self.states.get_mut(self.succ.len()) {
+            Some(slot) => copy_state(slot, st),
+            None => self.states.push(st.clone()),
+        }
+        self.succ.push(succ);
+    }
+
+    /// Number of successors.
+    pub fn len(&self) -> usize {
+        self.succ.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.succ.is_empty()
+    }
+
+    /// Successor `i` in generation order.
+    pub fn get(&self, i: usize) -> Option<(Successor, &State)> {
+        Some((*self.succ.get(i)?, self.states.get(i)?))
+    }
+}
+
 /// Visited states, stored once each, with an open-addressing hash table over their keys.
 pub struct Store {
     atom_words: usize,
@@ -152,11 +198,15 @@ pub struct Store {
     data: Vec<u64>,
     ks: Vec<u64>,
     hashes: Vec<u64>,
-    table: Vec<u32>,
+    /// Slots: the high 32 bits of the state's hash, then its id; probing compares the hash
+    /// bits in the slot itself, so a collision costs no random read of `hashes` (those
+    /// reads were the largest cost of the store on big searches).
+    table: Vec<u64>,
     mask: usize,
 }
 
-const EMPTY: u32 = u32::MAX;
+const EMPTY: u64 = u64::MAX;
+const HASH_BITS: u64 = 0xffff_ffff_0000_0000;
 
 #[inline]
 fn mix(h: u64, w: u64) -> u64 {
@@ -184,13 +234,13 @@ impl Store {
 
     /// Estimated bytes per stored state (data, time, hash, two table slots).
     pub fn bytes_per_state(&self) -> usize {
-        8 * self.words + 8 + 8 + 2 * 4 * 2
+        8 * self.words + 8 + 8 + 2 * 8 * 2
     }
 
     /// Bytes in use (by capacity).
     pub fn bytes(&self) -> usize {
         8 * (self.data.capacity() + self.ks.capacity() + self.hashes.capacity())
-            + 4 * self.table.capacity()
+            + 8 * self.table.capacity()
     }
 
     /// Bytes the next insertion may add: the vectors that are full double, the table
@@ -204,7 +254,7 @@ impl Store {
             b += 16 * self.ks.capacity().max(4);
         }
         if (self.ks.len() + 1) * 2 > self.table.len() {
-            b += 4 * 2 * self.table.len();
+            b += 8 * 2 * self.table.len();
         }
         b
     }
@@ -271,26 +321,56 @@ impl Store {
             return false;
         }
         let (atoms, fluents) = row.split_at(self.atom_words);
+        // Equal bits are equal keys; quantising only where they differ makes the common
+        // exact duplicate a plain comparison.
         atoms == s.atoms.as_slice()
-            && fluents
-                .iter()
-                .zip(&s.fluents)
-                .all(|(&a, &b)| self.quantise(f64::from_bits(a)) == self.quantise(b))
+            && fluents.iter().zip(&s.fluents).all(|(&a, &b)| {
+                a == b.to_bits() || self.quantise(f64::from_bits(a)) == self.quantise(b)
+            })
+    }
+
+    /// The hash [`Store::insert_hashed`] expects for `s` at time step `k`.
+    pub fn key_hash(&self, s: &State, k: u64) -> u64 {
+        self.hash(s, k)
+    }
+
+    /// Read the memory a later insertion of a state with hash `h` will read first (its
+    /// table slot and, on a likely match, the stored row), returning a value to feed to
+    /// `std::hint::black_box`. Touching all successors of an expansion before inserting
+    /// them lets their cache misses overlap instead of being paid one after another (the
+    /// misses were most of the store's time on large searches).
+    pub fn touch(&self, h: u64) -> u64 {
+        let slot = self
+            .table
+            .get((h as usize) & self.mask)
+            .copied()
+            .unwrap_or(EMPTY);
+        if slot != EMPTY && slot & HASH_BITS == h & HASH_BITS {
+            let base = (slot as u32 as usize) * self.words;
+            return slot ^ self.data.get(base).copied().unwrap_or(0);
+        }
+        slot
     }
 
     /// Insert `s` (at time step `k`) unless a duplicate is stored. Returns the state's id and
     /// whether it is new.
     pub fn insert(&mut self, s: &State, k: u64) -> (u32, bool) {
         let h = self.hash(s, k);
+        self.insert_hashed(s, k, h)
+    }
+
+    /// [`Store::insert`] with `h = self.key_hash(s, k)` already computed.
+    pub fn insert_hashed(&mut self, s: &State, k: u64, h: u64) -> (u32, bool) {
+        let tag = h & HASH_BITS;
         let mut i = (h as usize) & self.mask;
         loop {
             let slot = self.table.get(i).copied().unwrap_or(EMPTY);
             if slot == EMPTY {
                 break;
             }
-            let id = slot as usize;
-            if self.hashes.get(id) == Some(&h) && self.same_key(id, s, k) {
-                return (slot, false);
+            let id = slot as u32;
+            if slot & HASH_BITS == tag && self.same_key(id as usize, s, k) {
+                return (id, false);
             }
             i = (i + 1) & self.mask;
         }
@@ -300,7 +380,7 @@ impl Store {
         self.ks.push(k);
         self.hashes.push(h);
         if let Some(slot) = self.table.get_mut(i) {
-            *slot = id;
+            *slot = tag | id as u64;
         }
         if self.ks.len() * 2 > self.table.len() {
             self.grow();
@@ -318,7 +398,7 @@ impl Store {
                 i = (i + 1) & self.mask;
             }
             if let Some(slot) = self.table.get_mut(i) {
-                *slot = id as u32;
+                *slot = (h & HASH_BITS) | id as u64;
             }
         }
     }

@@ -306,10 +306,7 @@ fn overrides_apply_and_are_type_checked() {
 
 #[test]
 fn unbuilt_commands_say_so_with_exit_3() {
-    for args in [
-        vec!["run", "experiments/smoke.yaml"],
-        vec!["report", "results/x"],
-    ] {
+    for args in [vec!["report", "results/x"]] {
         let (code, _, err) = hydra(&args);
         assert_eq!(code, 3, "{args:?}");
         assert!(err.contains("not built yet"), "{err}");

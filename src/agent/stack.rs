@@ -1,0 +1,382 @@
+//! The detect–plan–execute–repair stack of one agent across a campaign (PAPER.tex,
+//! "Agent Architecture"): before a battle it builds its model from the survey and plans a
+//! mission; after the battle it compares what it observed with what its model expected,
+//! declares novelty when C > T and (HYDRA only) repairs its model.
+//!
+//! Invariants: the agent's memory across battles is its model (accepted repairs, R_r) and
+//! its learned location threshold; limits are node and candidate counts, never seconds;
+//! it sees the survey and observations only — the caller runs the simulator.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use crate::config::domain::{Cell, Mmo};
+use crate::config::experiment::{
+    AgentKind, InconsistencySettings, MovementThreshold, PlannerSettings, RepairSettings, Search,
+};
+use crate::pddl::{self, ground::Grounded, GroundOptions};
+use crate::planner::{HeuristicKind, Outcome, PlanOptions, Planner, SearchKind};
+use crate::sim::observation::{
+    AircraftStatus, EntityStatus, Event, Observation, Survey, TerminalObservation,
+};
+
+use super::expect;
+use super::heuristic::MilitaryHeuristic;
+use super::inconsistency::{
+    observed_hp, terminal_score, Breakdown, LocationThreshold, TerminalSummary,
+};
+use super::mission::Mission;
+use super::model::{Model, ZoneKind};
+use super::repair::{self, Repair, RepairLimits};
+
+/// Why the stack cannot run.
+#[derive(Debug, thiserror::Error)]
+pub enum StackError {
+    /// The PDDL+ domain does not read or check.
+    #[error("domain: {0}")]
+    Domain(String),
+    /// A generated problem does not read, check or ground (a bug, reported as a failure).
+    #[error("generated problem: {0}")]
+    Problem(String),
+}
+
+/// The mission chosen for a battle and how it was found.
+#[derive(Debug, Clone)]
+pub struct BattlePlan {
+    /// The model it was planned on.
+    pub model: Model,
+    /// The mission.
+    pub mission: Mission,
+    /// `None`, or why the strike was abandoned (`no_plan`).
+    pub abort_reason: Option<String>,
+    /// Actions of the planner's plan.
+    pub plan_length: u32,
+    /// Planner expansions.
+    pub nodes_expanded: u64,
+    /// Planning wall time, seconds (timings only).
+    pub planning_s: f64,
+}
+
+/// The agent's verdict after a battle.
+#[derive(Debug, Clone)]
+pub struct Verdict {
+    /// C of the model the battle was planned on.
+    pub inconsistency: Breakdown,
+    /// Novelty declared (C > T); always false for the baseline.
+    pub detected: bool,
+    /// The repair searched for, if any.
+    pub repair: Option<Repair>,
+    /// Repair wall time, seconds (timings only).
+    pub repair_s: f64,
+}
+
+/// What the agent gathered while a battle ran.
+#[derive(Debug, Clone, Default)]
+pub struct Watch {
+    releases: BTreeMap<u32, f64>,
+}
+
+impl Watch {
+    /// Records one observation (weapon releases per entity).
+    pub fn see(&mut self, o: &Observation) {
+        if let Observation::Step(s) = o {
+            for e in &s.events {
+                if let Event::WeaponReleased { target, .. } = e {
+                    *self.releases.entry(target.0).or_default() += 1.0;
+                }
+            }
+        }
+    }
+}
+
+/// One agent of a campaign.
+pub struct Agent {
+    kind: AgentKind,
+    domain: pddl::Domain,
+    model: Model,
+    mmos: Vec<Mmo>,
+    inconsistency: InconsistencySettings,
+    planner: PlannerSettings,
+    repair: RepairSettings,
+    tau: LocationThreshold,
+}
+
+impl Agent {
+    /// An agent of `kind` with the domain text, its prior model and the MMO set.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        kind: AgentKind,
+        domain_text: &str,
+        prior: Model,
+        mmos: Vec<Mmo>,
+        inconsistency: InconsistencySettings,
+        movement: MovementThreshold,
+        planner: PlannerSettings,
+        repair: RepairSettings,
+    ) -> Result<Self, StackError> {
+        let domain = pddl::parse_domain(domain_text, "domain.pddl")
+            .map_err(|d| StackError::Domain(d.to_string()))?;
+        let diags = pddl::check::check_domain(&domain, Default::default());
+        if pddl::check::has_errors(&diags) {
+            return Err(StackError::Domain(
+                diags
+                    .iter()
+                    .map(|d| d.to_string())
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            ));
+        }
+        Ok(Agent {
+            kind,
+            domain,
+            model: prior,
+            mmos,
+            inconsistency,
+            planner,
+            repair,
+            tau: LocationThreshold::new(movement),
+        })
+    }
+
+    /// The agent's current model (prior plus accepted repairs).
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Replaces the model (the oracle is handed its model by the runner).
+    pub fn set_model(&mut self, m: Model) {
+        self.model = m;
+    }
+
+    /// The battle's model: the current model with the survey's positions.
+    pub fn model_for(&self, survey: &Survey) -> Model {
+        let mut m = self.model.clone();
+        for e in &mut m.enemies {
+            if let Some(s) = survey.entities.iter().find(|s| s.id == e.id) {
+                e.cell = s.cell;
+                e.destroyed = s.status == EntityStatus::Destroyed;
+            }
+        }
+        m.home = survey.home;
+        m.relay = survey.relay;
+        for (a, s) in m.aircraft.iter_mut().zip(&survey.aircraft) {
+            a.cell = s.cell;
+            a.fuel = f64::from(s.fuel);
+            a.missiles = f64::from(s.missiles);
+            a.weapon_range = s.weapon_range;
+        }
+        m
+    }
+
+    fn ground(&self, m: &Model) -> Result<Grounded, StackError> {
+        let p = pddl::parse_problem(&m.problem("battle"), "battle")
+            .map_err(|d| StackError::Problem(d.to_string()))?;
+        pddl::ground(&self.domain, &p, &GroundOptions::default())
+            .map_err(|d| StackError::Problem(d.to_string()))
+    }
+
+    /// Plans a battle on `m`; a failure or limit of the planner becomes a stay-home mission
+    /// with abort reason `no_plan`, never an error.
+    pub fn plan(&self, m: &Model) -> Result<BattlePlan, StackError> {
+        let start = Instant::now();
+        let p = pddl::parse_problem(&m.problem("battle"), "battle")
+            .map_err(|d| StackError::Problem(d.to_string()))?;
+        let planner = Planner::from_model(&self.domain, &p, &GroundOptions::default())
+            .map_err(|e| StackError::Problem(e.to_string()))?;
+        let opts = PlanOptions {
+            delta: self.planner.delta_t,
+            search: match self.planner.search {
+                Search::Bfs => SearchKind::Bfs,
+                Search::Gbfs => SearchKind::Gbfs,
+                Search::Astar => SearchKind::Astar,
+                Search::Wastar => SearchKind::WeightedAstar(self.planner.weight),
+            },
+            heuristic: HeuristicKind::Hadd,
+            horizon: self.planner.horizon,
+            node_limit: Some(self.planner.max_nodes),
+            time_limit: Some(std::time::Duration::from_secs_f64(self.planner.timeout_s)),
+            memory_limit: Some(self.planner.max_memory_mb.saturating_mul(1 << 20) as usize),
+            ..PlanOptions::default()
+        };
+        let result = match MilitaryHeuristic::new(planner.grounded(), m) {
+            Some(mut h) => planner.plan_with(&opts, &mut h),
+            None => planner.plan(&opts),
+        }
+        .map_err(|e| StackError::Problem(e.to_string()))?;
+        let (mission, abort_reason, plan_length) = match &result.outcome {
+            Outcome::Solved(found) => (
+                Mission::from_plan(&found.plan, m),
+                None,
+                found.actions() as u32,
+            ),
+            _ => (Mission::stay_home(), Some("no_plan".to_string()), 0),
+        };
+        let abort_reason = abort_reason.or_else(|| {
+            (!mission.strikes() && m.enemies.iter().any(|e| e.objective && !e.destroyed))
+                .then(|| "commanded".to_string())
+        });
+        Ok(BattlePlan {
+            model: m.clone(),
+            mission,
+            abort_reason,
+            plan_length,
+            nodes_expanded: result.stats.expanded,
+            planning_s: start.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// What the model `m` expects after flying `mission`.
+    pub fn expected(&self, m: &Model, mission: &Mission) -> Result<TerminalSummary, StackError> {
+        let g = self.ground(m)?;
+        let e = expect::simulate(&g, &mission.timed_plan(m), self.planner.delta_t)
+            .map_err(|e| StackError::Problem(e.to_string()))?;
+        Ok(expect::terminal_summary(&g, &e.terminal, m))
+    }
+
+    /// The observed terminal summary, in the model's entity order.
+    pub fn observed(
+        &self,
+        m: &Model,
+        survey: &Survey,
+        t: &TerminalObservation,
+        watch: &Watch,
+    ) -> TerminalSummary {
+        let aircraft = m
+            .aircraft
+            .iter()
+            .map(|a| {
+                let rec = survey
+                    .aircraft
+                    .iter()
+                    .find(|s| s.id == a.id)
+                    .and_then(|s| t.aircraft.iter().find(|x| x.aircraft == s.aircraft));
+                match rec {
+                    Some(r) => (r.status == AircraftStatus::Destroyed, r.cell),
+                    None => (false, a.cell),
+                }
+            })
+            .collect();
+        let enemy_hp = m
+            .enemies
+            .iter()
+            .map(|e| {
+                let sid = survey
+                    .entities
+                    .iter()
+                    .find(|s| s.id == e.id)
+                    .map(|s| s.entity);
+                let destroyed = sid.is_some_and(|id| {
+                    t.bda
+                        .iter()
+                        .any(|b| b.entity == id && b.status == EntityStatus::Destroyed)
+                });
+                let releases = sid
+                    .and_then(|id| watch.releases.get(&id.0).copied())
+                    .unwrap_or(0.0);
+                observed_hp(destroyed, e.hp, releases)
+            })
+            .collect();
+        TerminalSummary {
+            aircraft,
+            enemy_hp,
+            protected_destroyed: f64::from(t.news.protected_destroyed()),
+            neutrals_destroyed: Vec::new(),
+        }
+    }
+
+    /// Judges a finished battle: C, the verdict, and for HYDRA a repair of the model.
+    pub fn judge(
+        &mut self,
+        plan: &BattlePlan,
+        observed: &TerminalSummary,
+    ) -> Result<Verdict, StackError> {
+        let w = self.inconsistency.weights.clone();
+        let tau = self.tau.tau();
+        let exp = self.expected(&plan.model, &plan.mission)?;
+        let breakdown = terminal_score(observed, &exp, &w, tau);
+        let flagged = breakdown.score > self.inconsistency.threshold;
+        let detected = flagged && self.kind != AgentKind::Baseline;
+        if !flagged {
+            self.tau.learn(breakdown.max_dxy);
+        }
+        if !(detected && self.kind == AgentKind::Hydra) {
+            return Ok(Verdict {
+                inconsistency: breakdown,
+                detected,
+                repair: None,
+                repair_s: 0.0,
+            });
+        }
+        let start = Instant::now();
+        let mut base = plan.model.clone();
+        if breakdown.aircraft_location > 0.0 {
+            // A movement fault: place a zone where the most displaced aircraft ended up,
+            // unless the model already holds one to move (repair memory R_r).
+            if !base
+                .zones
+                .iter()
+                .any(|z| z.active() && z.kind == ZoneKind::Environment)
+            {
+                if let Some(c) = most_displaced(observed, &exp) {
+                    repair::place_zone(
+                        &mut base,
+                        ZoneKind::Environment,
+                        (c.x as f64, c.y as f64),
+                        1.0,
+                    );
+                }
+            }
+        }
+        let aspects = repair::aspects(&self.mmos, &base);
+        let limits = RepairLimits {
+            threshold: self.inconsistency.threshold,
+            budget: self.repair.budget,
+            max_depth: self.repair.max_depth,
+        };
+        let mission = plan.mission.clone();
+        let mut evaluate = |c: &Model| {
+            let exp = self.expected(c, &mission).ok()?;
+            Some(terminal_score(observed, &exp, &w, tau).score)
+        };
+        let mut r = repair::search(&base, &aspects, breakdown.score, limits, &mut evaluate);
+        if base != plan.model {
+            // The placed zone is part of the repair only if the search kept an improvement.
+            if r.accepted {
+                r.mmos.insert(0, "environment_zone placed".to_string());
+            }
+        }
+        if r.accepted {
+            self.model = keep_repairs(&self.model, &r.model);
+        }
+        Ok(Verdict {
+            inconsistency: breakdown,
+            detected,
+            repair: Some(r),
+            repair_s: start.elapsed().as_secs_f64(),
+        })
+    }
+}
+
+/// The repaired battle model's repairable facts carried into the agent's standing model
+/// (positions stay those of the next survey).
+fn keep_repairs(standing: &Model, repaired: &Model) -> Model {
+    let mut m = standing.clone();
+    for (e, r) in m.enemies.iter_mut().zip(&repaired.enemies) {
+        e.hp = r.hp;
+        e.red_weapon_range = r.red_weapon_range;
+        e.no_fire_near = r.no_fire_near;
+    }
+    m.zones = repaired.zones.clone();
+    m.comm_radius = repaired.comm_radius;
+    m.relay_radius = repaired.relay_radius;
+    m
+}
+
+fn most_displaced(obs: &TerminalSummary, exp: &TerminalSummary) -> Option<Cell> {
+    obs.aircraft
+        .iter()
+        .zip(&exp.aircraft)
+        .filter(|(o, _)| !o.0)
+        .max_by(|a, b| a.0 .1.dist(a.1 .1).total_cmp(&b.0 .1.dist(b.1 .1)))
+        .map(|(o, _)| o.1)
+}

@@ -1,0 +1,238 @@
+//! One campaign on the full stack: for each battle, the simulator is reset with the battle's
+//! key and the trial's novelty, the agent plans from the survey, the mission is flown through
+//! the route executor, the agent judges the observation (and HYDRA repairs), and the ground
+//! truth is recorded for the metrics.
+//!
+//! Invariants: the agent receives only the survey, the observations and its own verdicts;
+//! ground truth ([`GroundTruth`]) is read here, after the battle, for the record only; the
+//! novelty instance is drawn once per trial from the trial stream (paired design).
+
+use std::time::Instant;
+
+use super::expand::Run;
+use super::record::{BattleRow, Status, TimingRow};
+use super::run::{CampaignExecutor, CampaignFailure, CampaignOutput};
+use crate::agent::mission::Mission;
+use crate::agent::model::Model;
+use crate::agent::stack::{Agent, Watch};
+use crate::config::experiment::{AgentKind, Fidelity};
+use crate::config::Experiment;
+use crate::rng::BattleKey;
+use crate::sim::grid::Dir8;
+use crate::sim::medium::route::{run_scripted, ScriptedPlan, Shot};
+use crate::sim::medium::MediumSim;
+use crate::sim::observation::Survey;
+use crate::sim::truth::{AbortReason, Fate, GroundTruth, NoveltyEffect, NoveltyInstance};
+use crate::sim::{AgentView, Simulator};
+
+/// Runs campaigns on the simulators with the agent stack.
+pub struct StackExecutor {
+    domain_text: String,
+}
+
+impl StackExecutor {
+    /// An executor for an experiment: reads the domain's PDDL+ file.
+    pub fn new(exp: &Experiment) -> Result<Self, String> {
+        let path = &exp.domain.pddl_path;
+        let domain_text =
+            std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(StackExecutor { domain_text })
+    }
+}
+
+fn fail(partial: &CampaignOutput, error: impl Into<String>) -> CampaignFailure {
+    CampaignFailure {
+        partial: partial.clone(),
+        error: error.into(),
+    }
+}
+
+/// The mission as the MF route executor's scripted plan.
+fn scripted(mission: &Mission, survey: &Survey, model: &Model) -> ScriptedPlan {
+    let moves = mission
+        .route
+        .iter()
+        .filter_map(|d| Dir8::parse(&d.to_ascii_uppercase()))
+        .collect();
+    let shots = mission
+        .shots
+        .iter()
+        .filter_map(|(a, e)| {
+            let id = &model.aircraft.get(*a)?.id;
+            let shooter = survey.aircraft.iter().find(|s| &s.id == id)?.aircraft;
+            let target = survey.entities.iter().find(|s| &s.id == e)?.entity;
+            Some(Shot { shooter, target })
+        })
+        .collect();
+    ScriptedPlan {
+        moves,
+        shots,
+        relay: None,
+    }
+}
+
+/// The oracle's model: the prior with the true novelty's effect written in, for the effects
+/// the domain can express (an upper bound for the reports).
+fn oracle_model(prior: &Model, n: &NoveltyInstance, collateral: i64) -> Model {
+    let mut m = prior.clone();
+    match &n.effect {
+        NoveltyEffect::SamRange { sam, delta } => {
+            if let Some(e) = m.enemies.iter_mut().find(|e| &e.id == sam) {
+                e.red_weapon_range += delta;
+            }
+        }
+        NoveltyEffect::TargetHardening { target, delta_hp } => {
+            if let Some(e) = m.enemies.iter_mut().find(|e| &e.id == target) {
+                e.hp += *delta_hp as f64;
+            }
+        }
+        NoveltyEffect::HiddenProtected { cells } => {
+            for e in &mut m.enemies {
+                if cells.iter().any(|c| c.chebyshev(e.cell) <= collateral) {
+                    e.no_fire_near = true;
+                }
+            }
+        }
+        _ => {}
+    }
+    m
+}
+
+fn abort_name(a: AbortReason) -> &'static str {
+    match a {
+        AbortReason::Commanded => "commanded",
+        AbortReason::LostLink => "lost_link",
+        AbortReason::Bingo => "bingo",
+        AbortReason::FireFailed => "fire_failed",
+        AbortReason::FuelOut => "fuel_out",
+    }
+}
+
+impl CampaignExecutor for StackExecutor {
+    fn run_campaign(&self, exp: &Experiment, run: &Run) -> Result<CampaignOutput, CampaignFailure> {
+        let mut out = CampaignOutput {
+            battles: Vec::new(),
+            timings: Vec::new(),
+        };
+        if run.fidelity == Fidelity::High {
+            return Err(fail(&out, "the high-fidelity execution engine (waypoints, fire and return commands) is not built yet"));
+        }
+        let scenario = &exp.domain.scenario;
+        let preset = &exp.domain.medium;
+        let f = &exp.file;
+        let entry = exp
+            .novelties
+            .iter()
+            .find(|n| n.name == run.novelty)
+            .ok_or_else(|| {
+                fail(
+                    &out,
+                    format!("novelty `{}` is not in the experiment", run.novelty),
+                )
+            })?;
+        let instance = match &entry.novelty {
+            Some(n) => Some(
+                crate::novelty::instantiate(n, scenario, f.seed, run.trial)
+                    .map_err(|e| fail(&out, e.to_string()))?,
+            ),
+            None => None,
+        };
+        let prior = Model::from_scenario(scenario, preset.fire.collateral_chebyshev, 2)
+            .with_comms(preset.comms.home_radius, preset.comms.relay_radius);
+        let mut agent = Agent::new(
+            run.agent,
+            &self.domain_text,
+            prior.clone(),
+            exp.mmos.clone(),
+            f.inconsistency.clone(),
+            f.inconsistency.movement.medium,
+            f.planner.clone(),
+            f.repair.clone(),
+        )
+        .map_err(|e| fail(&out, e.to_string()))?;
+        let mut sim = MediumSim::new(preset.clone());
+        for battle in 0..f.battles {
+            let started = Instant::now();
+            let key = BattleKey {
+                seed: f.seed,
+                trial: run.trial,
+                battle,
+            };
+            let active = instance.as_ref().is_some_and(|n| n.active_in(battle));
+            if run.agent == AgentKind::Oracle {
+                agent.set_model(match (&instance, active) {
+                    (Some(n), true) => oracle_model(&prior, n, preset.fire.collateral_chebyshev),
+                    _ => prior.clone(),
+                });
+            }
+            let survey = sim.reset(key, scenario, instance.as_ref());
+            let m = agent.model_for(&survey);
+            let plan = agent
+                .plan(&m)
+                .map_err(|e| fail(&out, format!("battle {battle}: {e}")))?;
+            let script = scripted(&plan.mission, &survey, &m);
+            let mut watch = Watch::default();
+            let terminal = {
+                let mut view = AgentView::new(&mut sim);
+                run_scripted(
+                    &mut view,
+                    &survey,
+                    &script,
+                    preset.fire.retry_ticks,
+                    &mut |o| watch.see(o),
+                )
+            };
+            let observed = agent.observed(&m, &survey, &terminal, &watch);
+            let verdict = agent
+                .judge(&plan, &observed)
+                .map_err(|e| fail(&out, format!("battle {battle}: {e}")))?;
+            let truth = sim.outcome();
+            let repair = verdict.repair.as_ref();
+            let accepted = repair.is_some_and(|r| r.accepted);
+            let aircraft_abort = truth.aircraft.iter().find_map(|a| a.abort).map(abort_name);
+            out.battles.push(BattleRow {
+                run_id: run.id.0.clone(),
+                experiment: f.name.clone(),
+                fidelity: run.fidelity.name().into(),
+                agent: run.agent.name().into(),
+                novelty: run.novelty.clone(),
+                novelty_class: run.class.clone(),
+                novelty_strength: instance.as_ref().map(|n| n.strength),
+                novelty_applied: instance.as_ref().map(|n| n.applied),
+                t_n: instance.as_ref().map(|n| n.onset),
+                trial: run.trial,
+                battle,
+                seed: run.trial_seed,
+                novelty_active: active,
+                detected: verdict.detected,
+                inconsistency: Some(verdict.inconsistency.score),
+                repaired: accepted,
+                repair_mmos: repair.filter(|r| r.accepted).map(|r| r.mmos.join("; ")),
+                repair_candidates: repair.map_or(0, |r| r.candidates),
+                target_destroyed: truth.target_destroyed,
+                aircraft_survived: truth
+                    .aircraft
+                    .iter()
+                    .all(|a| !matches!(a.fate, Fate::Destroyed { .. })),
+                no_fire_entity_destroyed: !truth.protected_destroyed.is_empty(),
+                aborted: plan.abort_reason.is_some() || aircraft_abort.is_some(),
+                abort_reason: plan
+                    .abort_reason
+                    .clone()
+                    .or_else(|| aircraft_abort.map(str::to_string)),
+                plan_length: plan.plan_length,
+                nodes_expanded: plan.nodes_expanded,
+                status: Status::Ok,
+                error: None,
+            });
+            out.timings.push(TimingRow {
+                run_id: run.id.0.clone(),
+                battle,
+                planning_s: plan.planning_s,
+                repair_s: verdict.repair_s,
+                battle_s: started.elapsed().as_secs_f64(),
+            });
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,309 @@
+//! High-fidelity physics components (SIMULATION.md §4): Swerling I detection, the α-β
+//! tracker, the exact OU gust step, the Rankine vortex, the SAM launch computer, the
+//! proportional-navigation missile and the weapon impact error. Pure functions of their
+//! inputs and an explicit [`Rng`]; the battle loop composes them.
+//!
+//! Invariants: SI units (m, s, rad); `libm` for transcendental functions; no `mul_add`;
+//! every parameter comes from the [`HighPreset`](crate::config::fidelity::HighPreset).
+
+use crate::config::fidelity::{HighSam, Missile, Radar, Vortex, Weapon};
+use crate::rng::Rng;
+
+/// A 2-D vector (m or m/s).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct V2 {
+    /// East.
+    pub x: f64,
+    /// North.
+    pub y: f64,
+}
+
+impl V2 {
+    /// A vector.
+    pub const fn new(x: f64, y: f64) -> Self {
+        V2 { x, y }
+    }
+    /// Sum.
+    pub fn plus(self, o: V2) -> V2 {
+        V2::new(self.x + o.x, self.y + o.y)
+    }
+    /// Difference.
+    pub fn minus(self, o: V2) -> V2 {
+        V2::new(self.x - o.x, self.y - o.y)
+    }
+    /// Scaled.
+    pub fn scale(self, k: f64) -> V2 {
+        V2::new(self.x * k, self.y * k)
+    }
+    /// Dot product.
+    pub fn dot(self, o: V2) -> f64 {
+        self.x * o.x + self.y * o.y
+    }
+    /// z of the cross product.
+    pub fn cross(self, o: V2) -> f64 {
+        self.x * o.y - self.y * o.x
+    }
+    /// Length.
+    pub fn norm(self) -> f64 {
+        libm::sqrt(self.dot(self))
+    }
+    /// Unit vector at angle `a` from +x, counter-clockwise.
+    pub fn polar(a: f64) -> V2 {
+        let (s, c) = libm::sincos(a);
+        V2::new(c, s)
+    }
+}
+
+/// Wraps an angle to (−π, π].
+pub fn wrap(a: f64) -> f64 {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let mut x = a - two_pi * libm::floor(a / two_pi);
+    if x > std::f64::consts::PI {
+        x -= two_pi;
+    }
+    x
+}
+
+/// `SNR(R) = SNR₀ (σ/σ₀)(R₀/R)⁴ 10^{b/10}`.
+pub fn snr(snr0: f64, rcs: f64, rcs0: f64, r0: f64, range: f64, bias_db: f64) -> f64 {
+    let q = r0 / range.max(1.0);
+    snr0 * (rcs / rcs0) * q * q * q * q * libm::pow(10.0, bias_db / 10.0)
+}
+
+/// Swerling I: `P_d = P_fa^{1/(1+SNR)}`.
+pub fn detection_probability(pfa: f64, snr: f64) -> f64 {
+    libm::pow(pfa, 1.0 / (1.0 + snr))
+}
+
+/// The SAM radar's P_d at `range` (no bias).
+pub fn sam_radar_pd(r: &Radar, range: f64, bias_db: f64) -> f64 {
+    detection_probability(
+        r.false_alarm,
+        snr(
+            r.snr0,
+            r.rcs_m2,
+            r.reference_rcs_m2,
+            r.reference_range_m,
+            range,
+            bias_db,
+        ),
+    )
+}
+
+/// An α-β track filter (per axis), updated at scan times. Start-up uses the
+/// least-squares gains `α_k = 2(2k−1)/(k(k+1))`, `β_k = 6/(k(k+1))` for the k-th
+/// measurement until they fall to the steady (α, β): a zero initial velocity, or a raw
+/// two-point velocity, would mislead the launch computer for many scans.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AlphaBeta {
+    /// Estimated position.
+    pub pos: V2,
+    /// Estimated velocity.
+    pub vel: V2,
+    /// Measurements absorbed.
+    pub hits: u32,
+}
+
+impl AlphaBeta {
+    /// Predicts `dt` ahead and corrects with measurement `z`.
+    pub fn update(&mut self, z: V2, dt: f64, alpha: f64, beta: f64) {
+        self.hits = self.hits.saturating_add(1);
+        if self.hits == 1 {
+            self.pos = z;
+            self.vel = V2::default();
+            return;
+        }
+        let k = f64::from(self.hits);
+        let a = alpha.max(2.0 * (2.0 * k - 1.0) / (k * (k + 1.0)));
+        let b = beta.max(6.0 / (k * (k + 1.0)));
+        let pred = self.pos.plus(self.vel.scale(dt));
+        let r = z.minus(pred);
+        self.pos = pred.plus(r.scale(a));
+        self.vel = self.vel.plus(r.scale(b / dt));
+    }
+
+    /// Whether the filter holds a velocity estimate.
+    pub fn ready(&self) -> bool {
+        self.hits >= 2
+    }
+}
+
+/// The exact OU step: `g' = g e^{−Δ/τ} + σ √(1 − e^{−2Δ/τ}) ξ`.
+pub fn ou_step(g: f64, sigma: f64, tau: f64, delta: f64, rng: &mut Rng) -> f64 {
+    let a = libm::exp(-delta / tau);
+    g * a + sigma * libm::sqrt(1.0 - a * a) * rng.standard_normal()
+}
+
+/// Rankine vortex wind at offset `d` from the centre with core radius `rc`: tangential
+/// (counter-clockwise) `V_max r/r_c` inside, `V_max r_c/r` outside, radial inflow
+/// `−inflow·v_θ`, tapered linearly to 0 over `[taper_start, taper_end]·r_c`.
+pub fn rankine(v: &Vortex, rc: f64, d: V2) -> V2 {
+    let r = d.norm();
+    if r <= 0.0 || rc <= 0.0 {
+        return V2::default();
+    }
+    let mut vt = if r <= rc {
+        v.max_speed_mps * r / rc
+    } else {
+        v.max_speed_mps * rc / r
+    };
+    let (a, b) = (v.taper_start * rc, v.taper_end * rc);
+    if r >= b {
+        vt = 0.0;
+    } else if r > a {
+        vt *= (b - r) / (b - a);
+    }
+    let radial = d.scale(1.0 / r);
+    let tangential = V2::new(-radial.y, radial.x);
+    tangential.scale(vt).plus(radial.scale(-v.inflow * vt))
+}
+
+/// The launch computer's predicted intercept time `t*`, if one exists (SIMULATION.md §4):
+/// `a = v·v − V_m²`, `b = 2(r·v + V_m² t₀)`, `c = r·r − V_m² t₀²`.
+pub fn intercept_time(s: &HighSam, r: V2, v: V2) -> Option<f64> {
+    let vm2 = s.missile_speed_mps * s.missile_speed_mps;
+    let t0 = s.flyout_delay_s;
+    let a = v.dot(v) - vm2;
+    let b = 2.0 * (r.dot(v) + vm2 * t0);
+    let c = r.dot(r) - vm2 * t0 * t0;
+    let disc = b * b - 4.0 * a * c;
+    if a >= 0.0 || disc < 0.0 {
+        return None;
+    }
+    let t = (-b - libm::sqrt(disc)) / (2.0 * a);
+    (t > 0.0).then_some(t)
+}
+
+/// The launch rule: track age, predicted intercept inside `R_max`, `t* ≤ t_fmax`.
+pub fn launch_ok(s: &HighSam, track_age: f64, react: f64, rel: V2, vel: V2) -> Option<f64> {
+    if track_age < react {
+        return None;
+    }
+    let t = intercept_time(s, rel, vel)?;
+    let t_fmax = s.max_range_m / s.missile_speed_mps + s.flyout_margin_s;
+    let p = rel.plus(vel.scale(t));
+    (p.norm() <= s.max_range_m && t <= t_fmax).then_some(t)
+}
+
+/// A SAM missile in flight (proportional navigation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MissileState {
+    /// Position.
+    pub pos: V2,
+    /// Heading, rad.
+    pub heading: f64,
+    /// Time since launch, s.
+    pub age: f64,
+    /// Previous line-of-sight angle.
+    pub los: f64,
+    /// Previous range to the target.
+    pub range: f64,
+    /// Launch site.
+    pub site: V2,
+}
+
+impl MissileState {
+    /// A missile launched from `site` toward `aim`.
+    pub fn launch(site: V2, aim: V2, target: V2) -> Self {
+        let d = aim.minus(site);
+        let t = target.minus(site);
+        MissileState {
+            pos: site,
+            heading: libm::atan2(d.y, d.x),
+            age: 0.0,
+            los: libm::atan2(t.y, t.x),
+            range: t.norm(),
+            site,
+        }
+    }
+
+    /// Speed at its age: boost linearly to V_m over `boost_s` (SIMULATION.md §4).
+    pub fn speed(&self, s: &HighSam) -> f64 {
+        s.missile_speed_mps * (self.age / s.boost_s).min(1.0)
+    }
+}
+
+/// A closest approach: miss distance and the point where it happened.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cpa {
+    /// Miss distance, m.
+    pub d_min: f64,
+    /// Missile position at closest approach.
+    pub point: V2,
+}
+
+/// Advances a missile one step against a target at `tp` moving at `tv`; returns the closest
+/// approach when the range rate turns positive or the flight time runs out. `d_min` comes
+/// from linear relative motion within the step.
+pub fn missile_step(
+    m: &mut MissileState,
+    s: &HighSam,
+    mp: &Missile,
+    g: f64,
+    tp: V2,
+    tv: V2,
+    dt: f64,
+) -> Option<Cpa> {
+    let rel0 = tp.minus(m.pos);
+    let los = libm::atan2(rel0.y, rel0.x);
+    let v = m.speed(s);
+    let vm = V2::polar(m.heading).scale(v);
+    let closing = -(tv.minus(vm)).dot(rel0) / rel0.norm().max(1e-9);
+    let los_rate = if m.age > 0.0 {
+        wrap(los - m.los) / dt
+    } else {
+        0.0
+    };
+    let a_max = mp.max_accel_g * g;
+    let a = (mp.nav_constant * closing.max(0.0) * los_rate).clamp(-a_max, a_max);
+    if v > 1.0 {
+        m.heading = wrap(m.heading + a / v * dt);
+    }
+    m.los = los;
+    m.age += dt;
+    let v1 = m.speed(s);
+    let vm1 = V2::polar(m.heading).scale(v1);
+    let start = m.pos;
+    m.pos = m.pos.plus(vm1.scale(dt));
+    // Linear relative motion over the step: rel(τ) = rel0 + (tv − vm1) τ, τ ∈ [0, dt].
+    let dv = tv.minus(vm1);
+    let tau = if dv.dot(dv) > 0.0 {
+        (-(rel0.dot(dv)) / dv.dot(dv)).clamp(0.0, dt)
+    } else {
+        0.0
+    };
+    let rel_min = rel0.plus(dv.scale(tau));
+    let t_fmax = s.max_range_m / s.missile_speed_mps + s.flyout_margin_s;
+    m.range = rel0.plus(dv.scale(dt)).norm();
+    // Closest approach: the range rate turns positive within the step (after the boost,
+    // when a slow missile may still be outrun), or the flight time runs out.
+    if (tau < dt && m.age > s.boost_s) || m.age >= t_fmax {
+        return Some(Cpa {
+            d_min: rel_min.norm(),
+            point: start.plus(vm1.scale(tau)),
+        });
+    }
+    None
+}
+
+/// `Pk = pk·g_R·g_M` (SIMULATION.md §4).
+pub fn missile_pk(mp: &Missile, s: &HighSam, cpa_point: V2, site: V2, load_factor: f64) -> f64 {
+    let rho = cpa_point.minus(site).norm() / s.max_range_m;
+    let g_r = 1.0
+        - mp.range_falloff
+            * ((rho - mp.range_falloff_start) / (1.0 - mp.range_falloff_start)).clamp(0.0, 1.0);
+    let g_m = 1.0 - mp.maneuver_falloff * (load_factor - 1.0).clamp(0.0, 1.0);
+    mp.pk * g_r * g_m
+}
+
+/// The guidance error of one release: circular normal with σ_e = CEP/1.1774 per axis.
+pub fn guidance_error(w: &Weapon, degraded: bool, rng: &mut Rng) -> V2 {
+    let cep = if degraded {
+        w.gps_degraded_cep_m
+    } else {
+        w.cep_m
+    };
+    // CEP = σ √(2 ln 2) = 1.1774 σ for a circular normal.
+    let sigma = cep / libm::sqrt(2.0 * libm::log(2.0));
+    V2::new(rng.normal(0.0, sigma), rng.normal(0.0, sigma))
+}
