@@ -122,6 +122,7 @@ translation:
   uav_speed_mps: 170.0
   uav_orbit_m: 3000.0
 engagers:
+  patrol_speed_mps: 250.0    # MF: 1 cell/tick, as fast as the strike aircraft
   patrol_range_m: 20000.0
   patrol_pk: 0.6
   advanced_range_m: 25000.0
