@@ -209,6 +209,7 @@ impl CampaignExecutor for StackExecutor {
                 repaired: accepted,
                 repair_mmos: repair.filter(|r| r.accepted).map(|r| r.mmos.join("; ")),
                 repair_candidates: repair.map_or(0, |r| r.candidates),
+                inconsistency_after_repair: repair.filter(|r| r.accepted).map(|r| r.after),
                 target_destroyed: truth.target_destroyed,
                 aircraft_survived: truth
                     .aircraft

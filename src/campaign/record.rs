@@ -65,6 +65,9 @@ pub struct BattleRow {
     pub repair_mmos: Option<String>,
     /// Candidate models evaluated by the repair.
     pub repair_candidates: u32,
+    /// The inconsistency of this battle under the repaired model (repair's "current
+    /// battle" performance), when a repair was accepted.
+    pub inconsistency_after_repair: Option<f64>,
     /// The target was destroyed.
     pub target_destroyed: bool,
     /// Every friendly aircraft survived.

@@ -435,6 +435,7 @@ pub fn failed_row(exp: &Experiment, run: &Run, battle: u32, error: &str) -> Batt
         repaired: false,
         repair_mmos: None,
         repair_candidates: 0,
+        inconsistency_after_repair: None,
         target_destroyed: false,
         aircraft_survived: false,
         no_fire_entity_destroyed: false,

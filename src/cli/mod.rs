@@ -1,7 +1,7 @@
 //! The command line: argument parsing (clap) and the subcommands' thin drivers.
 //!
 //! Invariant: this is the only module that prints or chooses exit codes. Exit codes:
-//! 0 success, 1 a run failed, 2 bad input (configuration, arguments), 3 not built yet.
+//! 0 success, 1 a run failed, 2 bad input (configuration, arguments).
 
 mod expand;
 mod plan;
@@ -19,8 +19,6 @@ pub const EXIT_OK: i32 = 0;
 pub const EXIT_FAILED: i32 = 1;
 /// Bad input: configuration or arguments.
 pub const EXIT_BAD_INPUT: i32 = 2;
-/// The subcommand exists but is not built yet.
-pub const EXIT_NOT_BUILT: i32 = 3;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -207,7 +205,18 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             out,
             err,
         ),
-        Command::Report { .. } => not_built(err, "report", "the report writer"),
+        Command::Report { dir } => {
+            match crate::report::markdown::write_report(&dir, "hydra-exp report") {
+                Ok(()) => {
+                    let _ = writeln!(out, "wrote {}", dir.join("report.md").display());
+                    EXIT_OK
+                }
+                Err(e) => {
+                    let _ = writeln!(err, "error: {e}");
+                    EXIT_BAD_INPUT
+                }
+            }
+        }
         Command::Plan {
             domain,
             problem,
@@ -266,12 +275,4 @@ fn merge(
             EXIT_BAD_INPUT
         }
     }
-}
-
-fn not_built(err: &mut dyn Write, name: &str, what: &str) -> i32 {
-    let _ = writeln!(
-        err,
-        "hydra-exp {name}: not built yet ({what}). Nothing was run. `validate` and `expand` work today."
-    );
-    EXIT_NOT_BUILT
 }

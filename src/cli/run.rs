@@ -139,6 +139,13 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 },
                 dir.display()
             );
+            if s.not_started == 0 && opts.shard.is_none() {
+                if let Err(e) = crate::report::markdown::write_report(&dir, &exp.file.name) {
+                    let _ = writeln!(err, "error: report: {e}");
+                    return super::EXIT_FAILED;
+                }
+                let _ = writeln!(out, "report: {}", dir.join("report.md").display());
+            }
             if s.failed > 0 || s.not_started > 0 {
                 super::EXIT_FAILED
             } else {

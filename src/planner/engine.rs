@@ -45,16 +45,30 @@ enum Key {
     Neg(u32),
 }
 
+/// A straight-line program. After [`Prog::layout`], its instructions are the constants,
+/// then the fluent loads, then the arithmetic (any topological order is valid, since
+/// constants and loads depend on nothing), so that [`Prog::run`] fills the first two parts
+/// with a copy and a gather instead of dispatching on every instruction.
 #[derive(Debug, Clone, Default)]
 pub(super) struct Prog {
     pub(super) instrs: Vec<Instr>,
+    /// Values of the leading `Const` instructions.
+    consts: Vec<f64>,
+    /// Fluents of the `Fluent` instructions that follow them.
+    loads: Vec<u32>,
 }
 
 impl Prog {
     #[inline]
     fn run(&self, s: &State, dt: f64, regs: &mut Vec<f64>) {
         regs.clear();
-        for ins in &self.instrs {
+        regs.extend_from_slice(&self.consts);
+        regs.extend(self.loads.iter().map(|&f| s.fluent(f)));
+        let rest = self
+            .instrs
+            .get(self.consts.len() + self.loads.len()..)
+            .unwrap_or(&[]);
+        for ins in rest {
             // Operand registers are always earlier instructions (construction invariant),
             // so indexing cannot fail.
             let v = match *ins {
@@ -69,6 +83,70 @@ impl Prog {
             };
             regs.push(v);
         }
+    }
+
+    /// Reorder into constants, loads, arithmetic (keeping the arithmetic's order) and
+    /// return the map from old to new register numbers.
+    fn layout(&mut self) -> Vec<u32> {
+        let n = self.instrs.len();
+        let class = |i: &Instr| match i {
+            Instr::Const(_) => 0,
+            Instr::Fluent(_) => 1,
+            _ => 2,
+        };
+        let mut order: Vec<usize> = (0..n).collect();
+        // Stable, so each class keeps its order and the arithmetic stays topological.
+        order.sort_by_key(|&i| self.instrs.get(i).map_or(2, class));
+        let mut map = vec![0u32; n];
+        for (new, &old) in order.iter().enumerate() {
+            if let Some(m) = map.get_mut(old) {
+                *m = new as u32;
+            }
+        }
+        let m = |r: u32| map.get(r as usize).copied().unwrap_or(r);
+        let instrs: Vec<Instr> = order
+            .iter()
+            .filter_map(|&i| self.instrs.get(i).copied())
+            .map(|ins| match ins {
+                Instr::Add(a, b) => Instr::Add(m(a), m(b)),
+                Instr::Sub(a, b) => Instr::Sub(m(a), m(b)),
+                Instr::Mul(a, b) => Instr::Mul(m(a), m(b)),
+                Instr::Div(a, b) => Instr::Div(m(a), m(b)),
+                Instr::Neg(a) => Instr::Neg(m(a)),
+                other => other,
+            })
+            .collect();
+        self.consts = instrs
+            .iter()
+            .map_while(|i| match i {
+                Instr::Const(c) => Some(*c),
+                _ => None,
+            })
+            .collect();
+        self.loads = instrs
+            .iter()
+            .skip(self.consts.len())
+            .map_while(|i| match i {
+                Instr::Fluent(f) => Some(*f),
+                _ => None,
+            })
+            .collect();
+        self.instrs = instrs;
+        map
+    }
+}
+
+fn remap_cond(c: &mut CCond, map: &[u32]) {
+    let m = |r: u32| map.get(r as usize).copied().unwrap_or(r);
+    for (_, l, r) in &mut c.cmps {
+        *l = m(*l);
+        *r = m(*r);
+    }
+}
+
+fn remap_effect(e: &mut CEff, map: &[u32]) {
+    for (_, _, r) in &mut e.numeric {
+        *r = map.get(*r as usize).copied().unwrap_or(*r);
     }
 }
 
@@ -221,15 +299,22 @@ pub(super) fn compile_all(g: &Grounded) -> Vec<COp> {
 
 fn compile_op(g: &Grounded, op: &GroundOperator) -> COp {
     let mut b = Builder::new(g);
-    let pre = b.cond(&op.precondition);
-    let pre_prog = std::mem::take(&mut b.prog);
+    let mut pre = b.cond(&op.precondition);
+    let mut pre_prog = std::mem::take(&mut b.prog);
+    remap_cond(&mut pre, &pre_prog.layout());
     let mut b = Builder::new(g);
-    let effect = b.effect(&op.effect);
-    let conditional = op
+    let mut effect = b.effect(&op.effect);
+    let mut conditional: Vec<(CCond, CEff)> = op
         .conditional
         .iter()
         .map(|c| (b.cond(&c.condition), b.effect(&c.effect)))
         .collect();
+    let map = b.prog.layout();
+    remap_effect(&mut effect, &map);
+    for (c, e) in &mut conditional {
+        remap_cond(c, &map);
+        remap_effect(e, &map);
+    }
     let has_other = !op.effect.add.is_empty()
         || !op.effect.del.is_empty()
         || op
@@ -334,7 +419,8 @@ fn cond_reads(g: &Grounded, c: &CCond, fp: &mut Footprint) {
 fn effect_writes(e: &CEff, fp: &mut Footprint) {
     fp.writes_atoms.extend(&e.add);
     fp.writes_atoms.extend(&e.del);
-    fp.writes_fluents.extend(e.numeric.iter().map(|&(f, _, _)| f));
+    fp.writes_fluents
+        .extend(e.numeric.iter().map(|&(f, _, _)| f));
 }
 
 fn footprint(g: &Grounded, op: &COp) -> Footprint {
@@ -787,12 +873,14 @@ pub fn cross_check(g: &Grounded, delta: f64, max_states: usize) -> Result<usize,
     let mut seen = std::collections::HashSet::new();
     let mut compared = 0;
     let mut visited = 0;
-    let (mut a, mut b) = (g.init.clone(), g.init.clone());
+    let (mut a, mut b, mut c) = (g.init.clone(), g.init.clone(), g.init.clone());
     while let Some(s) = queue.pop_front() {
         visited += 1;
         if visited > max_states {
             break;
         }
+        // Only the initial state, when its own cascade failed, is not an event fixed point.
+        let fixed = lib0 || visited > 1;
         for (i, op) in g.actions.iter().enumerate() {
             let hl = g.holds(&op.precondition, &s);
             if hl != engine.action_holds(i, &s) {
@@ -807,6 +895,17 @@ pub fn cross_check(g: &Grounded, delta: f64, max_states: usize) -> Result<usize,
                 && engine.fire_events(&mut b, rounds).is_ok();
             if rl != re || (rl && !a.same_as(&b)) {
                 return Err(format!("successor by {} differs", op.display_name()));
+            }
+            // Every queued state is an event fixed point, as in the search.
+            let rw = engine.apply_action(i, &s, &mut c).is_ok()
+                && engine
+                    .fire_events_after(&mut c, rounds, Cause::Action(i))
+                    .is_ok();
+            if fixed && (rl != rw || (rl && !a.same_as(&c))) {
+                return Err(format!(
+                    "successor by {} differs with woken events only",
+                    op.display_name()
+                ));
             }
             compared += 1;
             if rl
@@ -825,10 +924,17 @@ pub fn cross_check(g: &Grounded, delta: f64, max_states: usize) -> Result<usize,
         if !a.same_as(&b) {
             return Err("process step differs".to_string());
         }
+        c.clone_from(&b);
         let rl = g.fire_events(&mut a, rounds, &mut scratch).is_ok();
         let re = engine.fire_events(&mut b, rounds).is_ok();
         if rl != re || (rl && !a.same_as(&b)) {
             return Err("events after the process step differ".to_string());
+        }
+        let rw = engine
+            .fire_events_after(&mut c, rounds, Cause::Wait)
+            .is_ok();
+        if fixed && (rl != rw || (rl && !a.same_as(&c))) {
+            return Err("events after the process step differ with woken events only".into());
         }
         compared += 1;
         if rl

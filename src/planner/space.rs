@@ -296,12 +296,24 @@ impl Store {
     }
 
     fn hash(&self, s: &State, k: u64) -> u64 {
+        // Four independent lanes over the fluents: one chain of multiplications was
+        // latency-bound (each `mix` waits for the previous one).
+        let mut lanes = [0u64; 4];
+        let mut chunks = s.fluents.chunks_exact(4);
+        for c in &mut chunks {
+            for (l, &v) in lanes.iter_mut().zip(c) {
+                *l = mix(*l, self.quantise(v));
+            }
+        }
+        for (l, &v) in lanes.iter_mut().zip(chunks.remainder()) {
+            *l = mix(*l, self.quantise(v));
+        }
         let mut h = 0u64;
         for &w in &s.atoms {
             h = mix(h, w);
         }
-        for &v in &s.fluents {
-            h = mix(h, self.quantise(v));
+        for l in lanes {
+            h = mix(h, l);
         }
         if self.timed {
             h = mix(h, k);

@@ -1,3 +1,4 @@
 //! Reports and result files: the only module that knows Parquet (and, later, Markdown).
 
+pub mod markdown;
 pub mod parquet;

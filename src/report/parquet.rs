@@ -105,6 +105,12 @@ pub fn battles_frame(rows: &[BattleRow]) -> PolarsResult<DataFrame> {
                 .map(|r| r.repair_candidates)
                 .collect::<Vec<u32>>(),
         ),
+        col(
+            "inconsistency_after_repair",
+            rows.iter()
+                .map(|r| r.inconsistency_after_repair)
+                .collect::<Vec<Option<f64>>>(),
+        ),
         col("target_destroyed", b(|r| r.target_destroyed)),
         col("aircraft_survived", b(|r| r.aircraft_survived)),
         col(
@@ -247,13 +253,14 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
         u32s("battle")?,
         u64s("seed")?,
     );
-    let (active, detected, inconsistency, repaired, mmos, candidates) = (
+    let (active, detected, inconsistency, repaired, mmos, candidates, after) = (
         bools("novelty_active")?,
         bools("detected")?,
         f64s("inconsistency")?,
         bools("repaired")?,
         strs("repair_mmos")?,
         u32s("repair_candidates")?,
+        f64s("inconsistency_after_repair")?,
     );
     let (target, survived, nfe, aborted, reason, plan_length, nodes, status, error) = (
         bools("target_destroyed")?,
@@ -291,6 +298,7 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
             repaired: repaired[i].unwrap_or_default(),
             repair_mmos: mmos[i].clone(),
             repair_candidates: candidates[i].unwrap_or_default(),
+            inconsistency_after_repair: after[i],
             target_destroyed: target[i].unwrap_or_default(),
             aircraft_survived: survived[i].unwrap_or_default(),
             no_fire_entity_destroyed: nfe[i].unwrap_or_default(),
@@ -338,6 +346,7 @@ mod tests {
             repaired: battle == 5,
             repair_mmos: (battle == 5).then(|| "red_weapon_range SAM +1".to_string()),
             repair_candidates: if battle == 5 { 12 } else { 0 },
+            inconsistency_after_repair: (battle == 5).then_some(1.0),
             target_destroyed: true,
             aircraft_survived: battle != 5,
             no_fire_entity_destroyed: false,

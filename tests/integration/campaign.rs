@@ -52,6 +52,7 @@ impl CampaignExecutor for Stand {
                 repaired: Some(b) == t_n,
                 repair_mmos: (Some(b) == t_n).then(|| "red_weapon_range SAM +1".into()),
                 repair_candidates: 3,
+                inconsistency_after_repair: None,
                 target_destroyed: true,
                 aircraft_survived: !active || run.trial_seed % 2 == 0,
                 no_fire_entity_destroyed: false,

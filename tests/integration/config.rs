@@ -305,15 +305,6 @@ fn overrides_apply_and_are_type_checked() {
 }
 
 #[test]
-fn unbuilt_commands_say_so_with_exit_3() {
-    for args in [vec!["report", "results/x"]] {
-        let (code, _, err) = hydra(&args);
-        assert_eq!(code, 3, "{args:?}");
-        assert!(err.contains("not built yet"), "{err}");
-    }
-}
-
-#[test]
 fn every_subcommand_has_help_with_an_example() {
     for sub in ["run", "validate", "expand", "report", "plan", "merge"] {
         let (code, out, _) = hydra(&[sub, "--help"]);

@@ -4,5 +4,6 @@ mod campaign;
 mod config;
 mod military;
 mod pddl;
+mod pipeline;
 mod planner;
 mod sim_calibration;

@@ -166,6 +166,8 @@ struct HfFighter {
     salvo: u32,
     in_flight: Vec<(f64, usize)>,
     salvos: u32,
+    /// Cached ring rotation `(ω·dt, cos, sin)`.
+    rot: (f64, f64, f64),
 }
 
 #[derive(Debug, Clone)]
@@ -589,6 +591,7 @@ impl Simulator for HighSim {
                         salvo: engager.salvo,
                         in_flight: Vec::new(),
                         salvos: 0,
+                        rot: (0.0, 1.0, 0.0),
                     });
                 }
             }
@@ -612,6 +615,7 @@ impl Simulator for HighSim {
                 salvo: f.engager.salvo,
                 in_flight: Vec::new(),
                 salvos: 0,
+                rot: (0.0, 1.0, 0.0),
             });
         }
         b.fighters.extend(advanced);
@@ -1437,8 +1441,18 @@ fn enemies(b: &mut Battle, h: &HighPreset, now: f64) {
                         f.angle = libm::atan2(off.y, off.x);
                     }
                 } else if f.ring_r > 0.0 {
-                    f.angle += f.speed / f.ring_r * dt;
-                    f.pos = f.centre.plus(V2::polar(f.angle).scale(f.ring_r));
+                    // On the ring: rotate the offset by the constant step ω·dt.
+                    let w = f.speed / f.ring_r * dt;
+                    if f.rot.0 != w {
+                        let (sn, c) = libm::sincos(w);
+                        f.rot = (w, c, sn);
+                    }
+                    let (_, c, sn) = f.rot;
+                    f.angle += w;
+                    let o = off.scale(f.ring_r / off.norm().max(1e-9));
+                    f.pos = f
+                        .centre
+                        .plus(V2::new(o.x * c - o.y * sn, o.x * sn + o.y * c));
                 }
             }
         }

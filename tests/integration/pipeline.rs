@@ -1,0 +1,131 @@
+//! The main job end to end on the smoke experiment: `hydra-exp run` writes every file, the
+//! results are identical whatever `--jobs`, and HYDRA finds the paper's repairs in medium
+//! fidelity while the baseline keeps failing.
+
+use std::path::PathBuf;
+
+use hydra_exp::campaign::record::BattleRow;
+use hydra_exp::report::parquet;
+
+fn hydra(args: &[&str]) -> (i32, String, String) {
+    let mut argv = vec!["hydra-exp".to_string()];
+    argv.extend(args.iter().map(|s| s.to_string()));
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let code = hydra_exp::cli::run(&argv, &mut out, &mut err);
+    (
+        code,
+        String::from_utf8_lossy(&out).into_owned(),
+        String::from_utf8_lossy(&err).into_owned(),
+    )
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hydra-exp-pipeline-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn rows(dir: &std::path::Path) -> Vec<BattleRow> {
+    let df = parquet::read(&dir.join("battles.parquet")).expect("battles.parquet");
+    parquet::battles_from_frame(&df, "battles").expect("rows")
+}
+
+#[test]
+fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
+    let a = tmp("jobs1");
+    let b = tmp("jobs2");
+    for (dir, jobs) in [(&a, "1"), (&b, "2")] {
+        let (code, out, err) = hydra(&[
+            "run",
+            "experiments/smoke.yaml",
+            "--quiet",
+            "--jobs",
+            jobs,
+            "--out",
+            &dir.display().to_string(),
+        ]);
+        assert_eq!(code, 0, "{out}\n{err}");
+        for f in [
+            "run.json",
+            "battles.parquet",
+            "timings.parquet",
+            "report.md",
+            "timings.md",
+        ] {
+            assert!(dir.join(f).exists(), "{f} missing");
+        }
+    }
+    for f in ["battles.parquet", "report.md", "run.json"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).expect("a"),
+            std::fs::read(b.join(f)).expect("b"),
+            "{f} differs between --jobs 1 and 2"
+        );
+    }
+    let all = rows(&a);
+    // 1 fidelity × 2 novelties × 2 agents × 2 trials × 20 battles.
+    assert_eq!(all.len(), 160);
+    assert!(all
+        .iter()
+        .all(|r| r.status == hydra_exp::campaign::record::Status::Ok));
+    // Pre-novelty battles in MF are consistent by construction: no false positive.
+    assert!(all
+        .iter()
+        .filter(|r| !r.novelty_active)
+        .all(|r| !r.detected && r.inconsistency == Some(0.0)));
+    for (novelty, repair) in [
+        ("sam_range", "red_weapon_range SAM +1"),
+        ("target_hardening", "enemy_hp TGT +1"),
+    ] {
+        let hydra: Vec<&BattleRow> = all
+            .iter()
+            .filter(|r| r.novelty == novelty && r.agent == "hydra")
+            .collect();
+        let repairs: Vec<&str> = hydra
+            .iter()
+            .filter_map(|r| r.repair_mmos.as_deref())
+            .collect();
+        assert_eq!(
+            repairs.len(),
+            2,
+            "{novelty}: one repair per campaign: {repairs:?}"
+        );
+        assert!(
+            repairs.iter().all(|m| *m == repair),
+            "{novelty}: {repairs:?}"
+        );
+        // After its repair, HYDRA's model explains every battle.
+        for trial in 0..2 {
+            let camp: Vec<&&BattleRow> = hydra.iter().filter(|r| r.trial == trial).collect();
+            let at = camp.iter().position(|r| r.repaired).expect("repaired");
+            assert!(
+                camp[at + 1..].iter().all(|r| r.inconsistency == Some(0.0)),
+                "{novelty} trial {trial}"
+            );
+        }
+    }
+    // Hardening: the baseline never destroys the hardened target; HYDRA does after repair.
+    let post = |agent: &str| -> (usize, usize) {
+        let v: Vec<&BattleRow> = all
+            .iter()
+            .filter(|r| r.novelty == "target_hardening" && r.agent == agent && r.novelty_active)
+            .collect();
+        (v.iter().filter(|r| r.target_destroyed).count(), v.len())
+    };
+    assert_eq!(post("baseline").0, 0);
+    let (k, n) = post("hydra");
+    assert_eq!(
+        k,
+        n - 2,
+        "HYDRA fails only its detection battle in each of the 2 campaigns"
+    );
+    let report = std::fs::read_to_string(a.join("report.md")).expect("report");
+    assert!(
+        report.contains(
+            "| sam_range | agent | 2 | 20.0 | 95 | 100 | red_weapon_range SAM +1 (2/2) | 1.00 |"
+        ),
+        "{report}"
+    );
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
