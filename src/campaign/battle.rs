@@ -19,11 +19,66 @@ use crate::config::experiment::{AgentKind, Fidelity};
 use crate::config::Experiment;
 use crate::rng::BattleKey;
 use crate::sim::grid::Dir8;
+use crate::sim::high::route::run_scripted_high;
+use crate::sim::high::HighSim;
 use crate::sim::medium::route::{run_scripted, ScriptedPlan, Shot};
 use crate::sim::medium::MediumSim;
-use crate::sim::observation::Survey;
+use crate::sim::observation::{Survey, TerminalObservation};
 use crate::sim::truth::{AbortReason, Fate, GroundTruth, NoveltyEffect, NoveltyInstance};
 use crate::sim::{AgentView, Simulator};
+
+/// The simulator of a run's fidelity preset.
+enum Sims {
+    Medium(MediumSim),
+    /// With metres per cell.
+    High(HighSim, f64),
+}
+
+impl Sims {
+    fn reset(
+        &mut self,
+        key: BattleKey,
+        scenario: &crate::config::domain::Scenario,
+        n: Option<&NoveltyInstance>,
+    ) -> Survey {
+        match self {
+            Sims::Medium(s) => s.reset(key, scenario, n),
+            Sims::High(s, _) => s.reset(key, scenario, n),
+        }
+    }
+
+    /// Flies `script` through the preset's route executor; the agent watches every
+    /// observation.
+    fn fly(
+        &mut self,
+        survey: &Survey,
+        script: &ScriptedPlan,
+        retry_ticks: u32,
+        watch: &mut Watch,
+    ) -> TerminalObservation {
+        match self {
+            Sims::Medium(s) => run_scripted(
+                &mut AgentView::new(s),
+                survey,
+                script,
+                retry_ticks,
+                &mut |o| watch.see(o),
+            ),
+            Sims::High(s, cell_m) => {
+                run_scripted_high(&mut AgentView::new(s), survey, script, *cell_m, &mut |o| {
+                    watch.see(o)
+                })
+            }
+        }
+    }
+
+    fn outcome(&self) -> crate::sim::truth::BattleOutcome {
+        match self {
+            Sims::Medium(s) => s.outcome(),
+            Sims::High(s, _) => s.outcome(),
+        }
+    }
+}
 
 /// Runs campaigns on the simulators with the agent stack.
 pub struct StackExecutor {
@@ -114,9 +169,6 @@ impl CampaignExecutor for StackExecutor {
             battles: Vec::new(),
             timings: Vec::new(),
         };
-        if run.fidelity == Fidelity::High {
-            return Err(fail(&out, "the high-fidelity execution engine (waypoints, fire and return commands) is not built yet"));
-        }
         let scenario = &exp.domain.scenario;
         let preset = &exp.domain.medium;
         let f = &exp.file;
@@ -145,12 +197,21 @@ impl CampaignExecutor for StackExecutor {
             prior.clone(),
             exp.mmos.clone(),
             f.inconsistency.clone(),
-            f.inconsistency.movement.medium,
+            match run.fidelity {
+                Fidelity::Medium => f.inconsistency.movement.medium,
+                Fidelity::High => f.inconsistency.movement.high,
+            },
             f.planner.clone(),
             f.repair.clone(),
         )
         .map_err(|e| fail(&out, e.to_string()))?;
-        let mut sim = MediumSim::new(preset.clone());
+        let mut sim = match run.fidelity {
+            Fidelity::Medium => Sims::Medium(MediumSim::new(preset.clone())),
+            Fidelity::High => Sims::High(
+                HighSim::new(exp.domain.high.clone()),
+                scenario.cell_km * 1000.0,
+            ),
+        };
         for battle in 0..f.battles {
             let started = Instant::now();
             let key = BattleKey {
@@ -172,16 +233,7 @@ impl CampaignExecutor for StackExecutor {
                 .map_err(|e| fail(&out, format!("battle {battle}: {e}")))?;
             let script = scripted(&plan.mission, &survey, &m);
             let mut watch = Watch::default();
-            let terminal = {
-                let mut view = AgentView::new(&mut sim);
-                run_scripted(
-                    &mut view,
-                    &survey,
-                    &script,
-                    preset.fire.retry_ticks,
-                    &mut |o| watch.see(o),
-                )
-            };
+            let terminal = sim.fly(&survey, &script, preset.fire.retry_ticks, &mut watch);
             let observed = agent.observed(&m, &survey, &terminal, &watch);
             let verdict = agent
                 .judge(&plan, &observed)

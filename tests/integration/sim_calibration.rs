@@ -822,6 +822,23 @@ mod hf_battles {
     }
 
     #[test]
+    /// Every SAM-free route to a fire cell must be as safe as P2 without novelty. Known to
+    /// fail: a route whose last leg is `N` (the planner's `NE*13 N`, fire from (14, 15))
+    /// loses an aircraft in ≈ 79 % of battles (NE*14 and NE*12 N NE: 0 %).
+    pub fn nominal_routes_are_safe() {
+        let s = setup();
+        for moves in ["NE*14", "NE*12 N NE", "NE*13 N"] {
+            let runs = hf_battles(&s, 8, 100, moves, &|_| None);
+            let loss = frac(&runs, |r| r.outcome.losses() > 0);
+            eprintln!(
+                "{moves}: at least one loss in {:.0} % of 100 battles",
+                100.0 * loss
+            );
+            assert!(loss <= 0.03, "{moves}: loss {loss}");
+        }
+    }
+
+    #[test]
     fn test8_hf_nominal() {
         let s = setup();
         assert_hf_nominal(&s, 8, 500);
@@ -992,4 +1009,13 @@ fn every_novelty_runs_from_onset() {
 
 fn battle_run(s: &Setup, sim: &mut MediumSim, key: BattleKey, inst: &NoveltyInstance) -> Run {
     battle(s, sim, key, &s.route("P2"), 1, Some(inst), &mut |_| {})
+}
+
+/// HF without novelty on other SAM-free routes than P2 (found when the agent's planner chose
+/// `NE*13 N`); ignored until the HF preset is fixed: run with
+/// `cargo test --release --test integration hf_nominal_routes -- --ignored --nocapture`.
+#[test]
+#[ignore = "known HF anomaly: a final N leg loses aircraft without novelty"]
+fn hf_nominal_routes_are_safe() {
+    hf_battles::nominal_routes_are_safe();
 }
