@@ -129,3 +129,64 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
     let _ = std::fs::remove_dir_all(&a);
     let _ = std::fs::remove_dir_all(&b);
 }
+
+/// Nothing may depend on the reference map: on a mirrored layout with the SAM and the
+/// target moved, HYDRA still detects the SAM range novelty at the first loss, repairs
+/// `red_weapon_range SAM +1`, and loses no aircraft afterwards; the baseline keeps losing.
+#[test]
+fn the_agent_novelty_is_repaired_on_another_layout() {
+    let dir = tmp("layout");
+    let (code, out, err) = hydra(&[
+        "run",
+        "tests/data/layout_moved/experiment.yaml",
+        "--quiet",
+        "--out",
+        &dir.display().to_string(),
+    ]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let all = rows(&dir);
+    for trial in 0..4 {
+        let camp = |agent: &str| -> Vec<&BattleRow> {
+            all.iter()
+                .filter(|r| r.agent == agent && r.trial == trial)
+                .collect()
+        };
+        let hydra = camp("hydra");
+        let first_loss = hydra
+            .iter()
+            .position(|r| !r.aircraft_survived)
+            .expect("the novelty bites once");
+        let b = hydra[first_loss];
+        assert!(
+            b.novelty_active && b.detected,
+            "trial {trial}: detected at the first loss"
+        );
+        assert_eq!(
+            b.repair_mmos.as_deref(),
+            Some("red_weapon_range SAM +1"),
+            "trial {trial}"
+        );
+        assert!(
+            hydra[first_loss + 1..]
+                .iter()
+                .all(|r| r.aircraft_survived && !r.detected),
+            "trial {trial}: no loss or alarm after the repair"
+        );
+        assert!(
+            hydra
+                .iter()
+                .filter(|r| !r.novelty_active)
+                .all(|r| !r.detected),
+            "trial {trial}: no false positive"
+        );
+    }
+    let base_losses = all
+        .iter()
+        .filter(|r| r.agent == "baseline" && r.novelty_active && !r.aircraft_survived)
+        .count();
+    assert!(
+        base_losses >= 10,
+        "the baseline keeps losing aircraft: {base_losses}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
