@@ -594,6 +594,14 @@ pub fn assemble(out: &Path, ids: &[String]) -> Result<(), RunError> {
     let bp = out.join("battles.parquet");
     let mut df = parquet::battles_frame(&battles).map_err(|e| polars(&bp, e))?;
     parquet::write_atomic(&bp, &mut df)?;
+    for (name, frame) in [
+        ("trials.parquet", parquet::trials_frame(&battles)),
+        ("repairs.parquet", parquet::repairs_frame(&battles)),
+    ] {
+        let p = out.join(name);
+        let mut df = frame.map_err(|e| polars(&p, e))?;
+        parquet::write_atomic(&p, &mut df)?;
+    }
     let tp = out.join("timings.parquet");
     let mut df = parquet::timings_frame(&timings).map_err(|e| polars(&tp, e))?;
     parquet::write_atomic(&tp, &mut df)?;

@@ -154,6 +154,141 @@ pub fn timings_frame(rows: &[TimingRow]) -> PolarsResult<DataFrame> {
     DataFrame::new(rows.len(), columns)
 }
 
+/// trials.parquet: one row per run (campaign) with its SAIL-ON trial metrics; metrics are
+/// null for a campaign with a failed battle (never imputed).
+pub fn trials_frame(battles: &[BattleRow]) -> PolarsResult<DataFrame> {
+    use crate::metrics::{BattleRecord, Campaign, TrialMetrics};
+    let mut runs: Vec<(&BattleRow, Vec<&BattleRow>)> = Vec::new();
+    for b in battles {
+        match runs.last_mut() {
+            Some((first, list)) if first.run_id == b.run_id => list.push(b),
+            _ => runs.push((b, vec![b])),
+        }
+    }
+    let mut cols: (
+        Vec<String>,
+        Vec<String>,
+        Vec<String>,
+        Vec<String>,
+        Vec<String>,
+        Vec<u32>,
+        Vec<Option<u32>>,
+        Vec<u32>,
+        Vec<String>,
+    ) = Default::default();
+    let mut m: (
+        Vec<Option<u32>>,
+        Vec<Option<u32>>,
+        Vec<Option<u32>>,
+        Vec<Option<u32>>,
+        Vec<Option<u32>>,
+        Vec<Option<bool>>,
+        Vec<Option<bool>>,
+        Vec<Option<bool>>,
+    ) = Default::default();
+    for (first, list) in &runs {
+        let records: Vec<BattleRecord> = list
+            .iter()
+            .map(|b| BattleRecord {
+                battle: b.battle,
+                novelty_active: b.novelty_active,
+                detected: b.detected,
+                target_destroyed: b.target_destroyed,
+                aircraft_survived: b.aircraft_survived,
+                no_fire_entity_destroyed: b.no_fire_entity_destroyed,
+                ok: b.status == Status::Ok,
+            })
+            .collect();
+        let tm = TrialMetrics::compute(&Campaign {
+            t_n: first.t_n,
+            battles: &records,
+            has_detector: first.agent != "baseline",
+        })
+        .ok();
+        cols.0.push(first.run_id.clone());
+        cols.1.push(first.fidelity.clone());
+        cols.2.push(first.agent.clone());
+        cols.3.push(first.novelty.clone());
+        cols.4.push(first.novelty_class.clone());
+        cols.5.push(first.trial);
+        cols.6.push(first.t_n);
+        cols.7.push(list.len() as u32);
+        cols.8.push(if tm.is_some() {
+            "ok".into()
+        } else {
+            "failed".into()
+        });
+        m.0.push(tm.as_ref().and_then(|t| t.first_detect_battle));
+        m.1.push(tm.as_ref().map(|t| t.false_positives));
+        m.2.push(tm.as_ref().map(|t| t.true_negatives));
+        m.3.push(tm.as_ref().map(|t| t.true_positives));
+        m.4.push(tm.as_ref().map(|t| t.false_negatives));
+        m.5.push(tm.as_ref().map(|t| t.is_cdt));
+        m.6.push(tm.as_ref().map(|t| t.is_fp_trial));
+        m.7.push(tm.as_ref().map(|t| t.is_fn_trial));
+    }
+    let n = cols.0.len();
+    DataFrame::new(
+        n,
+        vec![
+            col("run_id", cols.0),
+            col("fidelity", cols.1),
+            col("agent", cols.2),
+            col("novelty", cols.3),
+            col("novelty_class", cols.4),
+            col("trial", cols.5),
+            col("t_n", cols.6),
+            col("battles", cols.7),
+            col("status", cols.8),
+            col("first_detect_battle", m.0),
+            col("false_positives", m.1),
+            col("true_negatives", m.2),
+            col("true_positives", m.3),
+            col("false_negatives", m.4),
+            col("is_cdt", m.5),
+            col("is_fp_trial", m.6),
+            col("is_fn_trial", m.7),
+        ],
+    )
+}
+
+/// repairs.parquet: one row per accepted repair.
+pub fn repairs_frame(battles: &[BattleRow]) -> PolarsResult<DataFrame> {
+    let r: Vec<&BattleRow> = battles.iter().filter(|b| b.repaired).collect();
+    DataFrame::new(
+        r.len(),
+        vec![
+            col(
+                "run_id",
+                r.iter().map(|b| b.run_id.clone()).collect::<Vec<_>>(),
+            ),
+            col("battle", r.iter().map(|b| b.battle).collect::<Vec<_>>()),
+            col(
+                "novelty",
+                r.iter().map(|b| b.novelty.clone()).collect::<Vec<_>>(),
+            ),
+            col(
+                "repair_mmos",
+                r.iter().map(|b| b.repair_mmos.clone()).collect::<Vec<_>>(),
+            ),
+            col(
+                "inconsistency_before",
+                r.iter().map(|b| b.inconsistency).collect::<Vec<_>>(),
+            ),
+            col(
+                "inconsistency_after",
+                r.iter()
+                    .map(|b| b.inconsistency_after_repair)
+                    .collect::<Vec<_>>(),
+            ),
+            col(
+                "repair_candidates",
+                r.iter().map(|b| b.repair_candidates).collect::<Vec<_>>(),
+            ),
+        ],
+    )
+}
+
 /// Writes `df` to `path` atomically (temporary file in the same directory, fsync, rename).
 pub fn write_atomic(path: &Path, df: &mut DataFrame) -> Result<(), ParquetError> {
     let shown = path.display().to_string();

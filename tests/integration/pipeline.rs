@@ -55,7 +55,13 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
             assert!(dir.join(f).exists(), "{f} missing");
         }
     }
-    for f in ["battles.parquet", "report.md", "run.json"] {
+    for f in [
+        "battles.parquet",
+        "trials.parquet",
+        "repairs.parquet",
+        "report.md",
+        "run.json",
+    ] {
         assert_eq!(
             std::fs::read(a.join(f)).expect("a"),
             std::fs::read(b.join(f)).expect("b"),
@@ -119,6 +125,29 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
         n - 2,
         "HYDRA fails only its detection battle in each of the 2 campaigns"
     );
+    // trials.parquet and repairs.parquet agree with an independent recount from battles.
+    let trials = parquet::read(&a.join("trials.parquet")).expect("trials.parquet");
+    assert_eq!(trials.height(), 8);
+    let cdt = trials
+        .column("is_cdt")
+        .expect("is_cdt")
+        .bool()
+        .expect("bool")
+        .iter()
+        .filter(|v| *v == Some(true))
+        .count();
+    let recount = all
+        .chunk_by(|x, y| x.run_id == y.run_id)
+        .filter(|c| c[0].agent == "hydra")
+        .filter(|c| {
+            let t_n = c[0].t_n.unwrap_or(u32::MAX);
+            c.iter().all(|b| !(b.detected && b.battle < t_n))
+                && c.iter().any(|b| b.detected && b.battle >= t_n)
+        })
+        .count();
+    assert_eq!(cdt, recount);
+    let repairs = parquet::read(&a.join("repairs.parquet")).expect("repairs.parquet");
+    assert_eq!(repairs.height(), all.iter().filter(|r| r.repaired).count());
     let report = std::fs::read_to_string(a.join("report.md")).expect("report");
     assert!(
         report.contains(
