@@ -137,36 +137,46 @@ fn score(
     Some(inconsistency::terminal_score(observed, &exp, &Default::default(), 1.0).score)
 }
 
-#[test]
-fn agent_novelty_is_repaired_with_red_weapon_range_plus_one() {
+/// Scores the default model on an observation after the reference plan and repairs it
+/// with the domain's MMO set: (C before, the repair).
+fn repair_for(
+    aircraft: Vec<(bool, hydra_exp::config::domain::Cell)>,
+    target_hp: f64,
+    news: f64,
+) -> (f64, hydra_exp::agent::repair::Repair) {
     use hydra_exp::agent::repair::{aspects, search, RepairLimits};
-    use hydra_exp::config::domain::Cell;
-    // What the simulator shows under SAM range 3 on P2 when the salvo hits (SIMULATION.md
-    // §5, agent): A2 lost at (7, 7), A1 takes over the release and lands, target destroyed.
     let m = reference_model();
-    let observed = observed(
-        &m,
-        vec![(false, Cell { x: 1, y: 1 }), (true, Cell { x: 7, y: 7 })],
-        0.0,
-        0.0,
-    );
+    let observed = observed(&m, aircraft, target_hp, news);
     let before = score(&m, &observed).expect("scores");
-    assert_eq!(before, 20.0, "Table 1: agent inconsistency 20");
     let mmos =
         hydra_exp::config::load_mmo_file(std::path::Path::new("domains/military/mmo.yaml"), None)
             .expect("mmo.yaml");
-    let a = aspects(&mmos.mmos, &m);
-    let r = search(
-        &m,
-        &a,
-        before,
-        RepairLimits {
-            threshold: 0.5,
-            budget: 200,
-            max_depth: 3,
-        },
-        &mut |c| score(c, &observed),
+    let limits = RepairLimits {
+        threshold: 0.5,
+        budget: 200,
+        max_depth: 3,
+    };
+    let r = search(&m, &aspects(&mmos.mmos, &m), before, limits, &mut |c| {
+        score(c, &observed)
+    });
+    (before, r)
+}
+
+const HOME: hydra_exp::config::domain::Cell = hydra_exp::config::domain::Cell { x: 1, y: 1 };
+
+#[test]
+fn agent_novelty_is_repaired_with_red_weapon_range_plus_one() {
+    // What the simulator shows under SAM range 3 on P2 when the salvo hits (SIMULATION.md
+    // §5, agent): A2 lost at (7, 7), A1 takes over the release and lands, target destroyed.
+    let (before, r) = repair_for(
+        vec![
+            (false, HOME),
+            (true, hydra_exp::config::domain::Cell { x: 7, y: 7 }),
+        ],
+        0.0,
+        0.0,
     );
+    assert_eq!(before, 20.0, "Table 1: agent inconsistency 20");
     assert!(r.accepted);
     assert_eq!(r.mmos, vec!["red_weapon_range SAM +1".to_string()]);
     // The repaired model explains the loss; only the reassigned release stays unexplained:
@@ -176,85 +186,43 @@ fn agent_novelty_is_repaired_with_red_weapon_range_plus_one() {
 
 #[test]
 fn hardening_is_repaired_with_enemy_hp_plus_one() {
-    use hydra_exp::agent::inconsistency::observed_hp;
-    use hydra_exp::agent::repair::{aspects, search, RepairLimits};
-    use hydra_exp::config::domain::Cell;
     // Target HP 2: one release leaves it standing (BDA intact).
-    let m = reference_model();
-    let observed = observed(
-        &m,
-        vec![(false, Cell { x: 1, y: 1 }), (false, Cell { x: 1, y: 1 })],
-        observed_hp(false, 1.0, 1.0),
-        0.0,
-    );
-    let before = score(&m, &observed).expect("scores");
+    let hp = hydra_exp::agent::inconsistency::observed_hp(false, 1.0, 1.0);
+    let (before, r) = repair_for(vec![(false, HOME), (false, HOME)], hp, 0.0);
     assert_eq!(before, 1.0, "Table 1: relation inconsistency 1");
-    let mmos =
-        hydra_exp::config::load_mmo_file(std::path::Path::new("domains/military/mmo.yaml"), None)
-            .expect("mmo.yaml");
-    let r = search(
-        &m,
-        &aspects(&mmos.mmos, &m),
-        before,
-        RepairLimits {
-            threshold: 0.5,
-            budget: 200,
-            max_depth: 3,
-        },
-        &mut |c| score(c, &observed),
-    );
     assert_eq!(r.mmos, vec!["enemy_hp TGT +1".to_string()]);
     assert_eq!(r.after, 0.0);
 }
 
 #[test]
 fn object_novelty_is_repaired_with_a_no_fire_entity() {
-    use hydra_exp::agent::repair::{aspects, search, RepairLimits};
-    use hydra_exp::config::domain::Cell;
     // The target died with a hidden protected entity: the news report counts one.
-    let m = reference_model();
-    let observed = observed(
-        &m,
-        vec![(false, Cell { x: 1, y: 1 }), (false, Cell { x: 1, y: 1 })],
-        0.0,
-        1.0,
-    );
-    let before = score(&m, &observed).expect("scores");
+    let (before, r) = repair_for(vec![(false, HOME), (false, HOME)], 0.0, 1.0);
     assert_eq!(before, 1.0, "Table 1: object inconsistency 1");
-    let mmos =
-        hydra_exp::config::load_mmo_file(std::path::Path::new("domains/military/mmo.yaml"), None)
-            .expect("mmo.yaml");
-    let r = search(
-        &m,
-        &aspects(&mmos.mmos, &m),
-        before,
-        RepairLimits {
-            threshold: 0.5,
-            budget: 200,
-            max_depth: 3,
-        },
-        &mut |c| score(c, &observed),
-    );
     assert_eq!(r.mmos, vec!["no_fire_near TGT +1".to_string()]);
     assert_eq!(r.after, 0.0);
+    let next = r.model.problem("next");
     assert!(
-        r.model
-            .problem("next")
-            .contains("(:goal (and (landed a1) (landed a2)"),
+        next.contains("(:goal (and (landed a1) (landed a2)"),
         "the strike is forbidden next battle"
     );
 }
 
-#[test]
-fn the_domain_heuristic_plans_the_reference_mission_quickly() {
+/// Plans `m` with GBFS and the domain heuristic; returns the parsed model, the problem and the result.
+fn plan_with_domain_heuristic(
+    m: &hydra_exp::agent::model::Model,
+) -> (
+    pddl::Domain,
+    pddl::Problem,
+    hydra_exp::planner::SearchResult,
+) {
     use hydra_exp::agent::heuristic::MilitaryHeuristic;
-    use hydra_exp::planner::{HeuristicKind, Outcome, PlanOptions, Planner, SearchKind};
-    let m = reference_model();
+    use hydra_exp::planner::{HeuristicKind, PlanOptions, Planner, SearchKind};
     let d =
         pddl::parse_domain(&read("domains/military/domain.pddl"), "domain.pddl").expect("domain");
-    let p = pddl::parse_problem(&m.problem("reference"), "reference").expect("problem");
+    let p = pddl::parse_problem(&m.problem("battle"), "battle").expect("problem");
     let planner = Planner::from_model(&d, &p, &pddl::GroundOptions::default()).expect("grounds");
-    let mut h = MilitaryHeuristic::new(planner.grounded(), &m).expect("binds");
+    let mut h = MilitaryHeuristic::new(planner.grounded(), m).expect("binds");
     let opts = PlanOptions {
         delta: 1.0,
         search: SearchKind::Gbfs,
@@ -263,6 +231,13 @@ fn the_domain_heuristic_plans_the_reference_mission_quickly() {
         ..PlanOptions::default()
     };
     let r = planner.plan_with(&opts, &mut h).expect("plans");
+    (d, p, r)
+}
+
+#[test]
+fn the_domain_heuristic_plans_the_reference_mission_quickly() {
+    use hydra_exp::planner::Outcome;
+    let (d, p, r) = plan_with_domain_heuristic(&reference_model());
     let Outcome::Solved(found) = &r.outcome else {
         panic!(
             "no plan: {:?} after {} expansions",
@@ -277,25 +252,11 @@ fn the_domain_heuristic_plans_the_reference_mission_quickly() {
 
 #[test]
 fn repaired_models_plan_around_the_larger_sam_range() {
-    use hydra_exp::agent::heuristic::MilitaryHeuristic;
-    use hydra_exp::planner::{HeuristicKind, Outcome, PlanOptions, Planner, SearchKind};
+    use hydra_exp::planner::Outcome;
     for range in [3.0, 4.0] {
         let mut m = reference_model();
         m.enemies[1].red_weapon_range = range;
-        let d = pddl::parse_domain(&read("domains/military/domain.pddl"), "domain.pddl")
-            .expect("domain");
-        let p = pddl::parse_problem(&m.problem("repaired"), "repaired").expect("problem");
-        let planner =
-            Planner::from_model(&d, &p, &pddl::GroundOptions::default()).expect("grounds");
-        let mut h = MilitaryHeuristic::new(planner.grounded(), &m).expect("binds");
-        let opts = PlanOptions {
-            delta: 1.0,
-            search: SearchKind::Gbfs,
-            heuristic: HeuristicKind::Hadd,
-            node_limit: Some(200_000),
-            ..PlanOptions::default()
-        };
-        let r = planner.plan_with(&opts, &mut h).expect("plans");
+        let (d, p, r) = plan_with_domain_heuristic(&m);
         let Outcome::Solved(found) = &r.outcome else {
             panic!(
                 "range {range}: {:?} after {} expansions",
@@ -314,10 +275,6 @@ fn repaired_models_plan_around_the_larger_sam_range() {
             "range {range}: makespan {} after {} expansions",
             found.makespan,
             r.stats.expanded
-        );
-        eprintln!(
-            "range {range}: makespan {} in {} expansions",
-            found.makespan, r.stats.expanded
         );
     }
 }
