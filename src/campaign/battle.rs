@@ -29,9 +29,9 @@ use crate::sim::{AgentView, Simulator};
 
 /// The simulator of a run's fidelity preset.
 enum Sims {
-    Medium(MediumSim),
+    Medium(Box<MediumSim>),
     /// With metres per cell.
-    High(HighSim, f64),
+    High(Box<HighSim>, f64),
 }
 
 impl Sims {
@@ -58,17 +58,19 @@ impl Sims {
     ) -> TerminalObservation {
         match self {
             Sims::Medium(s) => run_scripted(
-                &mut AgentView::new(s),
+                &mut AgentView::new(s.as_mut()),
                 survey,
                 script,
                 retry_ticks,
                 &mut |o| watch.see(o),
             ),
-            Sims::High(s, cell_m) => {
-                run_scripted_high(&mut AgentView::new(s), survey, script, *cell_m, &mut |o| {
-                    watch.see(o)
-                })
-            }
+            Sims::High(s, cell_m) => run_scripted_high(
+                &mut AgentView::new(s.as_mut()),
+                survey,
+                script,
+                *cell_m,
+                &mut |o| watch.see(o),
+            ),
         }
     }
 
@@ -206,9 +208,9 @@ impl CampaignExecutor for StackExecutor {
         )
         .map_err(|e| fail(&out, e.to_string()))?;
         let mut sim = match run.fidelity {
-            Fidelity::Medium => Sims::Medium(MediumSim::new(preset.clone())),
+            Fidelity::Medium => Sims::Medium(Box::new(MediumSim::new(preset.clone()))),
             Fidelity::High => Sims::High(
-                HighSim::new(exp.domain.high.clone()),
+                Box::new(HighSim::new(exp.domain.high.clone())),
                 scenario.cell_km * 1000.0,
             ),
         };

@@ -14,6 +14,10 @@
 //! increases/decreases in process order from one pre-state, then their other effects;
 //! events fire in id order, rounds until a round changes nothing. [`cross_check`] tests the
 //! invariant on a model by running both side by side.
+//!
+//! [`Engine::fire_events_after`] is the cascade for a state one happening away from an
+//! event fixed point: it checks only the events that happening can wake (see [`Wakes`] for
+//! why the others provably change nothing) and returns the same state as a full cascade.
 
 use crate::pddl::ast::{AssignOp, CmpOp};
 use crate::pddl::ground::{
@@ -231,14 +235,47 @@ impl<'g> Builder<'g> {
     }
 
     fn cond(&mut self, c: &Condition) -> CCond {
+        let mut masks: Vec<(u32, u64, u64)> = Vec::new();
+        for (&a, positive) in c
+            .pos
+            .iter()
+            .map(|a| (a, true))
+            .chain(c.neg.iter().map(|a| (a, false)))
+        {
+            let (w, bit) = (a / 64, 1u64 << (a % 64));
+            let i = match masks.iter().position(|m| m.0 == w) {
+                Some(i) => i,
+                None => {
+                    masks.push((w, 0, 0));
+                    masks.len() - 1
+                }
+            };
+            if let Some(m) = masks.get_mut(i) {
+                if positive {
+                    m.1 |= bit;
+                } else {
+                    m.2 |= bit;
+                }
+            }
+        }
+        masks.sort_unstable_by_key(|m| m.0);
         CCond {
+            masks,
             pos: c.pos.clone(),
             neg: c.neg.clone(),
-            cmps: c
-                .numeric
-                .iter()
-                .map(|n| (n.op, self.expr(n.lhs), self.expr(n.rhs)))
-                .collect(),
+            cmps: {
+                // Expanded quantifiers often repeat a comparison over equal registers (the
+                // military move's four inactive zones): a conjunction needs each once.
+                // (The linear search is skipped on huge conditions to stay linear.)
+                let mut cmps: Vec<(CmpOp, u32, u32)> = Vec::new();
+                for n in &c.numeric {
+                    let cmp = (n.op, self.expr(n.lhs), self.expr(n.rhs));
+                    if c.numeric.len() > 64 || !cmps.contains(&cmp) {
+                        cmps.push(cmp);
+                    }
+                }
+                cmps
+            },
             complex: c.complex.clone(),
         }
     }
@@ -259,6 +296,9 @@ impl<'g> Builder<'g> {
 /// A compiled condition: atoms, comparisons on registers of a program, complex parts.
 #[derive(Debug, Clone)]
 pub(super) struct CCond {
+    /// The atom literals per state word: (word, bits that must be set, bits that must be
+    /// clear), so that a literal check is a mask test per word rather than per atom.
+    masks: Vec<(u32, u64, u64)>,
     pub(super) pos: Vec<u32>,
     pub(super) neg: Vec<u32>,
     pub(super) cmps: Vec<(CmpOp, u32, u32)>,
@@ -605,7 +645,13 @@ impl<'g> Engine<'g> {
 
     #[inline]
     fn atoms_hold(c: &CCond, s: &State) -> bool {
-        c.pos.iter().all(|&a| s.atom(a)) && c.neg.iter().all(|&a| !s.atom(a))
+        // An atom beyond the state's words is false, as in `State::atom`.
+        c.masks
+            .iter()
+            .all(|&(w, pos, neg)| match s.atoms.get(w as usize) {
+                Some(&x) => x & pos == pos && x & neg == 0,
+                None => pos == 0,
+            })
     }
 
     #[inline]
@@ -947,4 +993,37 @@ pub fn cross_check(g: &Grounded, delta: f64, max_states: usize) -> Result<usize,
         }
     }
     Ok(compared)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The grid-like domain exercises the event wake-up index hardest (18 events, most of
+    /// them woken by no action): successors with woken events only must match the library.
+    #[test]
+    fn woken_cascades_match_the_library_on_the_military_domain() {
+        let read = |p: &str| std::fs::read_to_string(p).expect("fixture");
+        let d = crate::pddl::parse::parse_domain(&read("domains/military/domain.pddl"), "d")
+            .expect("domain parses");
+        let p = crate::pddl::parse::parse_problem(&read("tests/data/military/reference.pddl"), "p")
+            .expect("problem parses");
+        let mut g = crate::pddl::ground::ground(&d, &p, &Default::default()).expect("grounds");
+        let compared = cross_check(&g, 1.0, 3000).expect("engine matches the library");
+        assert!(compared > 3000);
+        // Near the SAM (engaged), in range of the target (fire, enemy-destroyed) and low on
+        // fuel (fuel-out), so that every event fires within the explored states.
+        for (f, a, v) in [
+            ("x", "a1", 7.0),
+            ("y", "a1", 7.0),
+            ("fuel", "a1", 2.0),
+            ("x", "a2", 16.0),
+            ("y", "a2", 13.0),
+            ("fuel", "a2", 3.0),
+        ] {
+            let id = g.fluent_id(f, &[a]).expect("fluent");
+            assert!(g.set_initial_fluent(id, v));
+        }
+        cross_check(&g, 1.0, 3000).expect("engine matches the library near the events");
+    }
 }

@@ -259,18 +259,21 @@ fn expand_into(
     batch.clear();
     let failed = space.expand(k, |succ: Successor, st: &State| batch.push(succ, st));
     stats.generated += batch.len() as u64;
+    let parent_sum = store.sum(id);
     for i in 0..batch.len() {
-        if let Some((succ, st)) = batch.get(i) {
-            let h = store.key_hash(st, succ.k);
-            batch.hashes.push(h);
+        if let Some((_, st)) = batch.get(i) {
+            let sum = store.key_sum_from(&space.cur, parent_sum, st);
+            batch.hashes.push(sum);
         }
     }
     // A separate loop of independent loads, so that the misses overlap (interleaved with
-    // the long hash computations they would not).
-    let sink = batch
-        .hashes
-        .iter()
-        .fold(0u64, |acc, &h| acc ^ store.touch(h));
+    // the hash computations they would not).
+    let mut sink = 0u64;
+    for i in 0..batch.len() {
+        if let (Some((succ, _)), Some(&sum)) = (batch.get(i), batch.hashes.get(i)) {
+            sink ^= store.touch(store.finish(sum, succ.k));
+        }
+    }
     std::hint::black_box(sink);
     for (i, &h) in batch.hashes.iter().enumerate() {
         let Some((succ, st)) = batch.get(i) else {

@@ -20,7 +20,8 @@
 //! (exact bits if ε = 0, `-0` = `+0`, all NaNs equal), and the time step when a horizon is
 //! set (otherwise time is not part of the key: no condition can read the clock, so two
 //! states with equal atoms and fluents have the same futures). The hash is a fixed
-//! multiplicative hash, so lookups are deterministic.
+//! function (a sum of mixed per-word terms, updated incrementally from the parent's), so
+//! lookups are deterministic; hash values never order anything.
 
 use super::engine::{copy_state, Cause, Engine};
 use crate::pddl::ground::{Grounded, Scratch, State};
@@ -151,7 +152,7 @@ impl<'g> Space<'g> {
 pub struct Batch {
     succ: Vec<Successor>,
     states: Vec<State>,
-    /// Key hashes, filled by the caller.
+    /// Key sums ([`Store::key_sum`]), filled by the caller.
     pub hashes: Vec<u64>,
 }
 
@@ -197,9 +198,10 @@ pub struct Store {
     timed: bool,
     data: Vec<u64>,
     ks: Vec<u64>,
-    hashes: Vec<u64>,
+    /// Key sums ([`Store::key_sum`]).
+    sums: Vec<u64>,
     /// Slots: the high 32 bits of the state's hash, then its id; probing compares the hash
-    /// bits in the slot itself, so a collision costs no random read of `hashes` (those
+    /// bits in the slot itself, so a collision costs no random read of `sums` (those
     /// reads were the largest cost of the store on big searches).
     table: Vec<u64>,
     mask: usize,
@@ -226,7 +228,7 @@ impl Store {
             timed,
             data: Vec::new(),
             ks: Vec::new(),
-            hashes: Vec::new(),
+            sums: Vec::new(),
             table: vec![EMPTY; 1024],
             mask: 1023,
         }
@@ -239,7 +241,7 @@ impl Store {
 
     /// Bytes in use (by capacity).
     pub fn bytes(&self) -> usize {
-        8 * (self.data.capacity() + self.ks.capacity() + self.hashes.capacity())
+        8 * (self.data.capacity() + self.ks.capacity() + self.sums.capacity())
             + 8 * self.table.capacity()
     }
 
@@ -295,29 +297,64 @@ impl Store {
         (v + 0.0).to_bits()
     }
 
-    fn hash(&self, s: &State, k: u64) -> u64 {
-        // Four independent lanes over the fluents: one chain of multiplications was
-        // latency-bound (each `mix` waits for the previous one).
-        let mut lanes = [0u64; 4];
-        let mut chunks = s.fluents.chunks_exact(4);
-        for c in &mut chunks {
-            for (l, &v) in lanes.iter_mut().zip(c) {
-                *l = mix(*l, self.quantise(v));
+    /// The key's hash is a sum (wrapping) of one well-mixed term per word of the key, so
+    /// that a successor's hash follows from its parent's by re-mixing only the words that
+    /// changed ([`Store::key_sum_from`]): an action usually changes two or three of them.
+    #[inline]
+    fn term(pos: usize, x: u64) -> u64 {
+        let mut z = x.wrapping_add((pos as u64 + 1).wrapping_mul(0x9e37_79b9_7f4a_7c15));
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// The key sum of `s` (the time is added by [`Store::finish`]).
+    pub fn key_sum(&self, s: &State) -> u64 {
+        let mut sum = 0u64;
+        for (j, &w) in s.atoms.iter().enumerate() {
+            sum = sum.wrapping_add(Self::term(j, w));
+        }
+        let base = s.atoms.len();
+        for (i, &v) in s.fluents.iter().enumerate() {
+            sum = sum.wrapping_add(Self::term(base + i, self.quantise(v)));
+        }
+        sum
+    }
+
+    /// The key sum of `s` from that of `parent` (equal to `self.key_sum(s)`: a word whose
+    /// bits did not change has the same term).
+    pub fn key_sum_from(&self, parent: &State, parent_sum: u64, s: &State) -> u64 {
+        if parent.atoms.len() != s.atoms.len() || parent.fluents.len() != s.fluents.len() {
+            return self.key_sum(s);
+        }
+        let mut sum = parent_sum;
+        for (j, (&a, &b)) in parent.atoms.iter().zip(&s.atoms).enumerate() {
+            if a != b {
+                sum = sum
+                    .wrapping_sub(Self::term(j, a))
+                    .wrapping_add(Self::term(j, b));
             }
         }
-        for (l, &v) in lanes.iter_mut().zip(chunks.remainder()) {
-            *l = mix(*l, self.quantise(v));
+        let base = s.atoms.len();
+        for (i, (&a, &b)) in parent.fluents.iter().zip(&s.fluents).enumerate() {
+            if a.to_bits() != b.to_bits() {
+                sum = sum
+                    .wrapping_sub(Self::term(base + i, self.quantise(a)))
+                    .wrapping_add(Self::term(base + i, self.quantise(b)));
+            }
         }
-        let mut h = 0u64;
-        for &w in &s.atoms {
-            h = mix(h, w);
-        }
-        for l in lanes {
-            h = mix(h, l);
-        }
-        if self.timed {
-            h = mix(h, k);
-        }
+        sum
+    }
+
+    /// Key sum of stored state `id`.
+    pub fn sum(&self, id: u32) -> u64 {
+        self.sums.get(id as usize).copied().unwrap_or(0)
+    }
+
+    /// The table hash of a key sum at time step `k`.
+    #[inline]
+    pub fn finish(&self, sum: u64, k: u64) -> u64 {
+        let mut h = if self.timed { mix(sum, k) } else { sum };
         // Final avalanche so that the low bits used as the table index are well mixed.
         h ^= h >> 29;
         h = h.wrapping_mul(0xbf58_476d_1ce4_e5b9);
@@ -341,11 +378,6 @@ impl Store {
             })
     }
 
-    /// The hash [`Store::insert_hashed`] expects for `s` at time step `k`.
-    pub fn key_hash(&self, s: &State, k: u64) -> u64 {
-        self.hash(s, k)
-    }
-
     /// Read the memory a later insertion of a state with hash `h` will read first (its
     /// table slot and, on a likely match, the stored row), returning a value to feed to
     /// `std::hint::black_box`. Touching all successors of an expansion before inserting
@@ -358,8 +390,10 @@ impl Store {
             .copied()
             .unwrap_or(EMPTY);
         if slot != EMPTY && slot & HASH_BITS == h & HASH_BITS {
+            // One word per cache line of the row, all of which the comparison reads.
             let base = (slot as u32 as usize) * self.words;
-            return slot ^ self.data.get(base).copied().unwrap_or(0);
+            let row = self.data.get(base..base + self.words).unwrap_or(&[]);
+            return row.iter().step_by(8).fold(slot, |acc, &w| acc ^ w);
         }
         slot
     }
@@ -367,12 +401,13 @@ impl Store {
     /// Insert `s` (at time step `k`) unless a duplicate is stored. Returns the state's id and
     /// whether it is new.
     pub fn insert(&mut self, s: &State, k: u64) -> (u32, bool) {
-        let h = self.hash(s, k);
-        self.insert_hashed(s, k, h)
+        let sum = self.key_sum(s);
+        self.insert_hashed(s, k, sum)
     }
 
-    /// [`Store::insert`] with `h = self.key_hash(s, k)` already computed.
-    pub fn insert_hashed(&mut self, s: &State, k: u64, h: u64) -> (u32, bool) {
+    /// [`Store::insert`] with `sum = self.key_sum(s)` already computed.
+    pub fn insert_hashed(&mut self, s: &State, k: u64, sum: u64) -> (u32, bool) {
+        let h = self.finish(sum, k);
         let tag = h & HASH_BITS;
         let mut i = (h as usize) & self.mask;
         loop {
@@ -390,7 +425,7 @@ impl Store {
         self.data.extend_from_slice(&s.atoms);
         self.data.extend(s.fluents.iter().map(|v| v.to_bits()));
         self.ks.push(k);
-        self.hashes.push(h);
+        self.sums.push(sum);
         if let Some(slot) = self.table.get_mut(i) {
             *slot = tag | id as u64;
         }
@@ -404,7 +439,8 @@ impl Store {
         let n = self.table.len() * 2;
         self.table = vec![EMPTY; n];
         self.mask = n - 1;
-        for (id, &h) in self.hashes.iter().enumerate() {
+        for (id, (&sum, &k)) in self.sums.iter().zip(&self.ks).enumerate() {
+            let h = self.finish(sum, k);
             let mut i = (h as usize) & self.mask;
             while self.table.get(i).is_some_and(|&x| x != EMPTY) {
                 i = (i + 1) & self.mask;
@@ -451,7 +487,7 @@ mod tests {
             timed: false,
             data: Vec::new(),
             ks: Vec::new(),
-            hashes: Vec::new(),
+            sums: Vec::new(),
             table: vec![EMPTY; 16],
             mask: 15,
         }

@@ -165,27 +165,27 @@ pub fn trials_frame(battles: &[BattleRow]) -> PolarsResult<DataFrame> {
             _ => runs.push((b, vec![b])),
         }
     }
-    let mut cols: (
-        Vec<String>,
-        Vec<String>,
-        Vec<String>,
-        Vec<String>,
-        Vec<String>,
-        Vec<u32>,
-        Vec<Option<u32>>,
-        Vec<u32>,
-        Vec<String>,
-    ) = Default::default();
-    let mut m: (
-        Vec<Option<u32>>,
-        Vec<Option<u32>>,
-        Vec<Option<u32>>,
-        Vec<Option<u32>>,
-        Vec<Option<u32>>,
-        Vec<Option<bool>>,
-        Vec<Option<bool>>,
-        Vec<Option<bool>>,
-    ) = Default::default();
+    #[derive(Default)]
+    struct Columns {
+        run_id: Vec<String>,
+        fidelity: Vec<String>,
+        agent: Vec<String>,
+        novelty: Vec<String>,
+        class: Vec<String>,
+        trial: Vec<u32>,
+        t_n: Vec<Option<u32>>,
+        battles: Vec<u32>,
+        status: Vec<String>,
+        first: Vec<Option<u32>>,
+        fp: Vec<Option<u32>>,
+        tn: Vec<Option<u32>>,
+        tp: Vec<Option<u32>>,
+        fneg: Vec<Option<u32>>,
+        cdt: Vec<Option<bool>>,
+        fp_trial: Vec<Option<bool>>,
+        fn_trial: Vec<Option<bool>>,
+    }
+    let mut c = Columns::default();
     for (first, list) in &runs {
         let records: Vec<BattleRecord> = list
             .iter()
@@ -205,49 +205,50 @@ pub fn trials_frame(battles: &[BattleRow]) -> PolarsResult<DataFrame> {
             has_detector: first.agent != "baseline",
         })
         .ok();
-        cols.0.push(first.run_id.clone());
-        cols.1.push(first.fidelity.clone());
-        cols.2.push(first.agent.clone());
-        cols.3.push(first.novelty.clone());
-        cols.4.push(first.novelty_class.clone());
-        cols.5.push(first.trial);
-        cols.6.push(first.t_n);
-        cols.7.push(list.len() as u32);
-        cols.8.push(if tm.is_some() {
+        c.run_id.push(first.run_id.clone());
+        c.fidelity.push(first.fidelity.clone());
+        c.agent.push(first.agent.clone());
+        c.novelty.push(first.novelty.clone());
+        c.class.push(first.novelty_class.clone());
+        c.trial.push(first.trial);
+        c.t_n.push(first.t_n);
+        c.battles.push(list.len() as u32);
+        c.status.push(if tm.is_some() {
             "ok".into()
         } else {
             "failed".into()
         });
-        m.0.push(tm.as_ref().and_then(|t| t.first_detect_battle));
-        m.1.push(tm.as_ref().map(|t| t.false_positives));
-        m.2.push(tm.as_ref().map(|t| t.true_negatives));
-        m.3.push(tm.as_ref().map(|t| t.true_positives));
-        m.4.push(tm.as_ref().map(|t| t.false_negatives));
-        m.5.push(tm.as_ref().map(|t| t.is_cdt));
-        m.6.push(tm.as_ref().map(|t| t.is_fp_trial));
-        m.7.push(tm.as_ref().map(|t| t.is_fn_trial));
+        c.first
+            .push(tm.as_ref().and_then(|t| t.first_detect_battle));
+        c.fp.push(tm.as_ref().map(|t| t.false_positives));
+        c.tn.push(tm.as_ref().map(|t| t.true_negatives));
+        c.tp.push(tm.as_ref().map(|t| t.true_positives));
+        c.fneg.push(tm.as_ref().map(|t| t.false_negatives));
+        c.cdt.push(tm.as_ref().map(|t| t.is_cdt));
+        c.fp_trial.push(tm.as_ref().map(|t| t.is_fp_trial));
+        c.fn_trial.push(tm.as_ref().map(|t| t.is_fn_trial));
     }
-    let n = cols.0.len();
+    let n = c.run_id.len();
     DataFrame::new(
         n,
         vec![
-            col("run_id", cols.0),
-            col("fidelity", cols.1),
-            col("agent", cols.2),
-            col("novelty", cols.3),
-            col("novelty_class", cols.4),
-            col("trial", cols.5),
-            col("t_n", cols.6),
-            col("battles", cols.7),
-            col("status", cols.8),
-            col("first_detect_battle", m.0),
-            col("false_positives", m.1),
-            col("true_negatives", m.2),
-            col("true_positives", m.3),
-            col("false_negatives", m.4),
-            col("is_cdt", m.5),
-            col("is_fp_trial", m.6),
-            col("is_fn_trial", m.7),
+            col("run_id", c.run_id),
+            col("fidelity", c.fidelity),
+            col("agent", c.agent),
+            col("novelty", c.novelty),
+            col("novelty_class", c.class),
+            col("trial", c.trial),
+            col("t_n", c.t_n),
+            col("battles", c.battles),
+            col("status", c.status),
+            col("first_detect_battle", c.first),
+            col("false_positives", c.fp),
+            col("true_negatives", c.tn),
+            col("true_positives", c.tp),
+            col("false_negatives", c.fneg),
+            col("is_cdt", c.cdt),
+            col("is_fp_trial", c.fp_trial),
+            col("is_fn_trial", c.fn_trial),
         ],
     )
 }

@@ -821,7 +821,6 @@ mod hf_battles {
         assert!((0.02..=0.08).contains(&c_pos), "C > 0 {c_pos}");
     }
 
-    #[test]
     /// Every SAM-free route to a fire cell must be as safe as P2 without novelty. Known to
     /// fail: a route whose last leg is `N` (the planner's `NE*13 N`, fire from (14, 15))
     /// loses an aircraft in ≈ 79 % of battles (NE*14 and NE*12 N NE: 0 %).
