@@ -251,6 +251,35 @@ fn the_domain_heuristic_plans_the_reference_mission_quickly() {
 }
 
 #[test]
+fn repaired_models_plan_the_extra_releases_of_a_hardened_target() {
+    use hydra_exp::planner::Outcome;
+    for hp in [2.0, 3.0, 4.0] {
+        let mut m = reference_model();
+        m.enemies[0].hp = hp;
+        let (d, p, r) = plan_with_domain_heuristic(&m);
+        let Outcome::Solved(found) = &r.outcome else {
+            panic!(
+                "hp {hp}: {:?} after {} expansions",
+                r.outcome, r.stats.expanded
+            )
+        };
+        let report = validate_plan(&d, &p, &found.plan, 1.0);
+        assert!(
+            report.is_valid() && report.goal_satisfied,
+            "hp {hp}: {:?}",
+            report.failure
+        );
+        let fires = found.plan.steps.iter().filter(|s| s.name == "fire").count();
+        assert_eq!(fires as f64, hp, "hp {hp}");
+        assert!(
+            r.stats.expanded < 20_000,
+            "hp {hp}: {} expansions",
+            r.stats.expanded
+        );
+    }
+}
+
+#[test]
 fn repaired_models_plan_around_the_larger_sam_range() {
     use hydra_exp::planner::Outcome;
     for range in [3.0, 4.0] {
