@@ -85,6 +85,7 @@ impl Sims {
 /// Runs campaigns on the simulators with the agent stack.
 pub struct StackExecutor {
     domain_text: String,
+    keep_pddl: Option<std::path::PathBuf>,
 }
 
 impl StackExecutor {
@@ -93,7 +94,17 @@ impl StackExecutor {
         let path = &exp.domain.pddl_path;
         let domain_text =
             std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        Ok(StackExecutor { domain_text })
+        Ok(StackExecutor {
+            domain_text,
+            keep_pddl: None,
+        })
+    }
+
+    /// Also writes every generated problem to `dir` as `<run id>-b<battle>.pddl`, so a person
+    /// can replay it with `hydra-exp plan`.
+    pub fn keep_pddl(mut self, dir: Option<std::path::PathBuf>) -> Self {
+        self.keep_pddl = dir;
+        self
     }
 }
 
@@ -230,6 +241,12 @@ impl CampaignExecutor for StackExecutor {
             }
             let survey = sim.reset(key, scenario, instance.as_ref());
             let m = agent.model_for(&survey);
+            if let Some(dir) = &self.keep_pddl {
+                let name = format!("{}-b{battle}", run.id.0);
+                let path = dir.join(format!("{name}.pddl"));
+                std::fs::write(&path, m.problem(&name))
+                    .map_err(|e| fail(&out, format!("--keep-pddl {}: {e}", path.display())))?;
+            }
             let plan = agent
                 .plan(&m)
                 .map_err(|e| fail(&out, format!("battle {battle}: {e}")))?;

@@ -63,6 +63,9 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Write every generated PDDL+ problem here (replay with `hydra-exp plan`).
+        #[arg(long, value_name = "DIR")]
+        keep_pddl: Option<PathBuf>,
     },
     /// Check experiment, domain, novelty and preset files; report every error with file:line.
     #[command(
@@ -191,6 +194,7 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             resume,
             fail_fast,
             quiet,
+            keep_pddl,
         } => run::run(
             run::RunArgs {
                 file: &file,
@@ -201,6 +205,7 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 resume,
                 fail_fast,
                 quiet,
+                keep_pddl: keep_pddl.as_deref(),
             },
             out,
             err,

@@ -19,6 +19,7 @@ pub(super) struct RunArgs<'a> {
     pub resume: bool,
     pub fail_fast: bool,
     pub quiet: bool,
+    pub keep_pddl: Option<&'a Path>,
 }
 
 pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
@@ -52,8 +53,14 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     let jobs = a
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if let Some(d) = a.keep_pddl {
+        if let Err(e) = std::fs::create_dir_all(d) {
+            let _ = writeln!(err, "error: --keep-pddl {}: {e}", d.display());
+            return super::EXIT_BAD_INPUT;
+        }
+    }
     let executor = match StackExecutor::new(&exp) {
-        Ok(x) => x,
+        Ok(x) => x.keep_pddl(a.keep_pddl.map(Path::to_path_buf)),
         Err(e) => {
             let _ = writeln!(err, "error: {e}");
             return super::EXIT_BAD_INPUT;

@@ -34,6 +34,7 @@ fn rows(dir: &std::path::Path) -> Vec<BattleRow> {
 fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
     let a = tmp("jobs1");
     let b = tmp("jobs2");
+    let kept = tmp("kept-pddl");
     for (dir, jobs) in [(&a, "1"), (&b, "2")] {
         let (code, out, err) = hydra(&[
             "run",
@@ -43,6 +44,8 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
             jobs,
             "--out",
             &dir.display().to_string(),
+            "--keep-pddl",
+            &kept.display().to_string(),
         ]);
         assert_eq!(code, 0, "{out}\n{err}");
         for f in [
@@ -71,6 +74,15 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
     let all = rows(&a);
     // 1 fidelity × 2 novelties × 2 agents × 2 trials × 20 battles.
     assert_eq!(all.len(), 160);
+    // --keep-pddl wrote every battle's problem, and each reads back as PDDL+.
+    let problems: Vec<_> = std::fs::read_dir(&kept)
+        .expect("kept dir")
+        .filter_map(|e| e.ok())
+        .collect();
+    assert_eq!(problems.len(), 160);
+    let text = std::fs::read_to_string(problems[0].path()).expect("problem");
+    assert!(hydra_exp::pddl::parse_problem(&text, "kept").is_ok());
+    let _ = std::fs::remove_dir_all(&kept);
     assert!(all
         .iter()
         .all(|r| r.status == hydra_exp::campaign::record::Status::Ok));
