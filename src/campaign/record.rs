@@ -88,6 +88,21 @@ pub struct BattleRow {
     pub error: Option<String>,
 }
 
+impl BattleRow {
+    /// The projection the metrics read.
+    pub fn metrics_record(&self) -> crate::metrics::BattleRecord {
+        crate::metrics::BattleRecord {
+            battle: self.battle,
+            novelty_active: self.novelty_active,
+            detected: self.detected,
+            target_destroyed: self.target_destroyed,
+            aircraft_survived: self.aircraft_survived,
+            no_fire_entity_destroyed: self.no_fire_entity_destroyed,
+            ok: self.status == Status::Ok,
+        }
+    }
+}
+
 /// Wall-clock measurements of one battle (a row of timings.parquet).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TimingRow {

@@ -11,19 +11,11 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::parquet::{self, ParquetError};
-use crate::campaign::record::{BattleRow, Status};
+use crate::campaign::record::BattleRow;
 use crate::metrics::{paper_rows, sail_on, BattleRecord, Campaign, Rate};
 
 fn record(b: &BattleRow) -> BattleRecord {
-    BattleRecord {
-        battle: b.battle,
-        novelty_active: b.novelty_active,
-        detected: b.detected,
-        target_destroyed: b.target_destroyed,
-        aircraft_survived: b.aircraft_survived,
-        no_fire_entity_destroyed: b.no_fire_entity_destroyed,
-        ok: b.status == Status::Ok,
-    }
+    b.metrics_record()
 }
 
 /// (fidelity, novelty, class, agent) → trial → battles in order.

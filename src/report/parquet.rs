@@ -187,18 +187,7 @@ pub fn trials_frame(battles: &[BattleRow]) -> PolarsResult<DataFrame> {
     }
     let mut c = Columns::default();
     for (first, list) in &runs {
-        let records: Vec<BattleRecord> = list
-            .iter()
-            .map(|b| BattleRecord {
-                battle: b.battle,
-                novelty_active: b.novelty_active,
-                detected: b.detected,
-                target_destroyed: b.target_destroyed,
-                aircraft_survived: b.aircraft_survived,
-                no_fire_entity_destroyed: b.no_fire_entity_destroyed,
-                ok: b.status == Status::Ok,
-            })
-            .collect();
+        let records: Vec<BattleRecord> = list.iter().map(|b| b.metrics_record()).collect();
         let tm = TrialMetrics::compute(&Campaign {
             t_n: first.t_n,
             battles: &records,
