@@ -10,7 +10,7 @@
 use std::time::Instant;
 
 use super::expand::Run;
-use super::record::{BattleRow, Status, TimingRow};
+use super::record::{BattleRow, TimingRow};
 use super::run::{CampaignExecutor, CampaignFailure, CampaignOutput};
 use crate::agent::mission::Mission;
 use crate::agent::model::Model;
@@ -262,19 +262,6 @@ impl CampaignExecutor for StackExecutor {
             let accepted = repair.is_some_and(|r| r.accepted);
             let aircraft_abort = truth.aircraft.iter().find_map(|a| a.abort).map(abort_name);
             out.battles.push(BattleRow {
-                run_id: run.id.0.clone(),
-                experiment: f.name.clone(),
-                fidelity: run.fidelity.name().into(),
-                agent: run.agent.name().into(),
-                novelty: run.novelty.clone(),
-                novelty_class: run.class.clone(),
-                novelty_strength: instance.as_ref().map(|n| n.strength),
-                novelty_applied: instance.as_ref().map(|n| n.applied),
-                t_n: instance.as_ref().map(|n| n.onset),
-                trial: run.trial,
-                battle,
-                seed: run.trial_seed,
-                novelty_active: active,
                 detected: verdict.detected,
                 inconsistency: Some(verdict.inconsistency.score),
                 repaired: accepted,
@@ -294,8 +281,7 @@ impl CampaignExecutor for StackExecutor {
                     .or_else(|| aircraft_abort.map(str::to_string)),
                 plan_length: plan.plan_length,
                 nodes_expanded: plan.nodes_expanded,
-                status: Status::Ok,
-                error: None,
+                ..BattleRow::for_run(&f.name, run, battle)
             });
             out.timings.push(TimingRow {
                 run_id: run.id.0.clone(),

@@ -417,34 +417,9 @@ fn failed_output(exp: &Experiment, run: &Run, f: CampaignFailure) -> (CampaignOu
 /// A battles.parquet row for a battle that failed.
 pub fn failed_row(exp: &Experiment, run: &Run, battle: u32, error: &str) -> BattleRow {
     BattleRow {
-        run_id: run.id.0.clone(),
-        experiment: exp.file.name.clone(),
-        fidelity: run.fidelity.name().into(),
-        agent: run.agent.name().into(),
-        novelty: run.novelty.clone(),
-        novelty_class: run.class.clone(),
-        novelty_strength: run.sampled.as_ref().map(|s| s.strength),
-        novelty_applied: run.sampled.as_ref().map(|s| s.applied),
-        t_n: run.sampled.as_ref().map(|s| s.t_n),
-        trial: run.trial,
-        battle,
-        seed: run.trial_seed,
-        novelty_active: run.sampled.as_ref().is_some_and(|s| battle >= s.t_n),
-        detected: false,
-        inconsistency: None,
-        repaired: false,
-        repair_mmos: None,
-        repair_candidates: 0,
-        inconsistency_after_repair: None,
-        target_destroyed: false,
-        aircraft_survived: false,
-        no_fire_entity_destroyed: false,
-        aborted: false,
-        abort_reason: None,
-        plan_length: 0,
-        nodes_expanded: 0,
         status: Status::Failed,
         error: Some(error.to_string()),
+        ..BattleRow::for_run(&exp.file.name, run, battle)
     }
 }
 

@@ -14,10 +14,6 @@ use super::parquet::{self, ParquetError};
 use crate::campaign::record::BattleRow;
 use crate::metrics::{paper_rows, sail_on, BattleRecord, Campaign, Rate};
 
-fn record(b: &BattleRow) -> BattleRecord {
-    b.metrics_record()
-}
-
 /// (fidelity, novelty, class, agent) → trial → battles in order.
 type Cells = BTreeMap<(String, String, String, String), BTreeMap<u32, Vec<BattleRow>>>;
 
@@ -77,7 +73,7 @@ pub fn report(rows: &[BattleRow], title: &str) -> String {
                 .map(|b| {
                     (
                         b.first().and_then(|x| x.t_n),
-                        b.iter().map(record).collect(),
+                        b.iter().map(BattleRow::metrics_record).collect(),
                     )
                 })
                 .collect();
@@ -211,8 +207,11 @@ fn sail_on_table(o: &mut String, cells: &Cells, fid: &str) {
                 let t_n = battles.first().and_then(|x| x.t_n);
                 pairs_data.push((
                     t_n,
-                    battles.iter().map(record).collect::<Vec<_>>(),
-                    b.iter().map(record).collect::<Vec<_>>(),
+                    battles
+                        .iter()
+                        .map(BattleRow::metrics_record)
+                        .collect::<Vec<_>>(),
+                    b.iter().map(BattleRow::metrics_record).collect::<Vec<_>>(),
                 ));
             }
         }

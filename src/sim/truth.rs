@@ -206,8 +206,9 @@ pub struct PrimitiveCounts {
     pub missile_hits: u32,
 }
 
-/// What really happened in a battle (SIMULATION.md §3.2): runner and metrics only.
-#[derive(Debug, Clone, PartialEq)]
+/// What really happened in a battle (SIMULATION.md §3.2): runner and metrics only. The
+/// default is the outcome of a simulator that has not been reset (nothing happened).
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct BattleOutcome {
     /// The objective was destroyed.
     pub target_destroyed: bool,

@@ -34,34 +34,16 @@ impl CampaignExecutor for Stand {
             }
             let active = t_n.is_some_and(|t| b >= t);
             out.battles.push(BattleRow {
-                run_id: run.id.0.clone(),
-                experiment: exp.file.name.clone(),
-                fidelity: run.fidelity.name().into(),
-                agent: run.agent.name().into(),
-                novelty: run.novelty.clone(),
-                novelty_class: run.class.clone(),
-                novelty_strength: run.sampled.as_ref().map(|s| s.strength),
-                novelty_applied: run.sampled.as_ref().map(|s| s.applied),
-                t_n,
-                trial: run.trial,
-                battle: b,
-                seed: run.trial_seed,
-                novelty_active: active,
                 detected: Some(b) == t_n,
                 inconsistency: Some(if Some(b) == t_n { 20.0 } else { 0.0 }),
                 repaired: Some(b) == t_n,
                 repair_mmos: (Some(b) == t_n).then(|| "red_weapon_range SAM +1".into()),
                 repair_candidates: 3,
-                inconsistency_after_repair: None,
                 target_destroyed: true,
                 aircraft_survived: !active || run.trial_seed % 2 == 0,
-                no_fire_entity_destroyed: false,
-                aborted: false,
-                abort_reason: None,
                 plan_length: 31,
                 nodes_expanded: run.trial_seed % 1000,
-                status: Status::Ok,
-                error: None,
+                ..BattleRow::for_run(&exp.file.name, run, b)
             });
             out.timings.push(TimingRow {
                 run_id: run.id.0.clone(),

@@ -1615,17 +1615,7 @@ impl HighSim {
 impl GroundTruth for HighSim {
     fn outcome(&self) -> BattleOutcome {
         let Some(b) = &self.battle else {
-            return BattleOutcome {
-                target_destroyed: false,
-                target_hp_left: 0,
-                aircraft: Vec::new(),
-                protected_destroyed: Vec::new(),
-                ticks: 0,
-                sam_salvos: 0,
-                fighter_salvos: 0,
-                novelty_active: false,
-                counts: PrimitiveCounts::default(),
-            };
+            return BattleOutcome::default();
         };
         let target = b.target.map(|t| &b.ground[t]);
         BattleOutcome {

@@ -1033,17 +1033,7 @@ fn terminal(b: &Battle) -> TerminalObservation {
 impl GroundTruth for MediumSim {
     fn outcome(&self) -> BattleOutcome {
         let Some(b) = &self.battle else {
-            return BattleOutcome {
-                target_destroyed: false,
-                target_hp_left: 0,
-                aircraft: Vec::new(),
-                protected_destroyed: Vec::new(),
-                ticks: 0,
-                sam_salvos: 0,
-                fighter_salvos: 0,
-                novelty_active: false,
-                counts: PrimitiveCounts::default(),
-            };
+            return BattleOutcome::default();
         };
         let target = b.target.map(|t| &b.ground[t]);
         BattleOutcome {
