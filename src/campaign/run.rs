@@ -196,6 +196,20 @@ pub enum RunError {
     Merge(String),
 }
 
+impl RunError {
+    /// Whether the error is the user's input (a bad `--out`, results of another experiment
+    /// or configuration there) rather than a failure while running (I/O, disk full).
+    pub fn is_bad_input(&self) -> bool {
+        matches!(
+            self,
+            RunError::OutDir { .. }
+                | RunError::OtherExperiment { .. }
+                | RunError::ConfigChanged { .. }
+                | RunError::Exists { .. }
+        )
+    }
+}
+
 /// run.json: what produced a results directory.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {

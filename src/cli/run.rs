@@ -81,55 +81,31 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
         );
         b
     });
-    let log = Mutex::new(Vec::<String>::new());
-    let started = std::time::Instant::now();
-    let battles_done = Mutex::new(0usize);
-    let on_event = |e: RunEvent| match e {
-        RunEvent::Started { todo, skipped } => {
-            if let Some(b) = &bar {
-                b.set_length(todo as u64);
-            }
-            if let Ok(mut l) = log.lock() {
-                l.push(format!("{todo} runs to do, {skipped} already done"));
-            }
+    // Log lines (plain mode) and failures go to `err` as they happen: the workers send
+    // them over a channel that this thread drains while the campaign runs.
+    let (tx, rx) = std::sync::mpsc::channel::<String>();
+    let plain = bar.is_none() && !a.quiet;
+    let result = std::thread::scope(|scope| {
+        let (exp, runs, executor, opts, bar) = (&exp, &runs, &executor, &opts, bar.as_ref());
+        let worker = scope.spawn(move || {
+            // The handler owns the only sender: the drain below ends when it is dropped.
+            let on_event = event_handler(tx, bar, plain);
+            run_experiment(exp, runs, executor, opts, &on_event)
+        });
+        for line in rx.iter() {
+            let _ = writeln!(err, "{line}");
         }
-        RunEvent::Finished {
-            run_id,
-            battles,
-            error,
-        } => {
-            let total = battles_done.lock().map(|mut n| {
-                *n += battles;
-                *n
-            });
-            let rate = total.unwrap_or(0) as f64 / started.elapsed().as_secs_f64().max(1e-9);
-            if let Some(b) = &bar {
-                b.inc(1);
-                b.set_message(format!("{rate:.0} battles/s"));
-                if let Some(e) = &error {
-                    b.println(format!("run {run_id} failed: {e}"));
-                }
-            } else if let Ok(mut l) = log.lock() {
-                match &error {
-                    Some(e) => l.push(format!("run {run_id} failed: {e}")),
-                    None => l.push(format!(
-                        "run {run_id} done ({battles} battles, {rate:.0} battles/s)"
-                    )),
-                }
-            }
+        worker.join()
+    });
+    let result = match result {
+        Ok(r) => r,
+        Err(_) => {
+            let _ = writeln!(err, "error: internal error: the campaign runner panicked");
+            return super::EXIT_FAILED;
         }
     };
-    // Plain log lines go out as they come when there is no progress bar.
-    let result = std::thread::scope(|_| run_experiment(&exp, &runs, &executor, &opts, &on_event));
     if let Some(b) = &bar {
         b.finish_and_clear();
-    }
-    if !a.quiet {
-        if let Ok(l) = log.lock() {
-            for line in l.iter() {
-                let _ = writeln!(err, "{line}");
-            }
-        }
     }
     match result {
         Ok(s) => {
@@ -159,9 +135,75 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 super::EXIT_OK
             }
         }
-        Err(e) => {
+        Err(e) if e.is_bad_input() => {
             let _ = writeln!(err, "error: {e}");
             super::EXIT_BAD_INPUT
+        }
+        Err(e) => {
+            let _ = writeln!(
+                err,
+                "error: {e}\nthe runs finished before this error are kept in {}; fix the cause and rerun with --resume",
+                dir.display()
+            );
+            super::EXIT_FAILED
+        }
+    }
+}
+
+/// The progress handler: drives the bar, or sends plain log lines; failures always reach
+/// `tx` (through the bar's own printing when there is one).
+fn event_handler(
+    tx: std::sync::mpsc::Sender<String>,
+    bar: Option<&indicatif::ProgressBar>,
+    plain: bool,
+) -> impl Fn(RunEvent) + Sync + '_ {
+    let started = std::time::Instant::now();
+    // (battles done, runs done, runs to do)
+    let progress = Mutex::new((0usize, 0usize, 0usize));
+    let tx = Mutex::new(tx);
+    let send = move |line: String| {
+        if let Ok(t) = tx.lock() {
+            let _ = t.send(line);
+        }
+    };
+    move |e: RunEvent| match e {
+        RunEvent::Started { todo, skipped } => {
+            if let Some(b) = bar {
+                b.set_length(todo as u64);
+            }
+            if let Ok(mut p) = progress.lock() {
+                p.2 = todo;
+            }
+            if plain {
+                send(format!("{todo} runs to do, {skipped} already done"));
+            }
+        }
+        RunEvent::Finished {
+            run_id,
+            battles,
+            error,
+        } => {
+            let (total, done, todo) = progress.lock().map_or((0, 0, 0), |mut p| {
+                p.0 += battles;
+                p.1 += 1;
+                *p
+            });
+            let rate = total as f64 / started.elapsed().as_secs_f64().max(1e-9);
+            match (bar, &error) {
+                (Some(b), _) => {
+                    b.inc(1);
+                    b.set_message(format!("{rate:.0} battles/s"));
+                    if let Some(e) = &error {
+                        b.println(format!("run {run_id} failed: {e}"));
+                    }
+                }
+                // A failure is printed even with --quiet.
+                (None, Some(e)) => send(format!("run {run_id} failed: {e}")),
+                (None, None) if plain => send(format!(
+                    "run {run_id} done ({done}/{todo} runs, {battles} battles, {rate:.0} battles/s)"
+                )),
+                (None, None) => {}
+            }
         }
     }
 }

@@ -2,6 +2,7 @@
 
 mod campaign;
 mod config;
+mod durability;
 mod military;
 mod pddl;
 mod pipeline;
