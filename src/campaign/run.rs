@@ -249,12 +249,39 @@ pub fn resolved_config(exp: &Experiment) -> serde_json::Value {
     let mut file = exp.file.clone();
     // Names of the novelty files are spelling; their resolved content is below.
     file.novelties.clear();
-    serde_json::json!({
+    let mut v = serde_json::json!({
         "experiment": file,
         "novelties": exp.novelties,
         "domain": exp.domain,
         "mmos": exp.mmos,
-    })
+    });
+    // Paths are spelling (`experiments/x.yaml` or `/abs/experiments/x.yaml`, which clone):
+    // the domain folder is named by its last component, the files of its manifest relative
+    // to it, so the hash and run.json are the same however the experiment was named.
+    let folder = Path::new(&exp.file.domain).to_path_buf();
+    if let Some(m) = v.pointer_mut("/domain/manifest") {
+        relativize(m, &folder);
+    }
+    if let Some(d) = v.pointer_mut("/experiment/domain") {
+        if let Some(name) = folder.file_name() {
+            *d = serde_json::Value::String(name.to_string_lossy().into_owned());
+        }
+    }
+    v
+}
+
+/// Rewrites every string under `v` that is a path below `base` relative to it.
+fn relativize(v: &mut serde_json::Value, base: &Path) {
+    match v {
+        serde_json::Value::String(s) => {
+            if let Ok(rel) = Path::new(s.as_str()).strip_prefix(base) {
+                *s = rel.display().to_string();
+            }
+        }
+        serde_json::Value::Object(m) => m.values_mut().for_each(|x| relativize(x, base)),
+        serde_json::Value::Array(a) => a.iter_mut().for_each(|x| relativize(x, base)),
+        _ => {}
+    }
 }
 
 fn hash_json(v: &serde_json::Value) -> String {

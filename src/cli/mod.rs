@@ -211,7 +211,12 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             err,
         ),
         Command::Report { dir } => {
-            match crate::report::markdown::write_report(&dir, "hydra-exp report") {
+            // The title is the experiment's name from run.json, when there is one.
+            let title = crate::campaign::run::read_manifest(&dir)
+                .ok()
+                .flatten()
+                .map_or_else(|| "hydra-exp report".to_string(), |m| m.experiment);
+            match crate::report::markdown::write_report(&dir, &title) {
                 Ok(()) => {
                     let _ = writeln!(out, "wrote {}", dir.join("report.md").display());
                     EXIT_OK

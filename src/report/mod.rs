@@ -2,3 +2,5 @@
 
 pub mod markdown;
 pub mod parquet;
+pub mod plots;
+pub mod published;

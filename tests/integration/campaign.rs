@@ -205,3 +205,31 @@ fn an_unwritable_out_is_a_clear_error() {
     );
     assert!(matches!(r, Err(RunError::OutDir { .. })), "{r:?}");
 }
+
+/// run.json and the config hash do not depend on how the experiment file was named
+/// (relative, absolute, with `..`): a shard submitted by absolute path merges with, and
+/// resumes, a run started by relative path.
+#[test]
+fn the_config_hash_ignores_path_spelling() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let spellings = [
+        PathBuf::from("experiments/smoke.yaml"),
+        root.join("experiments/smoke.yaml"),
+        root.join("domains/../experiments/smoke.yaml"),
+    ];
+    let manifests: Vec<String> = spellings
+        .iter()
+        .map(|p| {
+            let exp = config::load_experiment(p, &[]).expect("smoke loads");
+            let runs = expand(&exp).expect("expands");
+            serde_json::to_string(&hydra_exp::campaign::run::manifest(&exp, &runs)).expect("json")
+        })
+        .collect();
+    assert_eq!(manifests[0], manifests[1]);
+    assert_eq!(manifests[0], manifests[2]);
+    assert!(
+        manifests[0].contains(r#""domain":"military""#),
+        "{}",
+        &manifests[0][..400]
+    );
+}

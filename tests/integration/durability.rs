@@ -106,19 +106,19 @@ fn assert_same_results(a: &Path, b: &Path, what: &str) {
 /// resumes each time, and checks the final files equal an uninterrupted run's.
 #[test]
 fn a_run_killed_at_random_points_and_resumed_gives_identical_files() {
-    let trials = 6; // 24 runs
+    let trials = 12; // 48 runs
     let reference = tmp("kill-reference");
     let t0 = Instant::now();
     let (code, out, err) = hydra(&run_args(&reference, trials, false));
     assert_eq!(code, 0, "{out}\n{err}");
     let full = t0.elapsed();
     let total = records(&reference);
-    assert_eq!(total, 24);
+    assert_eq!(total, 48);
 
     let dir = tmp("kill");
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(20261213);
     let mut kills = 0;
-    for round in 0..6 {
+    for round in 0..12 {
         let mut child = Command::new(BIN)
             .args(run_args(&dir, trials, true))
             .current_dir(env!("CARGO_MANIFEST_DIR"))
@@ -130,9 +130,14 @@ fn a_run_killed_at_random_points_and_resumed_gives_identical_files() {
         // Even rounds: after k more records; odd rounds: after a random delay.
         let have = records(&dir);
         let want = have + rng.random_range(1..=4usize);
-        let delay = full.mul_f64(rng.random_range(0.0..1.0));
+        // A delay within the time the remaining runs take, so it can land anywhere,
+        // start-up and the final assembly included.
+        let left = (total - have) as f64 / total as f64;
+        let delay = full.mul_f64(rng.random_range(0.0..1.0) * left);
+        let mut finished = false;
         loop {
             if child.try_wait().expect("try_wait").is_some() {
+                finished = true;
                 break;
             }
             let due = if round % 2 == 0 {
@@ -148,6 +153,9 @@ fn a_run_killed_at_random_points_and_resumed_gives_identical_files() {
             std::thread::sleep(Duration::from_millis(1));
         }
         let _ = child.wait();
+        if finished {
+            break;
+        }
         // Whatever was written is whole: every record parses.
         for e in std::fs::read_dir(dir.join("runs"))
             .into_iter()

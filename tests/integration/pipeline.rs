@@ -64,6 +64,7 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
         "repairs.parquet",
         "report.md",
         "run.json",
+        "plots/medium.svg",
     ] {
         assert_eq!(
             std::fs::read(a.join(f)).expect("a"),
@@ -167,6 +168,24 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
         ),
         "{report}"
     );
+    // The paper's tables carry our value beside the published one.
+    for row in [
+        "| Agent (sam_range) | 20.0 · 20 | timings.md · 74.02 | 95 · 95 | 100 · 100 | red_weapon_range SAM +1 (2/2); Red Weapon Range + 1 | 1.00 · 1 |",
+        "| Relation (target_hardening) | 1.0 · 1 | timings.md · 6.51 | 100 · 100 | 100 · 100 | enemy_hp TGT +1 (2/2); Enemy target HP + 1 | 1.00 · 1 |",
+        "| False pos % | — · 0 | 0 [0–16] · 0 | 0 [0–16] · 0 | — · 0 | — · 0 | — · 0 |",
+    ] {
+        assert!(report.contains(row), "{row}\n{report}");
+    }
+    assert!(
+        !report.contains("### Table 2"),
+        "no high-fidelity results, no Table 2"
+    );
+    // One panel per novelty, two lines (target, aircraft) per agent.
+    let svg = std::fs::read_to_string(a.join("plots/medium.svg")).expect("plot");
+    assert_eq!(svg.matches("<polyline").count(), 2 * 2 * 2);
+    assert!(svg.contains("sam_range (agent)") && svg.contains("target_hardening (relation)"));
+    let timings = std::fs::read_to_string(a.join("timings.md")).expect("timings.md");
+    assert!(timings.contains("| 74.02 |"), "{timings}");
     let _ = std::fs::remove_dir_all(&a);
     let _ = std::fs::remove_dir_all(&b);
 }

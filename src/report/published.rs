@@ -1,0 +1,267 @@
+//! The paper's published values (PAPER.tex, Tables 1–3), shown beside ours in report.md.
+//!
+//! Each of the paper's columns is a novelty class; [`COLUMNS`] names the shipped novelty
+//! that reproduces it (the paper's Table 1 "Generated Repair" column says which variant it
+//! ran: relation is target hardening, environment a weather zone). A results set without
+//! that novelty falls back to its only novelty of the class, if it has exactly one.
+//! Invariant: these are the paper's numbers as printed; `None` is the paper's "-".
+
+/// A class column of the paper's tables: (class, the novelty that reproduces it, label).
+pub const COLUMNS: [(&str, &str, &str); 6] = [
+    ("object", "no_fire_entity", "Object"),
+    ("agent", "sam_range", "Agent"),
+    ("relation", "target_hardening", "Relation"),
+    ("environment", "weather_zone", "Environment"),
+    ("goal", "patrol_shift", "Goal"),
+    ("event", "advanced_fighter", "Event"),
+];
+
+/// Table 1 (medium fidelity, HYDRA): per class, in [`COLUMNS`] order.
+pub struct Table1Row {
+    /// Inconsistency score C.
+    pub inconsistency: f64,
+    /// Repair time in seconds (i7 2.6 GHz).
+    pub repair_time_s: f64,
+    /// % inconsistency reduction in the battle of the repair.
+    pub reduction_current: f64,
+    /// % inconsistency reduction in the next battle.
+    pub reduction_next: f64,
+    /// The generated repair, as printed.
+    pub repair: &'static str,
+    /// Battles needed to reach a consistent model.
+    pub repairs: f64,
+}
+
+/// Table 1, in [`COLUMNS`] order.
+pub const TABLE1: [Table1Row; 6] = [
+    Table1Row {
+        inconsistency: 1.0,
+        repair_time_s: 30.55,
+        reduction_current: 100.0,
+        reduction_next: 100.0,
+        repair: "No Fire Entity + 1",
+        repairs: 1.0,
+    },
+    Table1Row {
+        inconsistency: 20.0,
+        repair_time_s: 74.02,
+        reduction_current: 95.0,
+        reduction_next: 100.0,
+        repair: "Red Weapon Range + 1",
+        repairs: 1.0,
+    },
+    Table1Row {
+        inconsistency: 1.0,
+        repair_time_s: 6.51,
+        reduction_current: 100.0,
+        reduction_next: 100.0,
+        repair: "Enemy target HP + 1",
+        repairs: 1.0,
+    },
+    Table1Row {
+        inconsistency: 10.0,
+        repair_time_s: 51.39,
+        reduction_current: 100.0,
+        reduction_next: 100.0,
+        repair: "Zone Row - 2, Zone Col - 1",
+        repairs: 3.0,
+    },
+    Table1Row {
+        inconsistency: 20.0,
+        repair_time_s: 31.17,
+        reduction_current: 95.0,
+        reduction_next: 100.0,
+        repair: "Red Weapon Range + 1",
+        repairs: 1.0,
+    },
+    Table1Row {
+        inconsistency: 20.0,
+        repair_time_s: 31.17,
+        reduction_current: 95.0,
+        reduction_next: 100.0,
+        repair: "Red Weapon Range + 1",
+        repairs: 1.0,
+    },
+];
+
+/// The metric rows of Tables 2 and 3, in the paper's order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Metric {
+    /// False neg %.
+    FalseNegative,
+    /// Target destroy % post-novelty.
+    TargetDestroyedPost,
+    /// Aircraft survive % post-novelty.
+    AircraftSurvivedPost,
+    /// Target destroy % pre-novelty.
+    TargetDestroyedPre,
+    /// Aircraft survive % pre-novelty.
+    AircraftSurvivedPre,
+    /// Detection %.
+    Detection,
+    /// False pos %.
+    FalsePositive,
+    /// No fire entity destroy post-novelty.
+    NoFireEntityDestroyedPost,
+    /// No fire entity destroy pre-novelty.
+    NoFireEntityDestroyedPre,
+}
+
+impl Metric {
+    /// The row label, as in the paper.
+    pub fn label(self) -> &'static str {
+        match self {
+            Metric::FalseNegative => "False neg %",
+            Metric::TargetDestroyedPost => "Target destroy % post-nov",
+            Metric::AircraftSurvivedPost => "Aircraft survive % post-nov",
+            Metric::TargetDestroyedPre => "Target destroy % pre-nov",
+            Metric::AircraftSurvivedPre => "Aircraft survive % pre-nov",
+            Metric::Detection => "Detection %",
+            Metric::FalsePositive => "False pos %",
+            Metric::NoFireEntityDestroyedPost => "No fire entity destroy % post-nov",
+            Metric::NoFireEntityDestroyedPre => "No fire entity destroy % pre-nov",
+        }
+    }
+}
+
+/// Table 2's rows (high fidelity).
+pub const TABLE2_ROWS: [Metric; 9] = [
+    Metric::FalseNegative,
+    Metric::TargetDestroyedPost,
+    Metric::AircraftSurvivedPost,
+    Metric::TargetDestroyedPre,
+    Metric::AircraftSurvivedPre,
+    Metric::Detection,
+    Metric::FalsePositive,
+    Metric::NoFireEntityDestroyedPost,
+    Metric::NoFireEntityDestroyedPre,
+];
+
+/// Table 3's rows (medium fidelity).
+pub const TABLE3_ROWS: [Metric; 8] = [
+    Metric::FalseNegative,
+    Metric::TargetDestroyedPost,
+    Metric::AircraftSurvivedPost,
+    Metric::TargetDestroyedPre,
+    Metric::AircraftSurvivedPre,
+    Metric::Detection,
+    Metric::FalsePositive,
+    Metric::NoFireEntityDestroyedPre,
+];
+
+/// Table 2 (high fidelity): the first four [`COLUMNS`], (baseline, HYDRA) per row of
+/// [`TABLE2_ROWS`].
+pub const TABLE2: [[(Option<f64>, Option<f64>); 9]; 4] = [
+    // Object
+    [
+        (Some(100.0), Some(5.0)),
+        (Some(0.0), Some(5.0)),
+        (Some(0.0), Some(100.0)),
+        (Some(100.0), Some(100.0)),
+        (Some(100.0), Some(100.0)),
+        (Some(0.0), Some(100.0)),
+        (None, Some(0.0)),
+        (Some(100.0), Some(5.0)),
+        (Some(100.0), Some(100.0)),
+    ],
+    // Agent
+    [
+        (Some(100.0), Some(0.0)),
+        (Some(0.0), Some(9.0)),
+        (Some(0.0), Some(64.0)),
+        (Some(100.0), Some(78.0)),
+        (Some(100.0), Some(100.0)),
+        (Some(0.0), Some(100.0)),
+        (None, Some(22.0)),
+        (None, None),
+        (None, None),
+    ],
+    // Relation
+    [
+        (Some(100.0), Some(0.0)),
+        (Some(0.0), Some(64.0)),
+        (Some(100.0), Some(93.0)),
+        (Some(100.0), Some(83.0)),
+        (Some(100.0), Some(100.0)),
+        (Some(0.0), Some(100.0)),
+        (None, Some(17.0)),
+        (None, None),
+        (None, None),
+    ],
+    // Environment
+    [
+        (Some(100.0), Some(6.0)),
+        (Some(0.0), Some(71.0)),
+        (Some(100.0), Some(100.0)),
+        (Some(100.0), Some(100.0)),
+        (Some(100.0), Some(100.0)),
+        (Some(0.0), Some(94.0)),
+        (None, Some(0.0)),
+        (None, None),
+        (None, None),
+    ],
+];
+
+/// Table 3 (medium fidelity, HYDRA): per [`COLUMNS`] entry, per row of [`TABLE3_ROWS`].
+pub const TABLE3: [[Option<f64>; 8]; 6] = [
+    [
+        Some(5.0),
+        Some(5.0),
+        Some(100.0),
+        Some(100.0),
+        Some(100.0),
+        Some(100.0),
+        Some(0.0),
+        Some(5.0),
+    ],
+    [
+        Some(5.0),
+        Some(100.0),
+        Some(50.0),
+        Some(100.0),
+        Some(100.0),
+        Some(100.0),
+        Some(0.0),
+        None,
+    ],
+    [
+        Some(5.0),
+        Some(100.0),
+        Some(100.0),
+        Some(100.0),
+        Some(100.0),
+        Some(100.0),
+        Some(0.0),
+        None,
+    ],
+    [
+        Some(5.0),
+        Some(85.0),
+        Some(100.0),
+        Some(100.0),
+        Some(100.0),
+        Some(100.0),
+        Some(0.0),
+        None,
+    ],
+    [
+        Some(5.0),
+        Some(100.0),
+        Some(50.0),
+        Some(100.0),
+        Some(100.0),
+        Some(100.0),
+        Some(0.0),
+        None,
+    ],
+    [
+        Some(5.0),
+        Some(100.0),
+        Some(50.0),
+        Some(100.0),
+        Some(100.0),
+        Some(100.0),
+        Some(0.0),
+        None,
+    ],
+];
