@@ -1,7 +1,8 @@
 //! Battle simulators (SIMULATION.md §1, §3): the [`Simulator`] contract, the agent's
 //! restricted [`AgentView`], ground truth ([`truth`]), observations ([`observation`]),
-//! grid geometry ([`grid`]) and the medium-fidelity preset ([`medium`]) with its scripted
-//! route executor.
+//! grid geometry ([`grid`]), the medium- and high-fidelity presets ([`medium`], [`high`])
+//! with their scripted route executors, trajectory recording ([`trace`]) and the
+//! battlefield map of a recorded battle ([`map`]).
 //!
 //! Invariants (SIMULATION.md §1): simulated time is an explicit integer ([`SimTime`]),
 //! never the wall clock; the same `(key, scenario, novelty, preset)` gives bit-identical
@@ -12,8 +13,10 @@
 
 pub mod grid;
 pub mod high;
+pub mod map;
 pub mod medium;
 pub mod observation;
+pub mod trace;
 pub mod truth;
 
 use crate::config::domain::Scenario;
@@ -114,6 +117,9 @@ mod tests {
             "BattleOutcome",
             "NoveltyInstance",
             "NoveltyEffect",
+            "sim::trace",
+            "trace::",
+            "Recorder",
         ];
         while let Some(d) = stack.pop() {
             let Ok(entries) = std::fs::read_dir(&d) else {

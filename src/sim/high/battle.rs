@@ -23,6 +23,8 @@ use crate::sim::truth::{
 };
 use crate::sim::{SimTime, Simulator};
 
+mod inspect;
+
 use super::physics::{
     detection_probability, launch_ok, missile_pk, missile_step, ou_step, rankine, snr, wrap,
     AlphaBeta, MissileState, V2,
@@ -153,6 +155,7 @@ struct HfMobility {
 
 #[derive(Debug, Clone)]
 struct HfFighter {
+    id: String,
     pos: V2,
     centre: V2,
     ring_r: f64,
@@ -203,6 +206,7 @@ struct Bomb {
 #[derive(Debug, Clone)]
 struct Battle {
     step: u64,
+    grid: crate::config::domain::Grid,
     cell_m: f64,
     home: V2,
     jets: Vec<Jet>,
@@ -450,6 +454,7 @@ impl Simulator for HighSim {
         let n_jets = jets.len();
         let mut b = Battle {
             step: 0,
+            grid: scenario.grid,
             cell_m,
             home,
             jets,
@@ -569,6 +574,7 @@ impl Simulator for HighSim {
                     shifted = Some((fighter.clone(), *center));
                 }
                 NoveltyEffect::AdvancedFighter {
+                    id,
                     cell,
                     ring_radius,
                     detect_radius,
@@ -578,6 +584,7 @@ impl Simulator for HighSim {
                     ..
                 } => {
                     advanced = Some(HfFighter {
+                        id: id.clone(),
                         pos: centre(*cell, cell_m),
                         centre: centre(*cell, cell_m),
                         ring_r: *ring_radius as f64 * cell_m,
@@ -602,6 +609,7 @@ impl Simulator for HighSim {
                 _ => f.center,
             };
             b.fighters.push(HfFighter {
+                id: f.id.clone(),
                 pos: centre(c, cell_m),
                 centre: centre(c, cell_m),
                 ring_r: f.ring_radius as f64 * cell_m,

@@ -8,6 +8,7 @@
 //! fixed order (aircraft, then entities, in id order); one `step` is exactly one tick.
 //! Must not know: PDDL, the agent, YAML.
 
+mod inspect;
 pub mod route;
 
 use crate::config::domain::{Cell, Engager, Grid, Scenario};
@@ -145,6 +146,7 @@ struct GroundEntity {
 
 #[derive(Debug, Clone)]
 struct Fighter {
+    id: String,
     cell: Cell,
     ring: Vec<Cell>,
     phase: usize,
@@ -368,6 +370,7 @@ impl Simulator for MediumSim {
             .enemy_aircraft
             .iter()
             .map(|f| Fighter {
+                id: f.id.clone(),
                 cell: f.center,
                 ring: ring_cells(f.center, f.ring_radius),
                 phase: 0,
@@ -825,12 +828,14 @@ fn apply_novelty(
             }
         }
         NoveltyEffect::AdvancedFighter {
+            id,
             cell,
             ring_radius,
             detect_radius,
             engager,
             ..
         } => fighters.push(Fighter {
+            id: id.clone(),
             cell: *cell,
             ring: ring_cells(*cell, *ring_radius),
             phase: 0,
