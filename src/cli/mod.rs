@@ -6,6 +6,7 @@
 mod expand;
 mod plan;
 mod run;
+mod sim;
 mod validate;
 
 use std::io::Write;
@@ -26,7 +27,7 @@ pub const EXIT_BAD_INPUT: i32 = 2;
     version,
     about = "Declarative experiment pipeline for HYDRA: novelty-accommodating multi-agent PDDL+ planning",
     long_about = "Declarative experiment pipeline for HYDRA (novelty-accommodating multi-agent PDDL+ planning).\n\nYAML files declare the domain, the MMO sets, the novelty distributions and the campaign matrix; hydra-exp expands them into runs across the medium- and high-fidelity simulators, runs the detect-plan-execute-repair stack and writes Parquet results and Markdown reports.",
-    after_help = "Examples:\n  hydra-exp validate experiments/paper.yaml\n  hydra-exp expand experiments/smoke.yaml\n  hydra-exp run experiments/smoke.yaml"
+    after_help = "Examples:\n  hydra-exp validate experiments/paper.yaml\n  hydra-exp expand experiments/smoke.yaml\n  hydra-exp run experiments/smoke.yaml\n  hydra-exp sim domains/military --route domains/military/routes/nominal.yaml"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -142,6 +143,41 @@ enum Command {
         #[arg(long)]
         horizon: Option<f64>,
     },
+    /// Fly one battle along a scripted route; write its trajectory (JSON lines) and an SVG map.
+    #[command(
+        after_help = "Files written to --out DIR: trajectory.jsonl (one header line, per step a state line per aircraft and its event lines, one outcome line; see docs/simulation.md) and map.svg.\n\nExamples:\n  hydra-exp sim domains/military --route domains/military/routes/nominal.yaml\n  hydra-exp sim domains/military/scenario.yaml --route domains/military/routes/p3.yaml --novelty novelties/sam_range.yaml --fidelity high --seed 7 --out sim-out"
+    )]
+    Sim {
+        /// A domain folder (its scenario) or a scenario file inside a domain folder.
+        scenario: PathBuf,
+        /// The route file: moves, target, shooter, shots, relay.
+        #[arg(long, value_name = "ROUTE.yaml")]
+        route: PathBuf,
+        /// A novelty file (novelties/*.yaml); it acts in this battle, placed for (seed, trial).
+        #[arg(long, value_name = "FILE")]
+        novelty: Option<PathBuf>,
+        /// Fix the novelty's strength instead of drawing it.
+        #[arg(long, value_name = "X")]
+        strength: Option<f64>,
+        /// Simulator preset.
+        #[arg(long, default_value = "medium", value_parser = ["medium", "high"])]
+        fidelity: String,
+        /// Campaign seed of the battle key.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Trial of the battle key (also places the novelty).
+        #[arg(long, default_value_t = 0)]
+        trial: u32,
+        /// Battle of the battle key.
+        #[arg(long, default_value_t = 0)]
+        battle: u32,
+        /// Keep a state row every N steps besides event steps (default: MF 1 tick, HF 10 steps = 1 s).
+        #[arg(long, value_name = "N")]
+        every: Option<u64>,
+        /// Output directory.
+        #[arg(long, default_value = "sim-out")]
+        out: PathBuf,
+    },
     /// Join shard outputs into one result set equal to a single-machine run.
     #[command(
         after_help = "Example:\n  hydra-exp merge results/shard-1 results/shard-2 results/shard-3 --out results/paper"
@@ -252,6 +288,33 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 node_limit,
                 memory_mb,
                 horizon,
+            },
+            out,
+            err,
+        ),
+        Command::Sim {
+            scenario,
+            route,
+            novelty,
+            strength,
+            fidelity,
+            seed,
+            trial,
+            battle,
+            every,
+            out: dir,
+        } => sim::sim(
+            &sim::SimArgs {
+                scenario: &scenario,
+                route: &route,
+                novelty: novelty.as_deref(),
+                strength,
+                high: fidelity == "high",
+                seed,
+                trial,
+                battle,
+                every,
+                out: &dir,
             },
             out,
             err,

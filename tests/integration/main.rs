@@ -8,3 +8,4 @@ mod pddl;
 mod pipeline;
 mod planner;
 mod sim_calibration;
+mod sim_cli;

@@ -1,0 +1,592 @@
+//! `hydra-exp sim`: one battle flown along a scripted route, recorded. Writes the
+//! trajectory (`trajectory.jsonl`, schema in docs/simulation.md) and the battlefield map
+//! (`map.svg`) and prints a short outcome summary.
+//!
+//! The route file (ROUTE.yaml) is read here, at the CLI edge, with the configuration
+//! loader's strict typing and located diagnostics: unknown keys, bad moves, unknown
+//! entities or aircraft, a relay or a route off the grid exit 2 with file:line.
+//! Exit codes: 0 the battle ran (whatever its outcome), 2 bad input or unwritable output.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::config::diag::{render_all, Diagnostic, KeyPath};
+use crate::config::domain::{Cell, Scenario};
+use crate::config::load::{deserialize_collect, load_with_extends, Loaded};
+use crate::config::novelty::{Novelty, NoveltyFile, NoveltyParams, NoveltyVariant};
+use crate::config::validate::{check_novelty, check_novelty_params, Checker};
+use crate::config::{self, Domain};
+use crate::rng::BattleKey;
+use crate::sim::grid::{format_moves, parse_moves, route_cells, Dir8};
+use crate::sim::high::route::run_scripted_high;
+use crate::sim::high::HighSim;
+use crate::sim::map::{self, MapText};
+use crate::sim::medium::route::{run_scripted, ScriptedPlan};
+use crate::sim::medium::MediumSim;
+use crate::sim::observation::Survey;
+use crate::sim::trace::{abort_name, Recorder, Trace, TraceHeader};
+use crate::sim::truth::{BattleOutcome, Fate, GroundTruth, NoveltyInstance};
+use crate::sim::{AgentView, Simulator};
+
+/// Arguments of `sim` (as parsed by clap).
+pub(super) struct SimArgs<'a> {
+    pub scenario: &'a Path,
+    pub route: &'a Path,
+    pub novelty: Option<&'a Path>,
+    pub strength: Option<f64>,
+    pub high: bool,
+    pub seed: u64,
+    pub trial: u32,
+    pub battle: u32,
+    pub every: Option<u64>,
+    pub out: &'a Path,
+}
+
+/// A route file as written (docs/simulation.md, "Route files").
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RouteFile {
+    /// Label; default: the file's stem.
+    #[serde(default)]
+    name: Option<String>,
+    /// Free text.
+    #[serde(default)]
+    #[allow(dead_code)]
+    description: String,
+    /// Moves from HOME to the fire cell in move notation, flown by every aircraft.
+    moves: String,
+    /// The entity the shots aim at.
+    target: String,
+    /// The designated shooter; default: the first aircraft.
+    #[serde(default)]
+    shooter: Option<String>,
+    /// Releases at the fire cell.
+    #[serde(default = "one_shot")]
+    shots: u32,
+    /// MF: a relay cell for the UAV, commanded on the first tick.
+    #[serde(default)]
+    relay: Option<Cell>,
+}
+
+fn one_shot() -> u32 {
+    1
+}
+
+/// A checked route: the file's values resolved against the scenario.
+struct Route {
+    name: String,
+    moves: Vec<Dir8>,
+    target: String,
+    shooter: String,
+    shots: u32,
+    relay: Option<Cell>,
+}
+
+fn load_route(path: &Path, scenario: &Scenario) -> Result<Route, Vec<Diagnostic>> {
+    let doc = load_with_extends(path, None, &|_, _| {})?;
+    let mut diags = Vec::new();
+    let Some(file) = deserialize_collect::<RouteFile>(&doc, &KeyPath::root(), &mut diags) else {
+        return Err(diags);
+    };
+    let at = |k: &str| KeyPath::root().key(k);
+    let moves = match parse_moves(&file.moves) {
+        Ok(m) if m.is_empty() => {
+            diags.push(
+                doc.diag(&at("moves"), "no moves")
+                    .expected("at least one move, e.g. `NE*14`"),
+            );
+            Vec::new()
+        }
+        Ok(m) => m,
+        Err(e) => {
+            diags.push(
+                doc.diag(&at("moves"), e.to_string())
+                    .expected("moves such as `NE*5 N NE E`"),
+            );
+            Vec::new()
+        }
+    };
+    if let Some(k) = route_cells(scenario.home.cell, &moves)
+        .iter()
+        .position(|c| !scenario.grid.contains(*c))
+    {
+        diags.push(
+            doc.diag(
+                &at("moves"),
+                format!(
+                    "move {k} leaves the {}×{} grid",
+                    scenario.grid.width, scenario.grid.height
+                ),
+            )
+            .expected("a route that stays on the grid"),
+        );
+    }
+    let entities: Vec<&str> = scenario
+        .enemy
+        .iter()
+        .map(|e| e.id.as_str())
+        .chain(scenario.neutral.iter().map(|n| n.id.as_str()))
+        .collect();
+    if !entities.contains(&file.target.as_str()) {
+        diags.push(unknown(
+            &doc,
+            &at("target"),
+            "entity",
+            &file.target,
+            &entities,
+        ));
+    }
+    let aircraft: Vec<&str> = scenario.aircraft.iter().map(|a| a.id.as_str()).collect();
+    let shooter = match &file.shooter {
+        Some(s) => {
+            if !aircraft.contains(&s.as_str()) {
+                diags.push(unknown(&doc, &at("shooter"), "aircraft", s, &aircraft));
+            }
+            s.clone()
+        }
+        None => aircraft.first().map(|s| s.to_string()).unwrap_or_default(),
+    };
+    if let Some(r) = file.relay {
+        if !scenario.grid.contains(r) {
+            diags.push(
+                doc.diag(&at("relay"), format!("cell {r} is off the grid"))
+                    .expected(format!(
+                        "[x, y] with 0 ≤ x < {} and 0 ≤ y < {}",
+                        scenario.grid.width, scenario.grid.height
+                    )),
+            );
+        }
+    }
+    if !diags.is_empty() {
+        return Err(diags);
+    }
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    Ok(Route {
+        name: file.name.unwrap_or(stem),
+        moves,
+        target: file.target,
+        shooter,
+        shots: file.shots,
+        relay: file.relay,
+    })
+}
+
+fn unknown(doc: &Loaded, at: &KeyPath, what: &str, id: &str, ids: &[&str]) -> Diagnostic {
+    let mut d = doc
+        .diag(at, format!("the scenario has no {what} `{id}`"))
+        .expected(format!(
+            "one of {}",
+            ids.iter()
+                .map(|s| format!("`{s}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    if let Some(s) = config::diag::did_you_mean(id, ids.iter().copied()) {
+        d = d.help(format!("did you mean `{s}`?"));
+    }
+    d
+}
+
+/// Loads a novelty file and types it against the scenario, as an experiment's novelty
+/// list would (strict keys, strength checks, entity references).
+fn load_novelty(path: &Path, scenario: &Scenario) -> Result<Novelty, Vec<Diagnostic>> {
+    let doc = load_with_extends(path, None, &|_, _| {})?;
+    let mut diags = Vec::new();
+    let Some(file) = deserialize_collect::<NoveltyFile>(&doc, &KeyPath::root(), &mut diags) else {
+        return Err(diags);
+    };
+    check_novelty(&mut Checker::new(&doc, KeyPath::root(), &mut diags), &file);
+    let at = KeyPath::root().key("params");
+    let d = &mut diags;
+    let params = match file.variant {
+        NoveltyVariant::NoFireEntity => {
+            deserialize_collect(&doc, &at, d).map(NoveltyParams::NoFireEntity)
+        }
+        NoveltyVariant::SamRange => deserialize_collect(&doc, &at, d).map(NoveltyParams::SamRange),
+        NoveltyVariant::SamMobile => {
+            deserialize_collect(&doc, &at, d).map(NoveltyParams::SamMobile)
+        }
+        NoveltyVariant::TargetHardening => {
+            deserialize_collect(&doc, &at, d).map(NoveltyParams::TargetHardening)
+        }
+        NoveltyVariant::NoFireZone => {
+            deserialize_collect(&doc, &at, d).map(NoveltyParams::NoFireZone)
+        }
+        NoveltyVariant::CommShrink => {
+            deserialize_collect(&doc, &at, d).map(NoveltyParams::CommShrink)
+        }
+        NoveltyVariant::WeatherZone => {
+            deserialize_collect(&doc, &at, d).map(NoveltyParams::WeatherZone)
+        }
+        NoveltyVariant::DroneSwarm => {
+            deserialize_collect(&doc, &at, d).map(NoveltyParams::DroneSwarm)
+        }
+        NoveltyVariant::PatrolShift => {
+            deserialize_collect(&doc, &at, d).map(NoveltyParams::PatrolShift)
+        }
+        NoveltyVariant::AdvancedFighter => {
+            deserialize_collect(&doc, &at, d).map(NoveltyParams::AdvancedFighter)
+        }
+    };
+    if let Some(p) = &params {
+        check_novelty_params(
+            &mut Checker::new(&doc, KeyPath::root(), &mut diags),
+            p,
+            scenario,
+        );
+    }
+    match params {
+        Some(params) if diags.is_empty() => Ok(Novelty {
+            name: file.name.clone().unwrap_or_else(|| {
+                path.file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| file.variant.name().to_string())
+            }),
+            class: file.class,
+            variant: file.variant,
+            onset: file.onset,
+            strength: file.strength,
+            params,
+        }),
+        _ => Err(diags),
+    }
+}
+
+/// The domain whose presets the battle uses, and the scenario: SCENARIO is a domain
+/// folder (its own scenario) or a scenario file inside one.
+fn load_battlefield(path: &Path) -> Result<(Domain, Scenario), Vec<Diagnostic>> {
+    if path.is_dir() {
+        let d = config::load_domain(path, None)?;
+        let s = d.scenario.clone();
+        return Ok((d, s));
+    }
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+    let scenario = config::load_scenario(path, None)?;
+    if !dir.join("domain.yaml").is_file() {
+        return Err(vec![Diagnostic::file_level(
+            &path.display().to_string(),
+            format!(
+                "no domain.yaml next to the scenario (in {}): the fidelity presets come from the domain folder",
+                dir.display()
+            ),
+        )
+        .expected("SCENARIO = a domain folder (domains/military) or a scenario file inside one")]);
+    }
+    let domain = config::load_domain(&dir, None)?;
+    Ok((domain, scenario))
+}
+
+fn bad(err: &mut dyn Write, diags: &[Diagnostic]) -> i32 {
+    let _ = write!(err, "{}", render_all(diags));
+    super::EXIT_BAD_INPUT
+}
+
+/// A recorded battle.
+struct Flown {
+    trace: Trace,
+    outcome: BattleOutcome,
+    survey: Survey,
+}
+
+fn fly<S, F>(
+    sim: S,
+    every: u64,
+    key: BattleKey,
+    scenario: &Scenario,
+    novelty: Option<&NoveltyInstance>,
+    route: &Route,
+    run: F,
+) -> Result<Flown, String>
+where
+    S: Simulator + crate::sim::trace::Inspect + GroundTruth,
+    F: Fn(&mut AgentView<'_, Recorder<S>>, &Survey, &ScriptedPlan),
+{
+    let mut rec = Recorder::new(sim, every);
+    let survey = rec.reset(key, scenario, novelty);
+    let mut plan = ScriptedPlan::strike(
+        &survey,
+        &format_moves(&route.moves),
+        &route.target,
+        &route.shooter,
+        route.shots as usize,
+    )
+    .map_err(|e| e.to_string())?;
+    plan.relay = route.relay;
+    run(&mut AgentView::new(&mut rec), &survey, &plan);
+    let trace = rec.trace().cloned().ok_or("the battle was not recorded")?;
+    Ok(Flown {
+        trace,
+        outcome: rec.outcome(),
+        survey,
+    })
+}
+
+pub(super) fn sim(a: &SimArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
+    let (domain, scenario) = match load_battlefield(a.scenario) {
+        Ok(x) => x,
+        Err(d) => return bad(err, &d),
+    };
+    let route = match load_route(a.route, &scenario) {
+        Ok(r) => r,
+        Err(d) => return bad(err, &d),
+    };
+    let novelty = match a.novelty {
+        None => None,
+        Some(p) => match load_novelty(p, &scenario) {
+            Ok(n) => Some(n),
+            Err(d) => return bad(err, &d),
+        },
+    };
+    if a.strength.is_some() && novelty.is_none() {
+        let _ = writeln!(err, "error: --strength needs --novelty FILE");
+        return super::EXIT_BAD_INPUT;
+    }
+    let instance = match &novelty {
+        None => None,
+        Some(n) => {
+            let mut n = n.clone();
+            if let Some(x) = a.strength {
+                let s = &n.strength;
+                if !(x.is_finite() && s.min <= x && x <= s.max) {
+                    let _ = writeln!(
+                        err,
+                        "error: --strength {x} is outside the novelty's bounds [{}, {}]",
+                        s.min, s.max
+                    );
+                    return super::EXIT_BAD_INPUT;
+                }
+                n.strength.fixed = Some(x);
+            }
+            match crate::novelty::instantiate(&n, &scenario, a.seed, a.trial) {
+                // The battle shows the novelty: it acts whatever onset was drawn.
+                Ok(mut inst) => {
+                    inst.onset = 0;
+                    Some(inst)
+                }
+                Err(e) => {
+                    let _ = writeln!(err, "error: {e}");
+                    return super::EXIT_BAD_INPUT;
+                }
+            }
+        }
+    };
+    if a.high && route.relay.is_some() {
+        let _ = writeln!(
+            err,
+            "note: the route's relay is not modelled at high fidelity; the UAV flies to the scenario relay"
+        );
+    }
+    let key = BattleKey {
+        seed: a.seed,
+        trial: a.trial,
+        battle: a.battle,
+    };
+    let retry = domain.medium.fire.retry_ticks;
+    let cell_m = scenario.cell_km * 1000.0;
+    let flown = if a.high {
+        fly(
+            HighSim::new(domain.high.clone()),
+            a.every.unwrap_or(10),
+            key,
+            &scenario,
+            instance.as_ref(),
+            &route,
+            |view, survey, plan| {
+                run_scripted_high(view, survey, plan, cell_m, &mut |_| {});
+            },
+        )
+    } else {
+        fly(
+            MediumSim::new(domain.medium.clone()),
+            a.every.unwrap_or(1),
+            key,
+            &scenario,
+            instance.as_ref(),
+            &route,
+            |view, survey, plan| {
+                run_scripted(view, survey, plan, retry, &mut |_| {});
+            },
+        )
+    };
+    let flown = match flown {
+        Ok(f) => f,
+        Err(e) => {
+            let _ = writeln!(err, "error: {}: {e}", a.route.display());
+            return super::EXIT_BAD_INPUT;
+        }
+    };
+    let fidelity = if a.high { "high" } else { "medium" };
+    let novelty_text = match (&novelty, &instance) {
+        (Some(n), Some(i)) => {
+            let variant = if n.name == n.variant.name() {
+                String::new()
+            } else {
+                format!("{} ", n.variant.name())
+            };
+            format!(
+                "novelty {} ({variant}{} = {})",
+                n.name,
+                n.strength.param,
+                trim(i.applied)
+            )
+        }
+        _ => "no novelty".to_string(),
+    };
+    let header = TraceHeader {
+        scenario: scenario.name.clone(),
+        fidelity: fidelity.into(),
+        seed: a.seed,
+        trial: a.trial,
+        battle: a.battle,
+        novelty: novelty.as_ref().map(|n| n.name.clone()),
+        novelty_active: flown.outcome.novelty_active,
+        novelty_applied: instance.as_ref().map(|i| i.applied),
+        route: format_moves(&route.moves),
+    };
+    let summary = summary_lines(&flown, &route);
+    let text = MapText {
+        title: format!("{} · {fidelity} fidelity · {novelty_text}", scenario.name),
+        subtitle: format!(
+            "seed {} · trial {} · battle {} · route {} ({}): {} × {} at {}",
+            a.seed,
+            a.trial,
+            a.battle,
+            route.name,
+            format_moves(&route.moves),
+            route.shooter,
+            route.shots,
+            route.target
+        ),
+        planned: route_cells(flown.survey.home, &route.moves),
+        // The legend column is narrow: one clause per line.
+        notes: summary
+            .iter()
+            .flat_map(|l| l.split("; ").map(str::to_string))
+            .collect(),
+    };
+    let jsonl = flown.trace.to_jsonl(&header, &flown.outcome);
+    let svg = map::render(&flown.trace, &text);
+    let traj_path = a.out.join("trajectory.jsonl");
+    let map_path = a.out.join("map.svg");
+    let written = std::fs::create_dir_all(a.out)
+        .map_err(|e| format!("{}: {e}", a.out.display()))
+        .and_then(|_| {
+            crate::campaign::run::write_atomic(&traj_path, jsonl.as_bytes())
+                .map_err(|e| e.to_string())
+        })
+        .and_then(|_| {
+            crate::campaign::run::write_atomic(&map_path, svg.as_bytes()).map_err(|e| e.to_string())
+        });
+    if let Err(e) = written {
+        let _ = writeln!(err, "error: cannot write the outputs: {e}");
+        return super::EXIT_BAD_INPUT;
+    }
+    let _ = writeln!(
+        out,
+        "battle: {}, {fidelity} fidelity, seed {} trial {} battle {}, {novelty_text}{}",
+        scenario.name,
+        a.seed,
+        a.trial,
+        a.battle,
+        match (&instance, flown.outcome.novelty_active) {
+            (Some(_), true) => " (acting)",
+            _ => "",
+        }
+    );
+    let _ = writeln!(
+        out,
+        "route: {} = {} ({} moves), {} fires {} at {}",
+        route.name,
+        format_moves(&route.moves),
+        route.moves.len(),
+        route.shooter,
+        route.shots,
+        route.target
+    );
+    for l in &summary {
+        let _ = writeln!(out, "{l}");
+    }
+    let _ = writeln!(
+        out,
+        "wrote {} ({} lines) and {}",
+        traj_path.display(),
+        jsonl.lines().count(),
+        map_path.display()
+    );
+    super::EXIT_OK
+}
+
+fn trim(x: f64) -> String {
+    let s = format!("{x:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
+}
+
+/// The outcome in a few lines: the route's target, losses, aborts, then per aircraft.
+fn summary_lines(f: &Flown, route: &Route) -> Vec<String> {
+    let o = &f.outcome;
+    let lay = &f.trace.layout;
+    let k = lay.entities.iter().position(|e| e.id == route.target);
+    let state = k.and_then(|k| f.trace.last().and_then(|s| s.entities.get(k)));
+    let target = match state {
+        Some(s) if !s.alive => format!("target {} destroyed", route.target),
+        Some(s) => format!("target {} intact (HP {} left)", route.target, s.hp),
+        None => format!("target {} not found", route.target),
+    };
+    let aborts: Vec<String> = o
+        .aircraft
+        .iter()
+        .filter_map(|a| a.abort.map(|r| format!("{} {}", a.id, abort_name(r))))
+        .collect();
+    let time = match lay.dt_s {
+        Some(dt) => format!("{:.1} s", f64::from(o.ticks) * dt),
+        None => format!("{} ticks", o.ticks),
+    };
+    let mut lines = vec![format!(
+        "outcome: {target}; aircraft lost {} of {}; aborts: {}; {time}",
+        o.losses(),
+        o.aircraft.len(),
+        if aborts.is_empty() {
+            "none".to_string()
+        } else {
+            aborts.join(", ")
+        }
+    )];
+    if !o.protected_destroyed.is_empty() {
+        lines.push(format!(
+            "protected entities destroyed: {}",
+            o.protected_destroyed.join(", ")
+        ));
+    }
+    let fuel_unit = if lay.dt_s.is_some() { "kg" } else { "ticks" };
+    for (i, a) in o.aircraft.iter().enumerate() {
+        let fate = match a.fate {
+            Fate::Landed => format!("landed at {}", a.final_cell),
+            Fate::Destroyed { cell, tick } => match lay.dt_s {
+                Some(dt) => format!("lost at {cell}, t = {:.1} s", f64::from(tick) * dt),
+                None => format!("lost at {cell}, tick {tick}"),
+            },
+            Fate::Diverted { cell } => format!("diverted at {cell}"),
+        };
+        let fuel = f
+            .trace
+            .last()
+            .and_then(|s| s.aircraft.get(i))
+            .map_or(0.0, |s| s.fuel);
+        lines.push(format!(
+            "  {}: {fate}, fuel {} {fuel_unit}, missiles {}",
+            a.id,
+            trim((fuel * 10.0).round() / 10.0),
+            a.missiles
+        ));
+    }
+    lines
+}
