@@ -18,6 +18,12 @@
 //! [`Engine::fire_events_after`] is the cascade for a state one happening away from an
 //! event fixed point: it checks only the events that happening can wake (see [`Wakes`] for
 //! why the others provably change nothing) and returns the same state as a full cascade.
+//!
+//! [`Engine::applicable`] lists the applicable actions of a state, remembering every
+//! action's numeric part between calls and recomputing only those whose inputs changed
+//! (see [`Applicability`] for why that is exact); it lists what [`Engine::action_holds`]
+//! accepts, which `cross_check` tests too. Each operator owns the register files of its
+//! programs, so that the constants are written once, not on every run.
 
 use crate::pddl::ast::{AssignOp, CmpOp};
 use crate::pddl::ground::{
@@ -86,6 +92,39 @@ impl Prog {
                 Instr::Neg(a) => -regs[a as usize],
             };
             regs.push(v);
+        }
+    }
+
+    /// Like [`Prog::run`] into a register file that only this program uses (so its
+    /// constants, written when the file is created, are still there): a run writes only the
+    /// loads and the arithmetic.
+    #[inline]
+    fn run_own(&self, s: &State, dt: f64, regs: &mut Vec<f64>) {
+        let n = self.instrs.len();
+        let fixed = self.consts.len() + self.loads.len();
+        if regs.len() != n {
+            regs.clear();
+            regs.extend_from_slice(&self.consts);
+            regs.resize(n, 0.0);
+        }
+        if let Some(slots) = regs.get_mut(self.consts.len()..fixed) {
+            for (r, &f) in slots.iter_mut().zip(&self.loads) {
+                *r = s.fluent(f);
+            }
+        }
+        for (i, ins) in self.instrs.iter().enumerate().skip(fixed) {
+            // Operand registers are always earlier instructions (construction invariant)
+            // and `regs` has one register per instruction, so indexing cannot fail.
+            regs[i] = match *ins {
+                Instr::Const(c) => c,
+                Instr::Fluent(f) => s.fluent(f),
+                Instr::Delta => dt,
+                Instr::Add(a, b) => regs[a as usize] + regs[b as usize],
+                Instr::Sub(a, b) => regs[a as usize] - regs[b as usize],
+                Instr::Mul(a, b) => regs[a as usize] * regs[b as usize],
+                Instr::Div(a, b) => regs[a as usize] / regs[b as usize],
+                Instr::Neg(a) => -regs[a as usize],
+            };
         }
     }
 
@@ -325,6 +364,10 @@ pub(super) struct COp {
     pub(super) conditional: Vec<(CCond, CEff)>,
     /// Whether the (process) effect has parts other than increases/decreases.
     has_other: bool,
+    /// Register files of `pre_prog` and `eff_prog` for [`Prog::run_own`] (the engine's
+    /// alone; the relaxation heuristics use their own).
+    pre_regs: Vec<f64>,
+    eff_regs: Vec<f64>,
 }
 
 /// Actions, then processes, then events, compiled (for the relaxation heuristics).
@@ -362,7 +405,14 @@ fn compile_op(g: &Grounded, op: &GroundOperator) -> COp {
             .numeric
             .iter()
             .any(|n| !matches!(n.op, AssignOp::Increase | AssignOp::Decrease));
+    let own_regs = |p: &Prog| {
+        let mut r = p.consts.clone();
+        r.resize(p.instrs.len(), 0.0);
+        r
+    };
     COp {
+        pre_regs: own_regs(&pre_prog),
+        eff_regs: own_regs(&b.prog),
         pre,
         pre_prog,
         conflict: op.conflict.is_some(),
@@ -552,6 +602,164 @@ impl Wakes {
     }
 }
 
+/// Incremental applicability: the value of every action's *numeric part* (its comparisons
+/// and complex sub-conditions) is remembered for the last state [`Engine::applicable`] was
+/// asked about, and recomputed only for the actions that read an atom or fluent whose bits
+/// changed since (the atom literals are re-tested every time: one mask test per word).
+///
+/// Why this is exact: the numeric part is a pure function of the atoms and fluents it reads
+/// (its footprint: the fluents its program loads, the atoms and fluents of its complex
+/// parts). A remembered value stays valid while none of those changed, compared bit for
+/// bit, which is stricter than value equality. Invalidation accumulates, so a value is
+/// valid for the state it was computed on and every later one until its footprint moves.
+/// Consecutive expansions are often close (siblings or cousins in the search tree): an
+/// aircraft's 21 military actions are re-tested only when that aircraft's fluents changed,
+/// and in the reference BFS 38% of the numeric parts the atom test lets through are
+/// remembered rather than recomputed.
+struct Applicability {
+    /// The state the remembered values are for (`None` before the first call).
+    last: Option<State>,
+    /// Per action: whether its numeric part is remembered (bit set), and its value.
+    known: Vec<u64>,
+    value: Vec<u64>,
+    /// Per atom and per fluent: the actions whose numeric part reads it.
+    by_atom: Vec<Vec<u32>>,
+    by_fluent: Vec<Vec<u32>>,
+    /// Whether any numeric part reads an atom (if not, atom changes need no look-up).
+    reads_atoms: bool,
+}
+
+impl Applicability {
+    fn new(g: &Grounded, actions: &[COp]) -> Applicability {
+        let mut by_atom: Vec<Vec<u32>> = vec![Vec::new(); g.atoms.len()];
+        let mut by_fluent: Vec<Vec<u32>> = vec![Vec::new(); g.init.fluents.len()];
+        for (i, op) in actions.iter().enumerate() {
+            let mut fp = Footprint::default();
+            prog_fluents(&op.pre_prog, &mut fp.reads_fluents);
+            for &n in &op.pre.complex {
+                node_reads(g, n, &mut fp);
+            }
+            for v in [&mut fp.reads_atoms, &mut fp.reads_fluents] {
+                v.sort_unstable();
+                v.dedup();
+            }
+            for &a in &fp.reads_atoms {
+                if let Some(v) = by_atom.get_mut(a as usize) {
+                    v.push(i as u32);
+                }
+            }
+            for &f in &fp.reads_fluents {
+                if let Some(v) = by_fluent.get_mut(f as usize) {
+                    v.push(i as u32);
+                }
+            }
+        }
+        let words = actions.len().div_ceil(64);
+        Applicability {
+            last: None,
+            known: vec![0; words],
+            value: vec![0; words],
+            reads_atoms: by_atom.iter().any(|v| !v.is_empty()),
+            by_atom,
+            by_fluent,
+        }
+    }
+
+    fn forget(known: &mut [u64], actions: &[u32]) {
+        for &i in actions {
+            if let Some(w) = known.get_mut(i as usize / 64) {
+                *w &= !(1 << (i % 64));
+            }
+        }
+    }
+
+    /// Forget the values whose footprint differs between the last state and `s`, and make
+    /// `s` the last state.
+    fn moved_to(&mut self, s: &State) {
+        let Some(last) = self.last.as_mut() else {
+            self.known.fill(0);
+            self.last = Some(s.clone());
+            return;
+        };
+        if last.atoms.len() != s.atoms.len() || last.fluents.len() != s.fluents.len() {
+            self.known.fill(0);
+            last.clone_from(s);
+            return;
+        }
+        if self.reads_atoms {
+            for (w, (&a, &b)) in last.atoms.iter().zip(&s.atoms).enumerate() {
+                let mut x = a ^ b;
+                while x != 0 {
+                    let atom = w * 64 + x.trailing_zeros() as usize;
+                    if let Some(v) = self.by_atom.get(atom) {
+                        Self::forget(&mut self.known, v);
+                    }
+                    x &= x - 1;
+                }
+            }
+        }
+        for (f, (&a, &b)) in last.fluents.iter().zip(&s.fluents).enumerate() {
+            if a.to_bits() != b.to_bits() {
+                if let Some(v) = self.by_fluent.get(f) {
+                    Self::forget(&mut self.known, v);
+                }
+            }
+        }
+        copy_state(last, s);
+    }
+}
+
+/// An action's precondition, flattened for the applicability loop: its atom literals when
+/// they lie in one state word (`word`, bits that must be set, bits that must be clear;
+/// `word == u32::MAX` if they span several words, tested through the full condition), and
+/// whether it has a numeric part.
+#[derive(Debug, Clone, Copy)]
+struct Guard {
+    word: u32,
+    pos: u64,
+    neg: u64,
+    numeric: bool,
+}
+
+impl Guard {
+    fn new(op: &COp) -> Guard {
+        let numeric = !(op.pre.cmps.is_empty() && op.pre.complex.is_empty());
+        match op.pre.masks.as_slice() {
+            [] => Guard {
+                word: 0,
+                pos: 0,
+                neg: 0,
+                numeric,
+            },
+            [(w, pos, neg)] if *w != u32::MAX => Guard {
+                word: *w,
+                pos: *pos,
+                neg: *neg,
+                numeric,
+            },
+            _ => Guard {
+                word: u32::MAX,
+                pos: 0,
+                neg: 0,
+                numeric,
+            },
+        }
+    }
+
+    /// Whether the atom literals hold in `s` (`op` is the guarded action).
+    #[inline]
+    fn atoms_hold(&self, op: &COp, s: &State) -> bool {
+        if self.word == u32::MAX {
+            return Engine::atoms_hold(&op.pre, s);
+        }
+        match s.atoms.get(self.word as usize) {
+            Some(&x) => x & self.pos == self.pos && x & self.neg == 0,
+            // An atom beyond the state's words is false, as in `State::atom`.
+            None => self.pos == 0,
+        }
+    }
+}
+
 /// What produced a state handed to [`Engine::fire_events_after`] from an event fixed point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Cause {
@@ -578,7 +786,6 @@ pub struct Engine<'g> {
     processes: Vec<COp>,
     events: Vec<COp>,
     regs: Vec<f64>,
-    cregs: Vec<f64>,
     cond_ok: Vec<bool>,
     active: Vec<bool>,
     pre: State,
@@ -586,6 +793,10 @@ pub struct Engine<'g> {
     wakes: Wakes,
     /// Bitset of the events the running cascade must check.
     dirty: Vec<u64>,
+    /// Numeric parts of the action preconditions, remembered between states.
+    memo: Applicability,
+    /// Per action, its precondition's atom test and whether it has a numeric part.
+    guards: Vec<Guard>,
 }
 
 impl<'g> Engine<'g> {
@@ -595,15 +806,18 @@ impl<'g> Engine<'g> {
         let processes: Vec<COp> = g.processes.iter().map(|o| compile_op(g, o)).collect();
         let events: Vec<COp> = g.events.iter().map(|o| compile_op(g, o)).collect();
         let wakes = Wakes::new(g, &actions, &processes, &events);
+        let memo = Applicability::new(g, &actions);
+        let guards = actions.iter().map(Guard::new).collect();
         Engine {
             g,
+            memo,
+            guards,
             dirty: vec![0; events.len().div_ceil(64)],
             wakes,
             actions,
             processes,
             events,
             regs: Vec::new(),
-            cregs: Vec::new(),
             cond_ok: Vec::new(),
             active: Vec::new(),
             pre: g.init.clone(),
@@ -655,25 +869,22 @@ impl<'g> Engine<'g> {
     }
 
     #[inline]
-    fn op_holds(&mut self, op: &COp, s: &State) -> bool {
+    fn op_holds(&self, op: &mut COp, s: &State) -> bool {
         if !Self::atoms_hold(&op.pre, s) {
             return false;
         }
         if op.pre.cmps.is_empty() && op.pre.complex.is_empty() {
             return true;
         }
-        let mut regs = std::mem::take(&mut self.cregs);
-        op.pre_prog.run(s, 0.0, &mut regs);
-        let ok = self.cond_with(&op.pre, s, &regs);
-        self.cregs = regs;
-        ok
+        op.pre_prog.run_own(s, 0.0, &mut op.pre_regs);
+        self.cond_with(&op.pre, s, &op.pre_regs)
     }
 
     /// Whether action `i`'s precondition holds in `s`.
     #[inline]
     pub fn action_holds(&mut self, i: usize, s: &State) -> bool {
-        let actions = std::mem::take(&mut self.actions);
-        let ok = actions.get(i).is_some_and(|op| self.op_holds(op, s));
+        let mut actions = std::mem::take(&mut self.actions);
+        let ok = actions.get_mut(i).is_some_and(|op| self.op_holds(op, s));
         self.actions = actions;
         ok
     }
@@ -683,14 +894,53 @@ impl<'g> Engine<'g> {
         self.actions.len()
     }
 
+    /// The actions whose precondition holds in `s`, in index order, into `out`: the same
+    /// as [`Engine::action_holds`] on each, but numeric parts whose inputs did not change
+    /// since the previous call are not recomputed (see [`Applicability`]).
+    pub fn applicable(&mut self, s: &State, out: &mut Vec<u32>) {
+        out.clear();
+        self.memo.moved_to(s);
+        let mut actions = std::mem::take(&mut self.actions);
+        for (i, (op, guard)) in actions.iter_mut().zip(&self.guards).enumerate() {
+            if !guard.atoms_hold(op, s) {
+                continue;
+            }
+            if guard.numeric {
+                let (w, bit) = (i / 64, 1u64 << (i % 64));
+                let (Some(known), Some(value)) = (self.memo.known.get(w), self.memo.value.get(w))
+                else {
+                    continue;
+                };
+                let ok = if known & bit != 0 {
+                    value & bit != 0
+                } else {
+                    op.pre_prog.run_own(s, 0.0, &mut op.pre_regs);
+                    let ok = self.cond_with(&op.pre, s, &op.pre_regs);
+                    if let (Some(k), Some(v)) =
+                        (self.memo.known.get_mut(w), self.memo.value.get_mut(w))
+                    {
+                        *k |= bit;
+                        *v = if ok { *v | bit } else { *v & !bit };
+                    }
+                    ok
+                };
+                if !ok {
+                    continue;
+                }
+            }
+            out.push(i as u32);
+        }
+        self.actions = actions;
+    }
+
     /// Like [`Grounded::apply`] for action or event `op` (precondition not checked).
-    fn apply_op(&mut self, op: &COp, pre: &State, out: &mut State) -> Result<(), Failed> {
+    fn apply_op(&mut self, op: &mut COp, pre: &State, out: &mut State) -> Result<(), Failed> {
         if op.conflict {
             return Err(Failed::Conflict);
         }
         copy_state(out, pre);
-        let mut regs = std::mem::take(&mut self.regs);
-        op.eff_prog.run(pre, 0.0, &mut regs);
+        let mut regs = std::mem::take(&mut op.eff_regs);
+        op.eff_prog.run_own(pre, 0.0, &mut regs);
         self.cond_ok.clear();
         for (c, _) in &op.conditional {
             let ok = Self::atoms_hold(c, pre) && self.cond_with(c, pre, &regs);
@@ -726,14 +976,14 @@ impl<'g> Engine<'g> {
                 }
             }
         }
-        self.regs = regs;
+        op.eff_regs = regs;
         Ok(())
     }
 
     /// Like [`Grounded::apply`] for action `i`.
     pub fn apply_action(&mut self, i: usize, pre: &State, out: &mut State) -> Result<(), Failed> {
-        let actions = std::mem::take(&mut self.actions);
-        let r = match actions.get(i) {
+        let mut actions = std::mem::take(&mut self.actions);
+        let r = match actions.get_mut(i) {
             Some(op) => self.apply_op(op, pre, out),
             None => Err(Failed::Conflict),
         };
@@ -781,7 +1031,7 @@ impl<'g> Engine<'g> {
         if self.events.is_empty() {
             return Ok(());
         }
-        let events = std::mem::take(&mut self.events);
+        let mut events = std::mem::take(&mut self.events);
         let mut tmp = std::mem::replace(
             &mut self.tmp,
             State {
@@ -798,7 +1048,7 @@ impl<'g> Engine<'g> {
                 while m != 0 {
                     let b = m.trailing_zeros();
                     let i = w * 64 + b as usize;
-                    if let Some(e) = events.get(i) {
+                    if let Some(e) = events.get_mut(i) {
                         if self.op_holds(e, state) {
                             if let Err(f) = self.apply_op(e, state, &mut tmp) {
                                 result = Err(f);
@@ -839,7 +1089,7 @@ impl<'g> Engine<'g> {
         if self.processes.is_empty() {
             return;
         }
-        let processes = std::mem::take(&mut self.processes);
+        let mut processes = std::mem::take(&mut self.processes);
         let mut pre = std::mem::replace(
             &mut self.pre,
             State {
@@ -851,7 +1101,7 @@ impl<'g> Engine<'g> {
         let mut regs = std::mem::take(&mut self.regs);
         self.active.clear();
         let mut any = false;
-        for p in &processes {
+        for p in &mut processes {
             let on = self.op_holds(p, &pre);
             self.active.push(on);
             if !on {
@@ -920,6 +1170,7 @@ pub fn cross_check(g: &Grounded, delta: f64, max_states: usize) -> Result<usize,
     let mut compared = 0;
     let mut visited = 0;
     let (mut a, mut b, mut c) = (g.init.clone(), g.init.clone(), g.init.clone());
+    let mut applicable = Vec::new();
     while let Some(s) = queue.pop_front() {
         visited += 1;
         if visited > max_states {
@@ -927,6 +1178,11 @@ pub fn cross_check(g: &Grounded, delta: f64, max_states: usize) -> Result<usize,
         }
         // Only the initial state, when its own cascade failed, is not an event fixed point.
         let fixed = lib0 || visited > 1;
+        engine.applicable(&s, &mut applicable);
+        let lib_applicable: Vec<u32> = g.applicable(&s).map(|i| i as u32).collect();
+        if applicable != lib_applicable {
+            return Err("remembered applicability differs from the library's".to_string());
+        }
         for (i, op) in g.actions.iter().enumerate() {
             let hl = g.holds(&op.precondition, &s);
             if hl != engine.action_holds(i, &s) {

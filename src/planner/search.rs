@@ -14,7 +14,7 @@
 //! table), checked before each insertion.
 
 use super::heuristic::Heuristic;
-use super::space::{Batch, Space, Store, Successor, WAIT};
+use super::space::{Batch, Space, Store, WAIT};
 use super::{make_plan, Happening, Limit, Outcome, PlanError, PlanOptions, SearchResult, Stats};
 use crate::pddl::ground::{Grounded, State};
 use std::cmp::Ordering;
@@ -257,7 +257,7 @@ fn expand_into(
     } = s;
     let limit = s.opts.memory_limit;
     batch.clear();
-    let failed = space.expand(k, |succ: Successor, st: &State| batch.push(succ, st));
+    let failed = space.expand(k, batch);
     stats.generated += batch.len() as u64;
     let parent_sum = store.sum(id);
     for i in 0..batch.len() {

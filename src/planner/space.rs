@@ -43,6 +43,8 @@ pub struct Space<'g> {
     pub cur: State,
     /// The successor being built.
     pub next: State,
+    /// The actions applicable in `cur`.
+    applicable: Vec<u32>,
 }
 
 /// What produced a successor.
@@ -69,6 +71,7 @@ impl<'g> Space<'g> {
             engine: Engine::new(g),
             cur: g.init.clone(),
             next: g.init.clone(),
+            applicable: Vec::new(),
         }
     }
 
@@ -91,54 +94,49 @@ impl<'g> Space<'g> {
         Some(s)
     }
 
-    /// Call `emit(successor, &state)` for every successor of `self.cur` at time step `k`:
-    /// actions in index order, then the wait step. Returns how many successors failed.
-    /// `self.cur` must be an event fixed point (every state [`Space::initial`] returns or
-    /// `expand` emits is one), which lets the cascades check only the events a happening
-    /// can wake ([`Engine::fire_events_after`]).
-    pub fn expand(&mut self, k: u64, mut emit: impl FnMut(Successor, &State)) -> u64 {
+    /// Append every successor of `self.cur` at time step `k` to `batch`: actions in index
+    /// order, then the wait step. Returns how many successors failed. `self.cur` must be an
+    /// event fixed point (every state [`Space::initial`] returns or `expand` produces is
+    /// one), which lets the cascades check only the events a happening can wake
+    /// ([`Engine::fire_events_after`]). Successors are built in the batch's own buffers, so
+    /// none is copied.
+    pub fn expand(&mut self, k: u64, batch: &mut Batch) -> u64 {
         let mut failed = 0;
-        for i in 0..self.engine.action_count() {
-            if !self.engine.action_holds(i, &self.cur) {
-                continue;
-            }
-            if self
-                .engine
-                .apply_action(i, &self.cur, &mut self.next)
-                .is_err()
+        let mut applicable = std::mem::take(&mut self.applicable);
+        self.engine.applicable(&self.cur, &mut applicable);
+        for &i in &applicable {
+            let i = i as usize;
+            let next = batch.slot(&self.cur);
+            if self.engine.apply_action(i, &self.cur, next).is_err()
                 || self
                     .engine
-                    .fire_events_after(&mut self.next, self.rounds, Cause::Action(i))
+                    .fire_events_after(next, self.rounds, Cause::Action(i))
                     .is_err()
             {
                 failed += 1;
                 continue;
             }
-            emit(
-                Successor {
-                    action: i as u32,
-                    k,
-                },
-                &self.next,
-            );
+            batch.commit(Successor {
+                action: i as u32,
+                k,
+            });
         }
+        self.applicable = applicable;
         if self.max_k.is_none_or(|m| k < m) {
-            copy_state(&mut self.next, &self.cur);
-            self.engine.step_processes(&mut self.next, self.delta);
+            let next = batch.slot(&self.cur);
+            copy_state(next, &self.cur);
+            self.engine.step_processes(next, self.delta);
             if self
                 .engine
-                .fire_events_after(&mut self.next, self.rounds, Cause::Wait)
+                .fire_events_after(next, self.rounds, Cause::Wait)
                 .is_err()
             {
                 failed += 1;
             } else {
-                emit(
-                    Successor {
-                        action: WAIT,
-                        k: k + 1,
-                    },
-                    &self.next,
-                );
+                batch.commit(Successor {
+                    action: WAIT,
+                    k: k + 1,
+                });
             }
         }
         failed
@@ -163,12 +161,22 @@ impl Batch {
         self.hashes.clear();
     }
 
-    /// Append a successor.
-    pub fn push(&mut self, succ: Successor, st: &State) {
-        match self.states.get_mut(self.succ.len()) {
-            Some(slot) => copy_state(slot, st),
-            None => self.states.push(st.clone()),
+    /// The buffer of the next successor (shaped like `like`, contents unspecified until
+    /// written); it becomes successor [`Batch::len`] on [`Batch::commit`].
+    pub fn slot(&mut self, like: &State) -> &mut State {
+        let n = self.succ.len();
+        if self.states.len() <= n {
+            self.states.resize(n + 1, like.clone());
         }
+        // `resize` made index `n` exist; the fallback is never taken.
+        match self.states.get_mut(n) {
+            Some(s) => s,
+            None => unreachable!("slot {n} was just created"),
+        }
+    }
+
+    /// Keep the state written into [`Batch::slot`] as successor `succ`.
+    pub fn commit(&mut self, succ: Successor) {
         self.succ.push(succ);
     }
 
