@@ -797,6 +797,11 @@ pub struct Engine<'g> {
     memo: Applicability,
     /// Per action, its precondition's atom test and whether it has a numeric part.
     guards: Vec<Guard>,
+    /// Per action, the atom words and the fluents its effects (conditional ones included)
+    /// can write, sorted.
+    writes: Vec<(Vec<u32>, Vec<u32>)>,
+    /// Whether the last cascade changed the state (some event fired and changed it).
+    fired: bool,
 }
 
 impl<'g> Engine<'g> {
@@ -808,10 +813,28 @@ impl<'g> Engine<'g> {
         let wakes = Wakes::new(g, &actions, &processes, &events);
         let memo = Applicability::new(g, &actions);
         let guards = actions.iter().map(Guard::new).collect();
+        let writes = actions
+            .iter()
+            .map(|a| {
+                let mut fp = Footprint::default();
+                effect_writes(&a.effect, &mut fp);
+                for (_, e) in &a.conditional {
+                    effect_writes(e, &mut fp);
+                }
+                let mut words: Vec<u32> = fp.writes_atoms.iter().map(|a| a / 64).collect();
+                for v in [&mut words, &mut fp.writes_fluents] {
+                    v.sort_unstable();
+                    v.dedup();
+                }
+                (words, fp.writes_fluents)
+            })
+            .collect();
         Engine {
             g,
             memo,
             guards,
+            writes,
+            fired: false,
             dirty: vec![0; events.len().div_ceil(64)],
             wakes,
             actions,
@@ -892,6 +915,21 @@ impl<'g> Engine<'g> {
     /// Number of actions.
     pub fn action_count(&self) -> usize {
         self.actions.len()
+    }
+
+    /// The atom words and fluents action `i`'s effects can write (sorted): a successor by
+    /// `i` whose cascade fired nothing ([`Engine::cascade_fired`]) differs from its parent
+    /// in these places only.
+    pub fn writes(&self, i: usize) -> (&[u32], &[u32]) {
+        match self.writes.get(i) {
+            Some((w, f)) => (w, f),
+            None => (&[], &[]),
+        }
+    }
+
+    /// Whether the last event cascade changed the state.
+    pub fn cascade_fired(&self) -> bool {
+        self.fired
     }
 
     /// The actions whose precondition holds in `s`, in index order, into `out`: the same
@@ -1028,6 +1066,7 @@ impl<'g> Engine<'g> {
     /// changes nothing; an event that fires sets the bits of the events it wakes (later
     /// ones are checked in the same round, earlier ones in the next, as in a full round).
     fn cascade(&mut self, state: &mut State, max_rounds: usize) -> Result<(), Failed> {
+        self.fired = false;
         if self.events.is_empty() {
             return Ok(());
         }
@@ -1057,6 +1096,7 @@ impl<'g> Engine<'g> {
                             if !tmp.same_as(state) {
                                 std::mem::swap(state, &mut tmp);
                                 changed = true;
+                                self.fired = true;
                                 for &j in self.wakes.events.get(i).into_iter().flatten() {
                                     if let Some(d) = dirty.get_mut(j as usize / 64) {
                                         *d |= 1 << (j % 64);

@@ -261,8 +261,13 @@ fn expand_into(
     stats.generated += batch.len() as u64;
     let parent_sum = store.sum(id);
     for i in 0..batch.len() {
-        if let Some((_, st)) = batch.get(i) {
-            let sum = store.key_sum_from(&space.cur, parent_sum, st);
+        if let Some((succ, st)) = batch.get(i) {
+            let sum = if batch.is_local(i) {
+                let (words, fluents) = space.writes(succ.action as usize);
+                store.key_sum_local(&space.cur, parent_sum, st, words, fluents)
+            } else {
+                store.key_sum_from(&space.cur, parent_sum, st)
+            };
             batch.hashes.push(sum);
         }
     }

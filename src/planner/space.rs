@@ -75,6 +75,11 @@ impl<'g> Space<'g> {
         }
     }
 
+    /// The atom words and fluents action `i`'s effects can write.
+    pub fn writes(&self, i: usize) -> (&[u32], &[u32]) {
+        self.engine.writes(i)
+    }
+
     /// The grounded model.
     pub fn grounded(&self) -> &'g Grounded {
         self.g
@@ -116,10 +121,15 @@ impl<'g> Space<'g> {
                 failed += 1;
                 continue;
             }
-            batch.commit(Successor {
-                action: i as u32,
-                k,
-            });
+            // Without events, only the action's effects changed anything.
+            let local = !self.engine.cascade_fired();
+            batch.commit(
+                Successor {
+                    action: i as u32,
+                    k,
+                },
+                local,
+            );
         }
         self.applicable = applicable;
         if self.max_k.is_none_or(|m| k < m) {
@@ -133,10 +143,13 @@ impl<'g> Space<'g> {
             {
                 failed += 1;
             } else {
-                batch.commit(Successor {
-                    action: WAIT,
-                    k: k + 1,
-                });
+                batch.commit(
+                    Successor {
+                        action: WAIT,
+                        k: k + 1,
+                    },
+                    false,
+                );
             }
         }
         failed
@@ -149,6 +162,7 @@ impl<'g> Space<'g> {
 #[derive(Default)]
 pub struct Batch {
     succ: Vec<Successor>,
+    local: Vec<bool>,
     states: Vec<State>,
     /// Key sums ([`Store::key_sum`]), filled by the caller.
     pub hashes: Vec<u64>,
@@ -158,6 +172,7 @@ impl Batch {
     /// Forget the successors (keeping the buffers).
     pub fn clear(&mut self) {
         self.succ.clear();
+        self.local.clear();
         self.hashes.clear();
     }
 
@@ -175,9 +190,17 @@ impl Batch {
         }
     }
 
-    /// Keep the state written into [`Batch::slot`] as successor `succ`.
-    pub fn commit(&mut self, succ: Successor) {
+    /// Keep the state written into [`Batch::slot`] as successor `succ`; `local` says that
+    /// it differs from its parent only where the action's effects write
+    /// ([`Space::writes`]).
+    pub fn commit(&mut self, succ: Successor, local: bool) {
         self.succ.push(succ);
+        self.local.push(local);
+    }
+
+    /// Whether successor `i` differs from its parent only where its action writes.
+    pub fn is_local(&self, i: usize) -> bool {
+        self.local.get(i).copied().unwrap_or(false)
     }
 
     /// Number of successors.
@@ -349,6 +372,45 @@ impl Store {
                 sum = sum
                     .wrapping_sub(Self::term(base + i, self.quantise(a)))
                     .wrapping_add(Self::term(base + i, self.quantise(b)));
+            }
+        }
+        sum
+    }
+
+    /// [`Store::key_sum_from`] for a successor that differs from `parent` at most in atom
+    /// words `words` and fluents `fluents` (the places its action writes), looking at those
+    /// only.
+    pub fn key_sum_local(
+        &self,
+        parent: &State,
+        parent_sum: u64,
+        s: &State,
+        words: &[u32],
+        fluents: &[u32],
+    ) -> u64 {
+        if parent.atoms.len() != s.atoms.len() || parent.fluents.len() != s.fluents.len() {
+            return self.key_sum(s);
+        }
+        let mut sum = parent_sum;
+        for &j in words {
+            let j = j as usize;
+            if let (Some(&a), Some(&b)) = (parent.atoms.get(j), s.atoms.get(j)) {
+                if a != b {
+                    sum = sum
+                        .wrapping_sub(Self::term(j, a))
+                        .wrapping_add(Self::term(j, b));
+                }
+            }
+        }
+        let base = s.atoms.len();
+        for &i in fluents {
+            let i = i as usize;
+            if let (Some(&a), Some(&b)) = (parent.fluents.get(i), s.fluents.get(i)) {
+                if a.to_bits() != b.to_bits() {
+                    sum = sum
+                        .wrapping_sub(Self::term(base + i, self.quantise(a)))
+                        .wrapping_add(Self::term(base + i, self.quantise(b)));
+                }
             }
         }
         sum
