@@ -2,24 +2,22 @@
 //! trajectory (`trajectory.jsonl`, schema in docs/simulation.md) and the battlefield map
 //! (`map.svg`) and prints a short outcome summary.
 //!
-//! The route file (ROUTE.yaml) is read here, at the CLI edge, with the configuration
-//! loader's strict typing and located diagnostics: unknown keys, bad moves, unknown
-//! entities or aircraft, a relay or a route off the grid exit 2 with file:line.
+//! The route file (ROUTE.yaml, schema in [`crate::config::route`]) is checked against the
+//! scenario: unknown keys, bad moves, unknown entities or aircraft, a relay or a route off
+//! the grid exit 2 with file:line.
 //! Exit codes: 0 the battle ran (whatever its outcome), 2 bad input or unwritable output.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use serde::Deserialize;
-
 use crate::config::diag::{render_all, Diagnostic, KeyPath};
 use crate::config::domain::{Cell, Scenario};
-use crate::config::load::{deserialize_collect, load_with_extends, Loaded};
+use crate::config::load::{deserialize_collect, load_with_extends};
 use crate::config::novelty::{Novelty, NoveltyFile, NoveltyParams, NoveltyVariant};
-use crate::config::validate::{check_novelty, check_novelty_params, Checker};
+use crate::config::validate::{check_novelty, check_novelty_params, parse_route, Checker};
 use crate::config::{self, Domain};
 use crate::rng::BattleKey;
-use crate::sim::grid::{format_moves, parse_moves, route_cells, Dir8};
+use crate::sim::grid::{format_moves, route_cells, Dir8};
 use crate::sim::high::route::run_scripted_high;
 use crate::sim::high::HighSim;
 use crate::sim::map::{self, MapText};
@@ -44,36 +42,6 @@ pub(super) struct SimArgs<'a> {
     pub out: &'a Path,
 }
 
-/// A route file as written (docs/simulation.md, "Route files").
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RouteFile {
-    /// Label; default: the file's stem.
-    #[serde(default)]
-    name: Option<String>,
-    /// Free text.
-    #[serde(default)]
-    #[allow(dead_code)]
-    description: String,
-    /// Moves from HOME to the fire cell in move notation, flown by every aircraft.
-    moves: String,
-    /// The entity the shots aim at.
-    target: String,
-    /// The designated shooter; default: the first aircraft.
-    #[serde(default)]
-    shooter: Option<String>,
-    /// Releases at the fire cell.
-    #[serde(default = "one_shot")]
-    shots: u32,
-    /// MF: a relay cell for the UAV, commanded on the first tick.
-    #[serde(default)]
-    relay: Option<Cell>,
-}
-
-fn one_shot() -> u32 {
-    1
-}
-
 /// A checked route: the file's values resolved against the scenario.
 struct Route {
     name: String,
@@ -84,84 +52,16 @@ struct Route {
     relay: Option<Cell>,
 }
 
+/// Reads ROUTE.yaml with the configuration loader (strict keys, located errors) and
+/// checks it against the scenario the battle flies on.
 fn load_route(path: &Path, scenario: &Scenario) -> Result<Route, Vec<Diagnostic>> {
-    let doc = load_with_extends(path, None, &|_, _| {})?;
-    let mut diags = Vec::new();
-    let Some(file) = deserialize_collect::<RouteFile>(&doc, &KeyPath::root(), &mut diags) else {
-        return Err(diags);
-    };
-    let at = |k: &str| KeyPath::root().key(k);
-    let moves = match parse_moves(&file.moves) {
-        Ok(m) if m.is_empty() => {
-            diags.push(
-                doc.diag(&at("moves"), "no moves")
-                    .expected("at least one move, e.g. `NE*14`"),
-            );
-            Vec::new()
-        }
-        Ok(m) => m,
-        Err(e) => {
-            diags.push(
-                doc.diag(&at("moves"), e.to_string())
-                    .expected("moves such as `NE*5 N NE E`"),
-            );
-            Vec::new()
-        }
-    };
-    if let Some(k) = route_cells(scenario.home.cell, &moves)
-        .iter()
-        .position(|c| !scenario.grid.contains(*c))
-    {
-        diags.push(
-            doc.diag(
-                &at("moves"),
-                format!(
-                    "move {k} leaves the {}×{} grid",
-                    scenario.grid.width, scenario.grid.height
-                ),
-            )
-            .expected("a route that stays on the grid"),
-        );
-    }
-    let entities: Vec<&str> = scenario
-        .enemy
-        .iter()
-        .map(|e| e.id.as_str())
-        .chain(scenario.neutral.iter().map(|n| n.id.as_str()))
+    let file = config::load_route(path, Some(scenario))?;
+    // The checks passed, so the moves parse and every step is one of the eight moves.
+    let moves = parse_route(&file.moves)
+        .unwrap_or_default()
+        .into_iter()
+        .filter_map(|d| Dir8::ALL.into_iter().find(|m| m.delta() == d))
         .collect();
-    if !entities.contains(&file.target.as_str()) {
-        diags.push(unknown(
-            &doc,
-            &at("target"),
-            "entity",
-            &file.target,
-            &entities,
-        ));
-    }
-    let aircraft: Vec<&str> = scenario.aircraft.iter().map(|a| a.id.as_str()).collect();
-    let shooter = match &file.shooter {
-        Some(s) => {
-            if !aircraft.contains(&s.as_str()) {
-                diags.push(unknown(&doc, &at("shooter"), "aircraft", s, &aircraft));
-            }
-            s.clone()
-        }
-        None => aircraft.first().map(|s| s.to_string()).unwrap_or_default(),
-    };
-    if let Some(r) = file.relay {
-        if !scenario.grid.contains(r) {
-            diags.push(
-                doc.diag(&at("relay"), format!("cell {r} is off the grid"))
-                    .expected(format!(
-                        "[x, y] with 0 ≤ x < {} and 0 ≤ y < {}",
-                        scenario.grid.width, scenario.grid.height
-                    )),
-            );
-        }
-    }
-    if !diags.is_empty() {
-        return Err(diags);
-    }
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -170,26 +70,13 @@ fn load_route(path: &Path, scenario: &Scenario) -> Result<Route, Vec<Diagnostic>
         name: file.name.unwrap_or(stem),
         moves,
         target: file.target,
-        shooter,
+        shooter: file
+            .shooter
+            .or_else(|| scenario.aircraft.first().map(|a| a.id.clone()))
+            .unwrap_or_default(),
         shots: file.shots,
         relay: file.relay,
     })
-}
-
-fn unknown(doc: &Loaded, at: &KeyPath, what: &str, id: &str, ids: &[&str]) -> Diagnostic {
-    let mut d = doc
-        .diag(at, format!("the scenario has no {what} `{id}`"))
-        .expected(format!(
-            "one of {}",
-            ids.iter()
-                .map(|s| format!("`{s}`"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ));
-    if let Some(s) = config::diag::did_you_mean(id, ids.iter().copied()) {
-        d = d.help(format!("did you mean `{s}`?"));
-    }
-    d
 }
 
 /// Loads a novelty file and types it against the scenario, as an experiment's novelty

@@ -13,6 +13,7 @@ pub mod experiment;
 pub mod fidelity;
 pub mod load;
 pub mod novelty;
+pub mod route;
 pub mod validate;
 
 use std::path::{Path, PathBuf};
@@ -464,6 +465,18 @@ pub fn load_high(
     .map(|x| x.0)
 }
 
+/// Loads and checks a route file (`hydra-exp sim`); with a scenario, also its geometry
+/// and entity references.
+pub fn load_route(
+    path: &Path,
+    scenario: Option<&Scenario>,
+) -> Result<route::RouteFile, Vec<Diagnostic>> {
+    load_typed(path, None, &no_rewrite, &|c, r, _| {
+        route::check_route_file(c, r, scenario)
+    })
+    .map(|x| x.0)
+}
+
 /// Loads a domain folder (its domain.yaml and everything it names) and checks it.
 pub fn load_domain(
     dir: &Path,
@@ -551,6 +564,8 @@ pub enum FileKind {
     MediumPreset,
     /// domains/<name>/fidelity/high.yaml
     HighPreset,
+    /// domains/<name>/routes/*.yaml
+    Route,
 }
 
 impl FileKind {
@@ -565,12 +580,13 @@ impl FileKind {
             FileKind::Observation => "observation mapping",
             FileKind::MediumPreset => "medium-fidelity preset",
             FileKind::HighPreset => "high-fidelity preset",
+            FileKind::Route => "route",
         }
     }
 }
 
 /// Decides what kind of file `path` is: by its name and folder first (domain.yaml,
-/// scenario.yaml, mmo.yaml, observation.yaml, fidelity/, novelties/, experiments/), then
+/// scenario.yaml, mmo.yaml, observation.yaml, fidelity/, novelties/, experiments/, routes/), then
 /// by a distinctive top-level key. A directory is a domain folder.
 pub fn detect_kind(path: &Path) -> FileKind {
     if path.is_dir() {
@@ -612,6 +628,8 @@ pub fn detect_kind(path: &Path) -> FileKind {
             FileKind::Observation
         } else if has("pddl") {
             FileKind::Domain
+        } else if has("moves") && has("target") {
+            FileKind::Route
         } else {
             FileKind::Experiment
         })
@@ -623,6 +641,7 @@ pub fn detect_kind(path: &Path) -> FileKind {
             _ => FileKind::MediumPreset,
         },
         "novelties" => FileKind::Novelty,
+        "routes" => FileKind::Route,
         "experiments" => FileKind::Experiment,
         _ => by_content().unwrap_or(FileKind::Experiment),
     }
@@ -656,5 +675,18 @@ pub fn validate_path(path: &Path, overrides: &[String]) -> Result<FileKind, Vec<
         FileKind::Observation => load_observation(path, None).map(|_| kind),
         FileKind::MediumPreset => load_medium(path, None).map(|_| kind),
         FileKind::HighPreset => load_high(path, None).map(|_| kind),
+        FileKind::Route => {
+            // domains/<name>/routes/x.yaml flies on domains/<name>/scenario.yaml.
+            let scenario_path = path
+                .parent()
+                .and_then(Path::parent)
+                .map(|d| d.join("scenario.yaml"))
+                .filter(|p| p.is_file());
+            let scenario = match scenario_path {
+                Some(p) => Some(load_scenario(&p, None)?),
+                None => None,
+            };
+            load_route(path, scenario.as_ref()).map(|_| kind)
+        }
     }
 }

@@ -563,13 +563,13 @@ fn bad_route_files_exit_2_with_file_and_line() {
             "bad_move",
             "target: TGT\nmoves: \"NE*13 Q\"\n",
             2,
-            "move token `Q`",
+            "bad move `Q` is not a direction",
         ),
         (
             "bad_count",
             "moves: \"NE*x\"\ntarget: TGT\n",
             1,
-            "move token `NE*x`",
+            "bad move `NE*x`: `x` is not a count",
         ),
         (
             "unknown_target",
@@ -612,6 +612,13 @@ fn bad_route_files_exit_2_with_file_and_line() {
             p.display().to_string()
         };
         assert!(err.contains(&at), "{name}: want {at} in\n{err}");
+        // `validate` knows route files too (by their keys outside a routes/ folder; the
+        // scenario checks need domains/<name>/routes/).
+        if ["unknown_key", "bad_move", "bad_count"].contains(&name) {
+            let (code, _, verr) = hydra(&["validate", &p.display().to_string()]);
+            assert_eq!(code, 2, "validate {name}: {verr}");
+            assert!(verr.contains(&at), "validate {name}: {verr}");
+        }
     }
     // A bad novelty file and a bad strength are bad input too.
     let (code, _, err) = hydra(&[
