@@ -425,7 +425,7 @@ fn beyond(fid: &str, novelty: &str) -> &'static str {
     } else {
         &COLUMNS[..]
     };
-    if cols.iter().any(|(_, n, _)| *n == novelty) {
+    if novelty == "none" || cols.iter().any(|(_, n, _)| *n == novelty) {
         ""
     } else {
         " *(beyond the paper)*"

@@ -1011,10 +1011,9 @@ fn battle_run(s: &Setup, sim: &mut MediumSim, key: BattleKey, inst: &NoveltyInst
 }
 
 /// HF without novelty on other SAM-free routes than P2 (found when the agent's planner chose
-/// `NE*13 N`); ignored until the HF preset is fixed: run with
-/// `cargo test --release --test integration hf_nominal_routes -- --ignored --nocapture`.
+/// `NE*13 N`, whose jets flew on past a waypoint they passed wide of, until their fuel was
+/// gone): no losses and every aircraft home.
 #[test]
-#[ignore = "known HF anomaly: a final N leg loses aircraft without novelty"]
 fn hf_nominal_routes_are_safe() {
     hf_battles::nominal_routes_are_safe();
 }

@@ -992,7 +992,7 @@ fn fly(b: &mut Battle, h: &HighPreset, i: usize, now: f64) {
     match j.phase {
         Phase::Outbound => {
             if let Some(e) = leg_end {
-                if j.pos.minus(e).norm() <= k.capture_m {
+                if reached(j.pos, j.leg_start, e, k.capture_m) {
                     j.flown.push(e);
                     j.leg += 1;
                     j.leg_start = e;
@@ -1010,7 +1010,7 @@ fn fly(b: &mut Battle, h: &HighPreset, i: usize, now: f64) {
         }
         Phase::Returning => {
             if let Some(e) = leg_end {
-                if j.pos.minus(e).norm() <= k.capture_m {
+                if reached(j.pos, j.leg_start, e, k.capture_m) {
                     j.leg += 1;
                     j.leg_start = e;
                     if j.leg >= j.home_route.len() {
@@ -1030,6 +1030,15 @@ fn fly(b: &mut Battle, h: &HighPreset, i: usize, now: f64) {
     }
 }
 
+/// Whether a jet at `pos` on the leg `start → end` has reached `end`: within the capture
+/// radius, or past the plane through `end` square to the leg. The second rule keeps a jet
+/// that passes wide of a waypoint (a turn tighter than its radius, wind) from flying on
+/// along the leg's extension until its fuel is gone.
+fn reached(pos: V2, start: V2, end: V2, capture_m: f64) -> bool {
+    let leg = end.minus(start);
+    pos.minus(end).norm() <= capture_m || pos.minus(end).dot(leg) >= 0.0
+}
+
 fn release_attempt(b: &mut Battle, h: &HighPreset, i: usize, now: f64) {
     let w = &h.weapon;
     let core = in_core(b, b.jets[i].pos);
@@ -1045,8 +1054,10 @@ fn release_attempt(b: &mut Battle, h: &HighPreset, i: usize, now: f64) {
         && now - j.last_frame_s <= w.link_window_s
         && !core
         && !b.no_fire.iter().any(|(c, r)| j.pos.minus(*c).norm() <= *r)
-        && j.missiles > 0
-        && b.ground[t].alive;
+        && j.missiles > 0;
+    // Releases are at the surveyed coordinates: the aircraft cannot see that an earlier
+    // weapon destroyed the target (BDA comes after the battle), so a planned second release
+    // goes ahead, as the agent's model predicts, rather than timing out over the target.
     let lock = geometry && b.weapon.chance(w.lock_probability);
     let j = &mut b.jets[i];
     if lock {
