@@ -250,3 +250,40 @@ fn the_agent_novelty_is_repaired_on_another_layout() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Without novelty: no false positive on 200 medium-fidelity battles, and fewer than 25 %
+/// on 200 high-fidelity battles (the paper saw 0–22 %), HYDRA detecting from C > T alone.
+#[test]
+fn false_positives_without_novelty_on_200_battles_per_fidelity() {
+    let d = tmp("no-novelty");
+    let (code, out, err) = hydra(&[
+        "run",
+        "experiments/smoke.yaml",
+        "--quiet",
+        "--set",
+        "novelties=[none]",
+        "--set",
+        "agents=[hydra]",
+        "--set",
+        "trials=10",
+        "--set",
+        "fidelities=[medium,high]",
+        "--out",
+        &d.display().to_string(),
+    ]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let all = rows(&d);
+    for (fidelity, limit) in [("medium", 0.0), ("high", 0.25)] {
+        let b: Vec<&BattleRow> = all.iter().filter(|r| r.fidelity == fidelity).collect();
+        assert_eq!(b.len(), 200, "{fidelity}");
+        assert!(b.iter().all(|r| !r.novelty_active));
+        let fp = b.iter().filter(|r| r.detected).count() as f64 / b.len() as f64;
+        eprintln!("{fidelity}: false positives {:.1} %", 100.0 * fp);
+        if limit == 0.0 {
+            assert_eq!(fp, 0.0, "{fidelity}");
+        } else {
+            assert!(fp < limit, "{fidelity}: {fp}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
