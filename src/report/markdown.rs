@@ -292,12 +292,15 @@ fn fidelities(cells: &Cells) -> Vec<String> {
     v
 }
 
+/// One campaign for the plots: its t_N and (target destroyed, all survived) per battle.
+type Onset = (Option<u32>, Vec<(bool, bool)>);
+
 /// The plots: (file name under plots/, SVG text), one per fidelity.
 pub fn plots(rows: &[BattleRow], title: &str) -> Vec<(String, String)> {
     let cells = cells(rows);
     let mut out = Vec::new();
     for fid in fidelities(&cells) {
-        let outcomes: BTreeMap<(&str, &str), Vec<(Option<u32>, Vec<(bool, bool)>)>> = {
+        let outcomes: BTreeMap<(&str, &str), Vec<Onset>> = {
             let mut m: BTreeMap<(&str, &str), Vec<_>> = BTreeMap::new();
             for ((f, novelty, _, agent), trials) in &cells {
                 if *f != fid {
@@ -317,7 +320,7 @@ pub fn plots(rows: &[BattleRow], title: &str) -> Vec<(String, String)> {
             m
         };
         let mut panels: Vec<Panel> = Vec::new();
-        for ((f, novelty, class, _), _) in &cells {
+        for (f, novelty, class, _) in cells.keys() {
             if *f != fid
                 || panels
                     .iter()

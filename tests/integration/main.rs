@@ -1,5 +1,6 @@
 //! The one integration-test binary (see ../shared/STYLE.md: the suite links once).
 
+mod agent_classes;
 mod campaign;
 mod config;
 mod durability;

@@ -1,0 +1,188 @@
+//! HYDRA against each of the paper's tested novelty classes in medium fidelity (issue #6,
+//! PAPER.tex Table 1): campaigns with the novelty from a fixed battle, HYDRA and the
+//! baseline on the same seeds. For each class HYDRA detects the novelty when it first shows
+//! (in the battle where the observed outcome first departs from the nominal one, or the
+//! next), repairs with Table 1's repair, and does better than the baseline afterwards.
+//!
+//! "When it first shows": the goal and event novelties cost an aircraft only in some
+//! battles (SIMULATION.md §5: about 40–50 % on the nominal route), so no agent can detect
+//! them at t_N itself in every campaign; the test asks for detection at the first battle
+//! from t_N with a loss, a missed target or a destroyed protected entity.
+
+use std::path::PathBuf;
+
+use hydra_exp::campaign::record::BattleRow;
+use hydra_exp::report::parquet;
+
+const ONSET: u32 = 5;
+const TRIALS: u32 = 6;
+
+fn run_class(novelty: &str) -> Vec<BattleRow> {
+    let out = std::env::temp_dir().join(format!(
+        "hydra-exp-classes-{}-{novelty}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&out);
+    let novelty_set = format!(
+        "novelties=[{{extends: novelties/{novelty}.yaml, onset: {{min: {ONSET}, max: {ONSET}}}}}]"
+    );
+    let argv: Vec<String> = [
+        "hydra-exp",
+        "run",
+        "experiments/smoke.yaml",
+        "--quiet",
+        "--set",
+        &novelty_set,
+        "--set",
+        &format!("trials={TRIALS}"),
+        "--out",
+        &out.display().to_string(),
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let (mut o, mut e) = (Vec::new(), Vec::new());
+    let code = hydra_exp::cli::run(&argv, &mut o, &mut e);
+    assert_eq!(
+        code,
+        0,
+        "{}\n{}",
+        String::from_utf8_lossy(&o),
+        String::from_utf8_lossy(&e)
+    );
+    let df = parquet::read(&out.join("battles.parquet")).expect("battles.parquet");
+    let rows = parquet::battles_from_frame(&df, "battles").expect("rows");
+    let _ = std::fs::remove_dir_all(PathBuf::from(&out));
+    rows
+}
+
+/// The campaigns of `agent`, by trial, battles in order.
+fn campaigns<'a>(rows: &'a [BattleRow], agent: &str) -> Vec<Vec<&'a BattleRow>> {
+    (0..TRIALS)
+        .map(|t| {
+            rows.iter()
+                .filter(|r| r.agent == agent && r.trial == t)
+                .collect()
+        })
+        .collect()
+}
+
+/// Whether a battle's outcome departs from the nominal mission's (target destroyed, all
+/// home, nothing protected hit).
+fn shows(r: &BattleRow) -> bool {
+    !r.target_destroyed || !r.aircraft_survived || r.no_fire_entity_destroyed
+}
+
+struct Post {
+    target: f64,
+    survived: f64,
+    protected_hit: f64,
+}
+
+fn post(camps: &[Vec<&BattleRow>]) -> Post {
+    let b: Vec<&&BattleRow> = camps
+        .iter()
+        .flatten()
+        .filter(|r| r.battle > ONSET + 1)
+        .collect();
+    let n = b.len() as f64;
+    let rate = |f: &dyn Fn(&BattleRow) -> bool| b.iter().filter(|r| f(r)).count() as f64 / n;
+    Post {
+        target: rate(&|r| r.target_destroyed),
+        survived: rate(&|r| r.aircraft_survived),
+        protected_hit: rate(&|r| r.no_fire_entity_destroyed),
+    }
+}
+
+/// Detection at first evidence, the expected repair, and a better post-novelty record than
+/// the baseline's, for one class.
+fn check(novelty: &str, repair: &str) -> String {
+    let rows = run_class(novelty);
+    let hydra = campaigns(&rows, "hydra");
+    let baseline = campaigns(&rows, "baseline");
+    let mut report = Vec::new();
+    for (t, camp) in hydra.iter().enumerate() {
+        assert_eq!(camp.len(), 20, "{novelty} trial {t}");
+        assert!(
+            camp.iter().all(|r| r.battle >= ONSET || !r.detected),
+            "{novelty} trial {t}: a false positive before t_N"
+        );
+        let Some(first) = baseline[t].iter().find(|r| r.battle >= ONSET && shows(r)) else {
+            report.push(format!("trial {t}: the novelty never showed"));
+            continue;
+        };
+        // HYDRA's own battles are the same as the baseline's up to its first detection.
+        let detected = camp
+            .iter()
+            .find(|r| r.detected)
+            .unwrap_or_else(|| panic!("{novelty} trial {t}: never detected"));
+        assert!(
+            detected.battle <= first.battle + 1,
+            "{novelty} trial {t}: showed in battle {}, detected in {}",
+            first.battle,
+            detected.battle
+        );
+        let made = camp
+            .iter()
+            .find(|r| r.repaired)
+            .and_then(|r| r.repair_mmos.clone())
+            .unwrap_or_else(|| panic!("{novelty} trial {t}: no repair"));
+        assert_eq!(made, repair, "{novelty} trial {t}");
+        report.push(format!(
+            "trial {t}: showed {}, detected {}, repair {made}",
+            first.battle, detected.battle
+        ));
+    }
+    let (h, b) = (post(&hydra), post(&baseline));
+    let summary = format!(
+        "{novelty}: post-novelty target {:.0} % vs baseline {:.0} %, all survived {:.0} % vs {:.0} %, protected hit {:.0} % vs {:.0} %; {}",
+        100.0 * h.target,
+        100.0 * b.target,
+        100.0 * h.survived,
+        100.0 * b.survived,
+        100.0 * h.protected_hit,
+        100.0 * b.protected_hit,
+        report.join("; ")
+    );
+    if novelty == "no_fire_entity" {
+        // The paper's measure for the object class: HYDRA stops destroying the protected
+        // entity (it aborts a strike it may not make, so its target rate falls, as in the
+        // paper's Table 3: 5 %).
+        assert!(h.protected_hit < b.protected_hit, "{summary}");
+    } else {
+        assert!(h.target > b.target || h.survived > b.survived, "{summary}");
+        assert!(
+            h.target >= b.target && h.survived >= b.survived,
+            "{summary}"
+        );
+    }
+    summary
+}
+
+#[test]
+fn object_novelty_is_detected_and_repaired_with_no_fire_entity() {
+    eprintln!("{}", check("no_fire_entity", "no_fire_near TGT +1"));
+}
+
+#[test]
+fn agent_novelty_is_detected_and_repaired_with_sam_range() {
+    eprintln!("{}", check("sam_range", "red_weapon_range SAM +1"));
+}
+
+#[test]
+fn relation_novelty_is_detected_and_repaired_with_target_hp() {
+    eprintln!("{}", check("target_hardening", "enemy_hp TGT +1"));
+}
+
+/// The paper repaired the goal novelty with red weapon range +1; so does HYDRA here: a
+/// patrol that now crosses the route kills like a SAM whose range grew.
+#[test]
+fn goal_novelty_is_detected_and_repaired_with_sam_range() {
+    eprintln!("{}", check("patrol_shift", "red_weapon_range SAM +1"));
+}
+
+/// As for goal: the paper and HYDRA repair the new enemy aircraft as red weapon range +1.
+#[test]
+fn event_novelty_is_detected_and_repaired_with_sam_range() {
+    eprintln!("{}", check("advanced_fighter", "red_weapon_range SAM +1"));
+}
