@@ -622,9 +622,10 @@ struct Applicability {
     /// Per action: whether its numeric part is remembered (bit set), and its value.
     known: Vec<u64>,
     value: Vec<u64>,
-    /// Per atom and per fluent: the actions whose numeric part reads it.
-    by_atom: Vec<Vec<u32>>,
-    by_fluent: Vec<Vec<u32>>,
+    /// Per atom and per fluent: the actions whose numeric part reads it, as (word of
+    /// `known`, bits) pairs, so that forgetting them is one mask per word.
+    by_atom: Vec<Vec<(u32, u64)>>,
+    by_fluent: Vec<Vec<(u32, u64)>>,
     /// Whether any numeric part reads an atom (if not, atom changes need no look-up).
     reads_atoms: bool,
 }
@@ -655,20 +656,37 @@ impl Applicability {
             }
         }
         let words = actions.len().div_ceil(64);
+        // Action lists are ascending, so equal words are adjacent.
+        let masks = |lists: Vec<Vec<u32>>| -> Vec<Vec<(u32, u64)>> {
+            lists
+                .into_iter()
+                .map(|list| {
+                    let mut out: Vec<(u32, u64)> = Vec::new();
+                    for i in list {
+                        let (w, bit) = (i / 64, 1u64 << (i % 64));
+                        match out.last_mut() {
+                            Some((lw, m)) if *lw == w => *m |= bit,
+                            _ => out.push((w, bit)),
+                        }
+                    }
+                    out
+                })
+                .collect()
+        };
         Applicability {
             last: None,
             known: vec![0; words],
             value: vec![0; words],
             reads_atoms: by_atom.iter().any(|v| !v.is_empty()),
-            by_atom,
-            by_fluent,
+            by_atom: masks(by_atom),
+            by_fluent: masks(by_fluent),
         }
     }
 
-    fn forget(known: &mut [u64], actions: &[u32]) {
-        for &i in actions {
-            if let Some(w) = known.get_mut(i as usize / 64) {
-                *w &= !(1 << (i % 64));
+    fn forget(known: &mut [u64], actions: &[(u32, u64)]) {
+        for &(w, m) in actions {
+            if let Some(k) = known.get_mut(w as usize) {
+                *k &= !m;
             }
         }
     }
