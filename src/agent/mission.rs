@@ -69,10 +69,62 @@ impl Mission {
         Mission { route, shots }
     }
 
+    /// The cells of the route after HOME, in order, or `None` if a direction is unknown.
+    pub fn route_cells(&self, m: &Model) -> Option<Vec<crate::config::domain::Cell>> {
+        let mut c = m.home;
+        self.route
+            .iter()
+            .map(|d| {
+                let &(_, dx, dy) = DIRECTIONS.iter().find(|x| x.0 == d)?;
+                c = crate::config::domain::Cell {
+                    x: c.x + dx,
+                    y: c.y + dy,
+                };
+                Some(c)
+            })
+            .collect()
+    }
+
     /// The mission as a timed plan on the model, tick by tick as the MF executor flies it:
     /// ticks `0..n` every aircraft moves along the route; one release per tick after that
     /// (the others hold); then every aircraft flies the route back and lands.
     pub fn timed_plan(&self, m: &Model) -> Plan {
+        let all = vec![self.route.clone(); m.aircraft.len()];
+        self.timed_plan_returning(m, &all)
+    }
+
+    /// The outbound moves each aircraft made when the plan [`timed_plan`](Self::timed_plan)
+    /// was simulated with the steps `skipped` (their indices) left out, or `None` when no
+    /// outbound move was skipped.
+    pub fn flown_outbound(&self, m: &Model, skipped: &[usize]) -> Option<Vec<Vec<String>>> {
+        let planes = m.aircraft.len();
+        if !self.strikes() || planes == 0 {
+            return None;
+        }
+        let outbound = self.route.len() * planes;
+        let cut: Vec<usize> = skipped.iter().copied().filter(|i| *i < outbound).collect();
+        if cut.is_empty() {
+            return None;
+        }
+        Some(
+            (0..planes)
+                .map(|a| {
+                    self.route
+                        .iter()
+                        .enumerate()
+                        .filter(|(t, _)| !cut.contains(&(t * planes + a)))
+                        .map(|(_, d)| d.clone())
+                        .collect()
+                })
+                .collect(),
+        )
+    }
+
+    /// As [`timed_plan`](Self::timed_plan), but each aircraft flies home by reversing the
+    /// outbound moves it made (`flown[a]`), as the aircraft's autopilot steps back along
+    /// its breadcrumb trail: an aircraft held short of the fire cell (a zone in the model)
+    /// comes home from where it stopped.
+    pub fn timed_plan_returning(&self, m: &Model, flown: &[Vec<String>]) -> Plan {
         let mut steps = Vec::new();
         let step = |time: f64, name: &str, args: Vec<String>| PlanStep {
             time,
@@ -104,13 +156,20 @@ impl Mission {
             }
             t += 1;
         }
-        for d in self.route.iter().rev() {
-            let back = opposite(d);
-            for a in &names {
-                steps.push(step(t as f64, "move", vec![a.clone(), back.clone()]));
+        let longest = flown.iter().map(Vec::len).max().unwrap_or(0);
+        for k in 0..longest {
+            for (a, name) in names.iter().enumerate() {
+                let Some(moves) = flown.get(a) else { continue };
+                if let Some(d) = moves.len().checked_sub(k + 1).and_then(|i| moves.get(i)) {
+                    steps.push(step(
+                        (t + k) as f64,
+                        "move",
+                        vec![name.clone(), opposite(d)],
+                    ));
+                }
             }
-            t += 1;
         }
+        let t = t + longest;
         for a in &names {
             steps.push(step(t as f64, "land", vec![a.clone()]));
         }

@@ -188,7 +188,8 @@ impl Aspect {
     }
 }
 
-fn covers(z: &Zone, c: crate::config::domain::Cell) -> bool {
+/// Whether zone `z` covers cell `c` (centre within its radius).
+pub fn covers(z: &Zone, c: crate::config::domain::Cell) -> bool {
     let dx = z.x - c.x as f64;
     let dy = z.y - c.y as f64;
     dx * dx + dy * dy <= z.radius * z.radius
@@ -376,17 +377,32 @@ pub fn search(
     limits: RepairLimits,
     evaluate: &mut dyn FnMut(&Model) -> Option<f64>,
 ) -> Repair {
+    search_from(model, aspects, before, before, limits, evaluate)
+}
+
+/// As [`search`], from a root `model` that already differs from the battle's model (a zone
+/// placed from telemetry) and scores `root`: the root itself is a candidate repair of no
+/// MMO steps, accepted when `root < before` and nothing explains the battle better.
+pub fn search_from(
+    model: &Model,
+    aspects: &[Aspect],
+    before: f64,
+    root_score: f64,
+    limits: RepairLimits,
+    evaluate: &mut dyn FnMut(&Model) -> Option<f64>,
+) -> Repair {
     let n = aspects.len();
     let mut open: BTreeMap<Key, Vec<i32>> = BTreeMap::new();
     let mut seen: BTreeSet<Vec<i32>> = BTreeSet::new();
     let root = vec![0i32; n];
     seen.insert(root.clone());
     let mut serial = 0u64;
-    let mut best: (f64, usize, u32, Vec<i32>, Model) = (before, 0, 0, root.clone(), model.clone());
+    let mut best: (f64, usize, u32, Vec<i32>, Model) =
+        (root_score, 0, 0, root.clone(), model.clone());
     let mut candidates = 0u32;
     open.insert(
         Key {
-            score: Ordered(before),
+            score: Ordered(root_score),
             aspects: 0,
             steps: 0,
             serial,
@@ -396,7 +412,11 @@ pub fn search(
     // Once a candidate reaches the threshold at `s` steps, the search finishes the
     // candidates of at most `s` steps, so that among equally short explanations the
     // preferred one (fewest aspects, then fewest steps) wins over the first one found.
-    let mut bound = limits.max_depth;
+    let mut bound = if root_score <= limits.threshold && root_score < before {
+        0
+    } else {
+        limits.max_depth
+    };
     'search: while let Some((_, steps)) = open.pop_first() {
         let depth: u32 = steps.iter().map(|k| k.unsigned_abs()).sum();
         if depth >= bound {

@@ -74,10 +74,12 @@ pub struct Verdict {
 #[derive(Debug, Clone, Default)]
 pub struct Watch {
     releases: BTreeMap<u32, f64>,
+    /// Per aircraft, the fresh grid telemetry (tick, cell) of grid (MF) battles.
+    tracks: BTreeMap<u32, Vec<(u32, Cell)>>,
 }
 
 impl Watch {
-    /// Records one observation (weapon releases per entity).
+    /// Records one observation (weapon releases per entity; fresh grid positions).
     pub fn see(&mut self, o: &Observation) {
         if let Observation::Step(s) = o {
             for e in &s.events {
@@ -85,7 +87,58 @@ impl Watch {
                     *self.releases.entry(target.0).or_default() += 1.0;
                 }
             }
+            for a in &s.aircraft {
+                // Only aircraft flying under command: a wreck repeats its loss cell, and an
+                // aircraft on the autopilot is no longer flying the route.
+                if !a.stale && a.position_m.is_none() && a.status == AircraftStatus::Airborne {
+                    self.tracks
+                        .entry(a.aircraft.0)
+                        .or_default()
+                        .push((s.tick, a.cell));
+                }
+            }
         }
+    }
+
+    /// Where the flown route met something the model does not know of: the route cell
+    /// that aircraft, flying out along `route` from `home`, most often failed to enter as
+    /// commanded (held, jumped off the route, or went silent on the way to it), counting
+    /// failures at it and its two route neighbours, if at least `min_count` (ties: the
+    /// earliest on the route).
+    /// Holds from actuation slips are rare and scattered; a weather zone holds and displaces
+    /// every aircraft that moves into or out of it.
+    pub fn route_obstruction(&self, home: Cell, route: &[Cell], min_count: u32) -> Option<Cell> {
+        let mut cells = vec![home];
+        cells.extend_from_slice(route);
+        let index = |c: Cell| cells.iter().position(|x| *x == c);
+        let mut counts = vec![0u32; cells.len()];
+        for track in self.tracks.values() {
+            let mut furthest = 0usize;
+            for pair in track.windows(2) {
+                let ((t0, c0), (t1, c1)) = (pair[0], pair[1]);
+                let Some(i) = index(c0) else { continue };
+                if i < furthest {
+                    break; // turned back: the outbound leg is over
+                }
+                furthest = i;
+                if i + 1 >= cells.len() {
+                    break; // at the fire cell
+                }
+                let on_time = t1 == t0 + 1;
+                let entered = c1 == cells[i + 1];
+                if !(on_time && entered) && index(c1).is_none_or(|j| j <= i + 1) {
+                    counts[i + 1] += 1;
+                }
+            }
+        }
+        // Failures within three consecutive route cells (a zone spans several), centred.
+        let window = |i: usize| {
+            counts[i.saturating_sub(1)..(i + 2).min(counts.len())]
+                .iter()
+                .sum::<u32>()
+        };
+        let best = (1..cells.len()).max_by(|&a, &b| window(a).cmp(&window(b)).then(b.cmp(&a)))?;
+        (window(best) >= min_count).then_some(cells[best])
     }
 }
 
@@ -228,8 +281,16 @@ impl Agent {
     /// What the model `m` expects after flying `mission`.
     pub fn expected(&self, m: &Model, mission: &Mission) -> Result<TerminalSummary, StackError> {
         let g = self.ground(m)?;
-        let e = expect::simulate(&g, &mission.timed_plan(m), self.planner.delta_t)
-            .map_err(|e| StackError::Problem(e.to_string()))?;
+        let sim = |plan: &crate::pddl::Plan| {
+            expect::simulate(&g, plan, self.planner.delta_t)
+                .map_err(|e| StackError::Problem(e.to_string()))
+        };
+        let mut e = sim(&mission.timed_plan(m))?;
+        // An aircraft the model holds short of the fire cell flies home from where it
+        // stopped, as its autopilot would, not along the whole route reversed.
+        if let Some(flown) = mission.flown_outbound(m, &e.skipped) {
+            e = sim(&mission.timed_plan_returning(m, &flown))?;
+        }
         Ok(expect::terminal_summary(&g, &e.terminal, m))
     }
 
@@ -289,6 +350,7 @@ impl Agent {
         &mut self,
         plan: &BattlePlan,
         observed: &TerminalSummary,
+        watch: &Watch,
     ) -> Result<Verdict, StackError> {
         let w = self.inconsistency.weights.clone();
         let tau = self.tau.tau();
@@ -309,14 +371,35 @@ impl Agent {
         }
         let start = Instant::now();
         let mut base = plan.model.clone();
-        if breakdown.aircraft_location > 0.0 {
+        let has_zone = base
+            .zones
+            .iter()
+            .any(|z| z.active() && z.kind == ZoneKind::Environment);
+        // Grid telemetry that shows the aircraft failing to enter one route cell again and
+        // again: an environment zone there, in a free slot, unless a zone of the model
+        // already covers it. Earlier zones stay (repair memory R_r: a later battle never
+        // undoes an earlier repair); with no free slot the search moves the zones.
+        let obstruction =
+            plan.mission
+                .route_cells(&plan.model)
+                .and_then(|route| watch.route_obstruction(plan.model.home, &route, 3))
+                .filter(|c| {
+                    !base.zones.iter().any(|z| {
+                        z.active() && z.kind == ZoneKind::Environment && repair::covers(z, *c)
+                    })
+                });
+        let placed = obstruction.is_some_and(|c| {
+            repair::place_zone(
+                &mut base,
+                ZoneKind::Environment,
+                (c.x as f64, c.y as f64),
+                1.0,
+            )
+        });
+        if !placed && breakdown.aircraft_location > 0.0 {
             // A movement fault: place a zone where the most displaced aircraft ended up,
             // unless the model already holds one to move (repair memory R_r).
-            if !base
-                .zones
-                .iter()
-                .any(|z| z.active() && z.kind == ZoneKind::Environment)
-            {
+            if !has_zone {
                 if let Some(c) = most_displaced(observed, &exp) {
                     repair::place_zone(
                         &mut base,
@@ -338,7 +421,19 @@ impl Agent {
             let exp = self.expected(c, &mission).ok()?;
             Some(terminal_score(observed, &exp, &w, tau).score)
         };
-        let mut r = repair::search(&base, &aspects, breakdown.score, limits, &mut evaluate);
+        let root = if base == plan.model {
+            breakdown.score
+        } else {
+            evaluate(&base).unwrap_or(breakdown.score)
+        };
+        let mut r = repair::search_from(
+            &base,
+            &aspects,
+            breakdown.score,
+            root,
+            limits,
+            &mut evaluate,
+        );
         if base != plan.model {
             // The placed zone is part of the repair only if the search kept an improvement.
             if r.accepted {

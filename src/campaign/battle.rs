@@ -255,7 +255,7 @@ impl CampaignExecutor for StackExecutor {
             let terminal = sim.fly(&survey, &script, preset.fire.retry_ticks, &mut watch);
             let observed = agent.observed(&m, &survey, &terminal, &watch);
             let verdict = agent
-                .judge(&plan, &observed)
+                .judge(&plan, &observed, &watch)
                 .map_err(|e| fail(&out, format!("battle {battle}: {e}")))?;
             let truth = sim.outcome();
             let repair = verdict.repair.as_ref();

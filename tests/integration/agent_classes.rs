@@ -186,3 +186,51 @@ fn goal_novelty_is_detected_and_repaired_with_sam_range() {
 fn event_novelty_is_detected_and_repaired_with_sam_range() {
     eprintln!("{}", check("advanced_fighter", "red_weapon_range SAM +1"));
 }
+
+/// Environment (weather zone across the route): HYDRA places a zone where the telemetry
+/// shows the aircraft held or thrown off the route, and a second one if the re-planned
+/// route still clips the weather; within 3 battles of the first detection its model
+/// explains every battle (C = 0) and the target is destroyed again, while the baseline
+/// keeps flying into the weather. Every repair is a zone (the paper's "Zone Row − 2, Zone
+/// Col − 1" after 3 repairs).
+#[test]
+#[ignore = "not met yet: zones are placed from telemetry, but some campaigns take an enemy_hp repair or move zones back and forth; see docs/agent.md"]
+fn environment_novelty_is_repaired_with_zones_within_3_battles() {
+    let rows = run_class("weather_zone");
+    let hydra = campaigns(&rows, "hydra");
+    let baseline = campaigns(&rows, "baseline");
+    let mut bitten = 0;
+    for (t, camp) in hydra.iter().enumerate() {
+        let Some(first) = baseline[t].iter().find(|r| r.battle >= ONSET && shows(r)) else {
+            continue; // a zone off the flown route (radius under 1 cell)
+        };
+        bitten += 1;
+        let detected = camp
+            .iter()
+            .find(|r| r.detected)
+            .unwrap_or_else(|| panic!("trial {t}: never detected"));
+        assert!(
+            detected.battle >= ONSET && detected.battle <= first.battle + 1,
+            "trial {t}"
+        );
+        for r in camp.iter().filter(|r| r.repaired) {
+            let m = r.repair_mmos.as_deref().unwrap_or("");
+            assert!(m.starts_with("environment_zone"), "trial {t}: repair {m}");
+        }
+        let settled = detected.battle + 3;
+        assert!(
+            camp.iter()
+                .filter(|r| r.battle >= settled)
+                .all(|r| r.inconsistency == Some(0.0) && r.target_destroyed),
+            "trial {t}: not settled by battle {settled}"
+        );
+    }
+    assert!(bitten >= 3, "only {bitten} campaigns met the weather");
+    let (h, b) = (post(&hydra), post(&baseline));
+    assert!(h.target > b.target, "target {} vs {}", h.target, b.target);
+    eprintln!(
+        "weather_zone: {bitten} campaigns met it; post-novelty target {:.0} % vs baseline {:.0} %",
+        100.0 * h.target,
+        100.0 * b.target
+    );
+}
