@@ -202,6 +202,17 @@ impl Model {
         self
     }
 
+    /// Plans with `reserve` ticks of fuel held back per aircraft: the aircraft's own bingo
+    /// rule (return when fuel ≤ way home + margin) aborts a mission whose route leaves no
+    /// reserve as soon as a few ticks slip, which a model planning to the last drop of fuel
+    /// would not predict.
+    pub fn with_fuel_reserve(mut self, reserve: f64) -> Self {
+        for a in &mut self.aircraft {
+            a.fuel = (a.fuel - reserve).max(0.0);
+        }
+        self
+    }
+
     /// Zone slot names in order: `env1…`, then `nfz1…`.
     pub fn zone_names(&self) -> Vec<String> {
         let mut env = 0;

@@ -88,9 +88,13 @@ impl Watch {
                 }
             }
             for a in &s.aircraft {
-                // Only aircraft flying under command: a wreck repeats its loss cell, and an
-                // aircraft on the autopilot is no longer flying the route.
-                if !a.stale && a.position_m.is_none() && a.status == AircraftStatus::Airborne {
+                // Only aircraft in the air: a wreck repeats its loss cell. The scan below
+                // stops where an aircraft turns back.
+                let flying = matches!(
+                    a.status,
+                    AircraftStatus::Airborne | AircraftStatus::Returning
+                );
+                if !a.stale && a.position_m.is_none() && flying {
                     self.tracks
                         .entry(a.aircraft.0)
                         .or_default()
@@ -152,6 +156,10 @@ pub struct Agent {
     planner: PlannerSettings,
     repair: RepairSettings,
     tau: LocationThreshold,
+    /// Route cells where telemetry showed an obstruction and a placed zone was accepted:
+    /// every later zone repair must keep covering them (a later battle never undoes an
+    /// earlier repair).
+    obstructions: Vec<Cell>,
 }
 
 impl Agent {
@@ -188,6 +196,7 @@ impl Agent {
             planner,
             repair,
             tau: LocationThreshold::new(movement),
+            obstructions: Vec::new(),
         })
     }
 
@@ -417,7 +426,19 @@ impl Agent {
             max_depth: self.repair.max_depth,
         };
         let mission = plan.mission.clone();
+        let mut confirmed = self.obstructions.clone();
+        if placed {
+            confirmed.extend(obstruction);
+        }
         let mut evaluate = |c: &Model| {
+            let keeps = confirmed.iter().all(|cell| {
+                c.zones.iter().any(|z| {
+                    z.active() && z.kind == ZoneKind::Environment && repair::covers(z, *cell)
+                })
+            });
+            if !keeps {
+                return None;
+            }
             let exp = self.expected(c, &mission).ok()?;
             Some(terminal_score(observed, &exp, &w, tau).score)
         };
@@ -441,6 +462,13 @@ impl Agent {
             }
         }
         if r.accepted {
+            if placed
+                && r.mmos
+                    .first()
+                    .is_some_and(|m| m == "environment_zone placed")
+            {
+                self.obstructions.extend(obstruction);
+            }
             self.model = keep_repairs(&self.model, &r.model);
         }
         Ok(Verdict {

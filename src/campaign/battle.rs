@@ -27,6 +27,11 @@ use crate::sim::observation::{Survey, TerminalObservation};
 use crate::sim::truth::{AbortReason, Fate, GroundTruth, NoveltyEffect, NoveltyInstance};
 use crate::sim::{AgentView, Simulator};
 
+/// Fuel ticks the agent's model holds back for actuation slips, beyond the bingo margin:
+/// with 3, a mission flies at most 17 ticks out (2·17 + 1 release + 4 ≤ 40 fuel), which
+/// tolerates 3 slips before the bingo rule aborts it.
+const SLIP_RESERVE_TICKS: u32 = 3;
+
 /// The simulator of a run's fidelity preset.
 enum Sims {
     Medium(Box<MediumSim>),
@@ -202,8 +207,11 @@ impl CampaignExecutor for StackExecutor {
             ),
             None => None,
         };
+        // The designers know their aircraft's bingo rule: plan with its margin plus a
+        // few ticks for slips held back (docs/agent.md).
         let prior = Model::from_scenario(scenario, preset.fire.collateral_chebyshev, 2)
-            .with_comms(preset.comms.home_radius, preset.comms.relay_radius);
+            .with_comms(preset.comms.home_radius, preset.comms.relay_radius)
+            .with_fuel_reserve(f64::from(preset.fuel.bingo_margin + SLIP_RESERVE_TICKS));
         let mut agent = Agent::new(
             run.agent,
             &self.domain_text,
