@@ -504,6 +504,38 @@ pub fn place_zone(m: &mut Model, kind: ZoneKind, centre: (f64, f64), radius: f64
     true
 }
 
+/// Grows the active zone of `kind` nearest to `cell` until it covers it, if the radius
+/// stays within `max` and the zone does not reach HOME; whether it grew.
+pub fn grow_nearest_zone(
+    m: &mut Model,
+    kind: ZoneKind,
+    cell: crate::config::domain::Cell,
+    max: f64,
+) -> bool {
+    let home = m.home;
+    let dist = |z: &Zone| {
+        let (dx, dy) = (z.x - cell.x as f64, z.y - cell.y as f64);
+        (dx * dx + dy * dy).sqrt()
+    };
+    let Some(z) = m
+        .zones
+        .iter_mut()
+        .filter(|z| z.kind == kind && z.active())
+        .min_by(|a, b| dist(a).total_cmp(&dist(b)))
+    else {
+        return false;
+    };
+    let grown = Zone {
+        radius: dist(z).max(z.radius),
+        ..*z
+    };
+    if grown.radius > max || covers(&grown, home) {
+        return false;
+    }
+    *z = grown;
+    true
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

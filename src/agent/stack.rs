@@ -385,13 +385,15 @@ impl Agent {
             .iter()
             .any(|z| z.active() && z.kind == ZoneKind::Environment);
         // Grid telemetry that shows the aircraft failing to enter one route cell again and
-        // again: an environment zone there, in a free slot, unless a zone of the model
-        // already covers it. Earlier zones stay (repair memory R_r: a later battle never
-        // undoes an earlier repair); with no free slot the search moves the zones.
+        // again: an environment zone there, in a free slot (none free: the nearest zone
+        // grows over it), unless a zone of the model already covers it. Earlier zones stay
+        // (repair memory R_r: a later battle never undoes an earlier repair). Weather
+        // already found lowers the bar from three failures to two.
+        let bar = if self.obstructions.is_empty() { 3 } else { 2 };
         let obstruction =
             plan.mission
                 .route_cells(&plan.model)
-                .and_then(|route| watch.route_obstruction(plan.model.home, &route, 3))
+                .and_then(|route| watch.route_obstruction(plan.model.home, &route, bar))
                 .filter(|c| {
                     !base.zones.iter().any(|z| {
                         z.active() && z.kind == ZoneKind::Environment && repair::covers(z, *c)
@@ -403,7 +405,7 @@ impl Agent {
                 ZoneKind::Environment,
                 (c.x as f64, c.y as f64),
                 1.0,
-            )
+            ) || repair::grow_nearest_zone(&mut base, ZoneKind::Environment, c, 3.0)
         });
         if !placed && breakdown.aircraft_location > 0.0 {
             // A movement fault: place a zone where the most displaced aircraft ended up,

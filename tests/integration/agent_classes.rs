@@ -194,7 +194,7 @@ fn event_novelty_is_detected_and_repaired_with_sam_range() {
 /// keeps flying into the weather. Every repair is a zone (the paper's "Zone Row − 2, Zone
 /// Col − 1" after 3 repairs).
 #[test]
-#[ignore = "not met yet: zones are placed from telemetry, but some campaigns take an enemy_hp repair or move zones back and forth; see docs/agent.md"]
+#[ignore = "not met yet: 3 of 4 bitten campaigns settle with zones only in 2-3 battles; trial 3 (radius 1.27) takes until battle 12; see docs/agent.md"]
 fn environment_novelty_is_repaired_with_zones_within_3_battles() {
     let rows = run_class("weather_zone");
     let hydra = campaigns(&rows, "hydra");
