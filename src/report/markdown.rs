@@ -277,7 +277,7 @@ fn paper_tables(o: &mut String, cells: &Cells) {
                 let ours = r
                     .as_ref()
                     .map_or_else(|| "—".to_string(), |r| metric_value(r, *m, true));
-                let _ = write!(o, " {ours} · {} |", paper_value(published::TABLE3[c][m_i]));
+                let _ = write!(o, " {ours} · {} |", paper_value(published::TABLE3[m_i][c]));
             }
             let _ = writeln!(o);
         }

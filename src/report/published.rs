@@ -202,66 +202,33 @@ pub const TABLE2: [[(Option<f64>, Option<f64>); 9]; 4] = [
     ],
 ];
 
-/// Table 3 (medium fidelity, HYDRA): per [`COLUMNS`] entry, per row of [`TABLE3_ROWS`].
-pub const TABLE3: [[Option<f64>; 8]; 6] = [
+/// Table 3 (medium fidelity, HYDRA): per row of [`TABLE3_ROWS`], per [`COLUMNS`] entry
+/// (object, agent, relation, environment, goal, event), as the paper prints it.
+pub const TABLE3: [[Option<f64>; 6]; 8] = {
+    const ALL_5: [Option<f64>; 6] = [Some(5.0); 6];
+    const ALL_100: [Option<f64>; 6] = [Some(100.0); 6];
     [
-        Some(5.0),
-        Some(5.0),
-        Some(100.0),
-        Some(100.0),
-        Some(100.0),
-        Some(100.0),
-        Some(0.0),
-        Some(5.0),
-    ],
-    [
-        Some(5.0),
-        Some(100.0),
-        Some(50.0),
-        Some(100.0),
-        Some(100.0),
-        Some(100.0),
-        Some(0.0),
-        None,
-    ],
-    [
-        Some(5.0),
-        Some(100.0),
-        Some(100.0),
-        Some(100.0),
-        Some(100.0),
-        Some(100.0),
-        Some(0.0),
-        None,
-    ],
-    [
-        Some(5.0),
-        Some(85.0),
-        Some(100.0),
-        Some(100.0),
-        Some(100.0),
-        Some(100.0),
-        Some(0.0),
-        None,
-    ],
-    [
-        Some(5.0),
-        Some(100.0),
-        Some(50.0),
-        Some(100.0),
-        Some(100.0),
-        Some(100.0),
-        Some(0.0),
-        None,
-    ],
-    [
-        Some(5.0),
-        Some(100.0),
-        Some(50.0),
-        Some(100.0),
-        Some(100.0),
-        Some(100.0),
-        Some(0.0),
-        None,
-    ],
-];
+        ALL_5,
+        [
+            Some(5.0),
+            Some(100.0),
+            Some(100.0),
+            Some(85.0),
+            Some(100.0),
+            Some(100.0),
+        ],
+        [
+            Some(100.0),
+            Some(50.0),
+            Some(100.0),
+            Some(100.0),
+            Some(50.0),
+            Some(50.0),
+        ],
+        ALL_100,
+        ALL_100,
+        ALL_100,
+        [Some(0.0); 6],
+        [Some(5.0), None, None, None, None, None],
+    ]
+};
