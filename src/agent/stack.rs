@@ -15,7 +15,7 @@ use crate::config::experiment::{
     AgentKind, InconsistencySettings, MovementThreshold, PlannerSettings, RepairSettings, Search,
 };
 use crate::pddl::{self, ground::Grounded, GroundOptions};
-use crate::planner::{HeuristicKind, Outcome, PlanOptions, Planner, SearchKind};
+use crate::planner::{HeuristicKind, Limit, Outcome, PlanOptions, Planner, SearchKind};
 use crate::sim::observation::{
     AircraftStatus, EntityStatus, Event, Observation, Survey, TerminalObservation,
 };
@@ -38,6 +38,12 @@ pub enum StackError {
     /// A generated problem does not read, check or ground (a bug, reported as a failure).
     #[error("generated problem: {0}")]
     Problem(String),
+    /// The planner's wall-clock safety net was hit: the outcome would depend on the
+    /// machine, so the battle is a failure, not a `no_plan` abort.
+    #[error(
+        "planner wall-clock limit ({0} s) hit: raise planner.timeout_s or lower planner.max_nodes"
+    )]
+    WallClock(f64),
 }
 
 /// The mission chosen for a battle and how it was found.
@@ -265,6 +271,9 @@ impl Agent {
             None => planner.plan(&opts),
         }
         .map_err(|e| StackError::Problem(e.to_string()))?;
+        if matches!(result.outcome, Outcome::LimitReached(Limit::Time)) {
+            return Err(StackError::WallClock(self.planner.timeout_s));
+        }
         let (mission, abort_reason, plan_length) = match &result.outcome {
             Outcome::Solved(found) => (
                 Mission::from_plan(&found.plan, m),

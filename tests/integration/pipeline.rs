@@ -287,3 +287,56 @@ fn false_positives_without_novelty_on_200_battles_per_fidelity() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Planner limits inside campaigns: the node limit is part of the experiment, so running
+/// out of nodes is a recorded outcome (mission aborted, `no_plan`) identical on every
+/// machine; the wall-clock limit is only a safety net, and its hit is a failed battle
+/// (status `failed`, the error says which limit), never a crash or a silent `no_plan`.
+#[test]
+fn planner_limits_become_recorded_outcomes() {
+    let nodes = tmp("node-limit");
+    let (code, out, err) = hydra(&[
+        "run",
+        "experiments/smoke.yaml",
+        "--quiet",
+        "--set",
+        "planner.max_nodes=1",
+        "--set",
+        "trials=1",
+        "--out",
+        &nodes.display().to_string(),
+    ]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let all = rows(&nodes);
+    assert_eq!(all.len(), 80);
+    assert!(all.iter().all(|r| {
+        r.status == hydra_exp::campaign::record::Status::Ok
+            && r.aborted
+            && r.abort_reason.as_deref() == Some("no_plan")
+            && !r.target_destroyed
+    }));
+    let clock = tmp("time-limit");
+    let (code, out, err) = hydra(&[
+        "run",
+        "experiments/smoke.yaml",
+        "--quiet",
+        "--set",
+        "planner.timeout_s=0.000000001",
+        "--set",
+        "trials=1",
+        "--out",
+        &clock.display().to_string(),
+    ]);
+    assert_eq!(code, 1, "{out}\n{err}");
+    assert!(err.contains("wall-clock limit"), "{err}");
+    let all = rows(&clock);
+    assert_eq!(all.len(), 4, "one failed battle per run");
+    assert!(all.iter().all(|r| {
+        r.status == hydra_exp::campaign::record::Status::Failed
+            && r.error
+                .as_deref()
+                .is_some_and(|e| e.contains("wall-clock limit"))
+    }));
+    let _ = std::fs::remove_dir_all(&nodes);
+    let _ = std::fs::remove_dir_all(&clock);
+}
