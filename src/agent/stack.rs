@@ -299,6 +299,48 @@ impl Agent {
     /// What the model `m` expects after flying `mission`.
     pub fn expected(&self, m: &Model, mission: &Mission) -> Result<TerminalSummary, StackError> {
         let g = self.ground(m)?;
+        self.expected_on(&g, m, mission)
+    }
+
+    /// As [`expected`](Self::expected), reusing `cache` when `m` differs from the model it
+    /// was grounded for only in the values repair changes ([`REPAIRABLE_FLUENTS`]): the
+    /// grounding keeps those as fluents and only their initial values are rewritten.
+    /// Identical results to a fresh grounding (tested), several times cheaper.
+    pub fn expected_cached(
+        &self,
+        cache: &mut Option<(Model, Grounded)>,
+        m: &Model,
+        mission: &Mission,
+    ) -> Result<TerminalSummary, StackError> {
+        let reusable = cache
+            .as_ref()
+            .is_some_and(|(base, _)| same_structure(base, m));
+        if !reusable {
+            let p = pddl::parse_problem(&m.problem("battle"), "battle")
+                .map_err(|d| StackError::Problem(d.to_string()))?;
+            let opts = GroundOptions {
+                keep_fluents: REPAIRABLE_FLUENTS.iter().map(|s| s.to_string()).collect(),
+                ..GroundOptions::default()
+            };
+            let g = pddl::ground(&self.domain, &p, &opts)
+                .map_err(|d| StackError::Problem(d.to_string()))?;
+            *cache = Some((m.clone(), g));
+        }
+        let Some((_, g)) = cache.as_mut() else {
+            return self.expected(m, mission);
+        };
+        if !retarget(g, m) {
+            return self.expected(m, mission);
+        }
+        self.expected_on(g, m, mission)
+    }
+
+    fn expected_on(
+        &self,
+        g: &Grounded,
+        m: &Model,
+        mission: &Mission,
+    ) -> Result<TerminalSummary, StackError> {
         let sim = |plan: &crate::pddl::Plan| {
             expect::simulate(&g, plan, self.planner.delta_t)
                 .map_err(|e| StackError::Problem(e.to_string()))
@@ -309,7 +351,7 @@ impl Agent {
         if let Some(flown) = mission.flown_outbound(m, &e.skipped) {
             e = sim(&mission.timed_plan_returning(m, &flown))?;
         }
-        Ok(expect::terminal_summary(&g, &e.terminal, m))
+        Ok(expect::terminal_summary(g, &e.terminal, m))
     }
 
     /// The observed terminal summary, in the model's entity order.
@@ -441,6 +483,7 @@ impl Agent {
         if placed {
             confirmed.extend(obstruction);
         }
+        let mut grounding: Option<(Model, Grounded)> = None;
         let mut evaluate = |c: &Model| {
             let keeps = confirmed.iter().all(|cell| {
                 c.zones.iter().any(|z| {
@@ -450,7 +493,7 @@ impl Agent {
             if !keeps {
                 return None;
             }
-            let exp = self.expected(c, &mission).ok()?;
+            let exp = self.expected_cached(&mut grounding, c, &mission).ok()?;
             Some(terminal_score(observed, &exp, &w, tau).score)
         };
         let root = if base == plan.model {
@@ -491,6 +534,70 @@ impl Agent {
     }
 }
 
+/// The functions repair changes (MMO variables and zone fluents): kept as fluents in a
+/// repair's grounding so that candidates re-use it ([`Agent::expected_cached`]).
+pub const REPAIRABLE_FLUENTS: [&str; 7] = [
+    "red_weapon_range",
+    "enemy_hp",
+    "zx",
+    "zy",
+    "zone_radius",
+    "comm_radius",
+    "relay_radius",
+];
+
+/// `m` with `values`' repairable values: the fields [`REPAIRABLE_FLUENTS`] name.
+fn with_values_of(m: &Model, values: &Model) -> Model {
+    let mut out = m.clone();
+    for (e, v) in out.enemies.iter_mut().zip(&values.enemies) {
+        e.hp = v.hp;
+        e.red_weapon_range = v.red_weapon_range;
+    }
+    for (z, v) in out.zones.iter_mut().zip(&values.zones) {
+        z.x = v.x;
+        z.y = v.y;
+        z.radius = v.radius;
+    }
+    out.comm_radius = values.comm_radius;
+    out.relay_radius = values.relay_radius;
+    out
+}
+
+/// Whether `a` and `b` differ at most in their repairable values (and an engager stays an
+/// engager: the `engager` fact follows a positive range).
+fn same_structure(a: &Model, b: &Model) -> bool {
+    a.enemies.len() == b.enemies.len()
+        && a.zones.len() == b.zones.len()
+        && a
+            .enemies
+            .iter()
+            .zip(&b.enemies)
+            .all(|(x, y)| (x.red_weapon_range > 0.0) == (y.red_weapon_range > 0.0))
+        && with_values_of(a, b) == *b
+}
+
+/// Writes `m`'s repairable values into `g`'s initial state; false if one is not a fluent.
+fn retarget(g: &mut Grounded, m: &Model) -> bool {
+    let mut set = |symbol: &str, args: &[&str], v: f64| {
+        g.fluent_id(symbol, args)
+            .is_some_and(|id| g.set_initial_fluent(id, v))
+    };
+    let mut ok = true;
+    for e in &m.enemies {
+        let n = super::model::object(&e.id);
+        ok &= set("enemy_hp", &[&n], e.hp);
+        ok &= set("red_weapon_range", &[&n], e.red_weapon_range);
+    }
+    for (z, name) in m.zones.iter().zip(m.zone_names()) {
+        ok &= set("zx", &[&name], z.x);
+        ok &= set("zy", &[&name], z.y);
+        ok &= set("zone_radius", &[&name], z.radius);
+    }
+    ok &= set("comm_radius", &[], m.comm_radius);
+    ok &= set("relay_radius", &[], m.relay_radius);
+    ok
+}
+
 /// The repaired battle model's repairable facts carried into the agent's standing model
 /// (positions stay those of the next survey).
 fn keep_repairs(standing: &Model, repaired: &Model) -> Model {
@@ -513,4 +620,73 @@ fn most_displaced(obs: &TerminalSummary, exp: &TerminalSummary) -> Option<Cell> 
         .filter(|(o, _)| !o.0)
         .max_by(|a, b| a.0 .1.dist(a.1 .1).total_cmp(&b.0 .1.dist(b.1 .1)))
         .map(|(o, _)| o.1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::experiment::{MovementThresholds, PlannerSettings, RepairSettings};
+
+    fn agent_and_model() -> (Agent, Model) {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let s = crate::config::load_scenario(&root.join("domains/military/scenario.yaml"), None)
+            .expect("scenario");
+        let m = Model::from_scenario(&s, 1, 2).with_comms(14.0, 10.0);
+        let text = std::fs::read_to_string(root.join("domains/military/domain.pddl"))
+            .expect("domain");
+        let a = Agent::new(
+            AgentKind::Hydra,
+            &text,
+            m.clone(),
+            Vec::new(),
+            InconsistencySettings::default(),
+            MovementThresholds::default().medium,
+            PlannerSettings::default(),
+            RepairSettings::default(),
+        )
+        .expect("agent");
+        (a, m)
+    }
+
+    /// Candidates re-simulated on one grounding with rewritten initial values expect exactly
+    /// what a fresh grounding of each candidate expects, and a candidate of another
+    /// structure (a no-fire entity) is re-grounded.
+    #[test]
+    fn cached_expectations_equal_fresh_ones() {
+        let (agent, m) = agent_and_model();
+        let plan = agent.plan(&m).expect("plan");
+        let mut variants = vec![m.clone()];
+        for (i, e) in m.enemies.iter().enumerate() {
+            let mut v = m.clone();
+            if e.red_weapon_range > 0.0 {
+                v.enemies[i].red_weapon_range += 1.0;
+                variants.push(v.clone());
+            }
+            v.enemies[i].hp += 1.0;
+            variants.push(v);
+        }
+        let mut z = m.clone();
+        assert!(repair::place_zone(&mut z, ZoneKind::Environment, (5.0, 5.0), 1.0));
+        variants.push(z.clone());
+        z.zones[0].x += 1.0;
+        z.zones[0].radius = 2.0;
+        variants.push(z);
+        let mut c = m.clone();
+        c.comm_radius -= 3.0;
+        variants.push(c);
+        let mut nf = m.clone();
+        nf.enemies[0].no_fire_near = !nf.enemies[0].no_fire_near;
+        variants.push(nf.clone());
+        variants.push(m.clone());
+        let mut cache = None;
+        for (k, v) in variants.iter().enumerate() {
+            let fresh = agent.expected(v, &plan.mission).expect("fresh");
+            let cached = agent
+                .expected_cached(&mut cache, v, &plan.mission)
+                .expect("cached");
+            assert_eq!(fresh, cached, "variant {k}");
+        }
+        assert!(same_structure(&m, &variants[1]));
+        assert!(!same_structure(&m, &nf));
+    }
 }
