@@ -568,8 +568,7 @@ fn with_values_of(m: &Model, values: &Model) -> Model {
 fn same_structure(a: &Model, b: &Model) -> bool {
     a.enemies.len() == b.enemies.len()
         && a.zones.len() == b.zones.len()
-        && a
-            .enemies
+        && a.enemies
             .iter()
             .zip(&b.enemies)
             .all(|(x, y)| (x.red_weapon_range > 0.0) == (y.red_weapon_range > 0.0))
@@ -632,8 +631,8 @@ mod tests {
         let s = crate::config::load_scenario(&root.join("domains/military/scenario.yaml"), None)
             .expect("scenario");
         let m = Model::from_scenario(&s, 1, 2).with_comms(14.0, 10.0);
-        let text = std::fs::read_to_string(root.join("domains/military/domain.pddl"))
-            .expect("domain");
+        let text =
+            std::fs::read_to_string(root.join("domains/military/domain.pddl")).expect("domain");
         let a = Agent::new(
             AgentKind::Hydra,
             &text,
@@ -666,7 +665,12 @@ mod tests {
             variants.push(v);
         }
         let mut z = m.clone();
-        assert!(repair::place_zone(&mut z, ZoneKind::Environment, (5.0, 5.0), 1.0));
+        assert!(repair::place_zone(
+            &mut z,
+            ZoneKind::Environment,
+            (5.0, 5.0),
+            1.0
+        ));
         variants.push(z.clone());
         z.zones[0].x += 1.0;
         z.zones[0].radius = 2.0;
