@@ -26,8 +26,8 @@ use crate::sim::{SimTime, Simulator};
 mod inspect;
 
 use super::physics::{
-    detection_probability, launch_ok, missile_pk, missile_step, ou_step, rankine, snr, wrap,
-    AlphaBeta, MissileState, V2,
+    launch_ok, missile_pk, missile_step, rankine, snr_gain, snr_with_gain, within, wrap, AlphaBeta,
+    MissileState, OuStep, Swerling, V2,
 };
 
 /// A command to one aircraft; it acts after a Gamma delay plus the battle's clock offset.
@@ -103,6 +103,9 @@ struct Jet {
     waypoints: Vec<V2>,
     leg: usize,
     leg_start: V2,
+    /// The current leg's unit vector, keyed by the bits of its start and end (so a reused
+    /// value is the one `fly` would compute).
+    leg_unit: Option<([u64; 4], V2)>,
     flown: Vec<V2>,
     home_route: Vec<V2>,
     phase: Phase,
@@ -228,7 +231,6 @@ struct Battle {
     relay_radius: f64,
     degraded: bool,
     tele_bias: V2,
-    snr_bias: f64,
     clock_offset: f64,
     actuation: Rng,
     environment: Rng,
@@ -241,6 +243,39 @@ struct Battle {
     counts: PrimitiveCounts,
     novelty_active: bool,
     hp_hits: u32,
+    every: Every,
+}
+
+/// Per-battle constants derived from the preset (which never changes under a `HighSim`)
+/// and the nuisance draws, computed once at reset with the very operations the step used
+/// to repeat, so every value is the one it would recompute.
+#[derive(Debug, Clone, Copy)]
+struct Every {
+    /// Steps between gust updates, comms frames, SAM scans, EW scans.
+    wind: u64,
+    frame: u64,
+    scan: u64,
+    ew_scan: u64,
+    gust: OuStep,
+    /// `10^{b/10}` of the battle's SNR bias.
+    snr_gain: f64,
+    swerling: Swerling,
+}
+
+impl Every {
+    fn new(h: &HighPreset, snr_bias: f64) -> Self {
+        let dt = h.dt_s;
+        let steps = |s: f64| libm::round(s / dt).max(1.0) as u64;
+        Every {
+            wind: steps(h.wind.update_s),
+            frame: steps(h.comms.frame_s),
+            scan: steps(h.radar.scan_s),
+            ew_scan: steps(h.radar.ew_scan_s),
+            gust: OuStep::new(h.wind.gust_sd_mps, h.wind.gust_tau_s, h.wind.update_s),
+            snr_gain: snr_gain(snr_bias),
+            swerling: Swerling::new(h.radar.false_alarm),
+        }
+    }
 }
 
 /// The high-fidelity simulator.
@@ -432,6 +467,7 @@ impl Simulator for HighSim {
                     waypoints: Vec::new(),
                     leg: 0,
                     leg_start: home,
+                    leg_unit: None,
                     flown: vec![home],
                     home_route: Vec::new(),
                     phase: Phase::Outbound,
@@ -475,7 +511,6 @@ impl Simulator for HighSim {
             relay_radius: h.comms.relay_radius_m,
             degraded,
             tele_bias,
-            snr_bias,
             clock_offset,
             actuation: key.rng(Stream::Actuation),
             environment: key.rng(Stream::Environment),
@@ -493,6 +528,7 @@ impl Simulator for HighSim {
             counts: PrimitiveCounts::default(),
             novelty_active: false,
             hp_hits: 0,
+            every: Every::new(h, snr_bias),
             ground,
         };
         let mut sam_delta = 0.0;
@@ -723,22 +759,9 @@ impl Simulator for HighSim {
         }
 
         // Wind: exact OU gust step at update_s.
-        let per = libm::round(h.wind.update_s / dt).max(1.0) as u64;
-        if b.step % per == 0 {
-            b.gust.x = ou_step(
-                b.gust.x,
-                h.wind.gust_sd_mps,
-                h.wind.gust_tau_s,
-                h.wind.update_s,
-                &mut b.environment,
-            );
-            b.gust.y = ou_step(
-                b.gust.y,
-                h.wind.gust_sd_mps,
-                h.wind.gust_tau_s,
-                h.wind.update_s,
-                &mut b.environment,
-            );
+        if b.step % b.every.wind == 0 {
+            b.gust.x = b.every.gust.step(b.gust.x, &mut b.environment);
+            b.gust.y = b.every.gust.step(b.gust.y, &mut b.environment);
         }
 
         // Aircraft: guidance, kinematics, fuel, captures, releases.
@@ -747,8 +770,7 @@ impl Simulator for HighSim {
         }
 
         // Comms frames at 1 Hz.
-        let frame = libm::round(h.comms.frame_s / dt).max(1.0) as u64;
-        if b.step % frame == 0 {
+        if b.step % b.every.frame == 0 {
             // UAV: straight to the relay at its speed, then a circular orbit (its
             // position matters only to frames, so it is computed at frame times).
             {
@@ -770,12 +792,10 @@ impl Simulator for HighSim {
         enemies(b, h, now);
 
         // Radars and the SAM launch computer.
-        let scan = libm::round(h.radar.scan_s / dt).max(1.0) as u64;
-        let ew_scan = libm::round(h.radar.ew_scan_s / dt).max(1.0) as u64;
-        if b.step % ew_scan == 0 {
+        if b.step % b.every.ew_scan == 0 {
             ew_scans(b, h);
         }
-        if b.step % scan == 0 {
+        if b.step % b.every.scan == 0 {
             sam_scans(b, h, now);
         }
 
@@ -894,7 +914,7 @@ fn apply_command(b: &mut Battle, h: &HighPreset, c: FlightCommand, now: f64) {
 }
 
 fn in_core(b: &Battle, p: V2) -> bool {
-    b.vortex.is_some_and(|(c, rc)| p.minus(c).norm() <= rc)
+    b.vortex.is_some_and(|(c, rc)| within(p.minus(c), rc))
 }
 
 fn fly(b: &mut Battle, h: &HighPreset, i: usize, now: f64) {
@@ -950,7 +970,20 @@ fn fly(b: &mut Battle, h: &HighPreset, i: usize, now: f64) {
             r
         }
     } else if let Some(e) = leg_end {
-        let eu = unit(e.minus(j.leg_start));
+        let key = [
+            j.leg_start.x.to_bits(),
+            j.leg_start.y.to_bits(),
+            e.x.to_bits(),
+            e.y.to_bits(),
+        ];
+        let eu = match j.leg_unit {
+            Some((k, u)) if k == key => u,
+            _ => {
+                let u = unit(e.minus(j.leg_start));
+                j.leg_unit = Some((key, u));
+                u
+            }
+        };
         let q = eu.cross(j.pos.minus(j.leg_start)) / k.l1_m;
         let c = 1.0 / libm::sqrt(1.0 + q * q);
         let sn = -q * c;
@@ -1036,7 +1069,7 @@ fn fly(b: &mut Battle, h: &HighPreset, i: usize, now: f64) {
 /// along the leg's extension until its fuel is gone.
 fn reached(pos: V2, start: V2, end: V2, capture_m: f64) -> bool {
     let leg = end.minus(start);
-    pos.minus(end).norm() <= capture_m || pos.minus(end).dot(leg) >= 0.0
+    within(pos.minus(end), capture_m) || pos.minus(end).dot(leg) >= 0.0
 }
 
 fn release_attempt(b: &mut Battle, h: &HighPreset, i: usize, now: f64) {
@@ -1053,7 +1086,7 @@ fn release_attempt(b: &mut Battle, h: &HighPreset, i: usize, now: f64) {
         && off <= w.off_boresight_deg.to_radians()
         && now - j.last_frame_s <= w.link_window_s
         && !core
-        && !b.no_fire.iter().any(|(c, r)| j.pos.minus(*c).norm() <= *r)
+        && !b.no_fire.iter().any(|(c, r)| within(j.pos.minus(*c), *r))
         && j.missiles > 0;
     // Releases are at the surveyed coordinates: the aircraft cannot see that an earlier
     // weapon destroyed the target (BDA comes after the battle), so a planned second release
@@ -1098,15 +1131,21 @@ fn release_attempt(b: &mut Battle, h: &HighPreset, i: usize, now: f64) {
 
 fn frames(b: &mut Battle, h: &HighPreset, now: f64) {
     let c = &h.comms;
-    let uav_home = p_link(b.uav.minus(b.home).norm(), b.home_radius, c.scale_m);
+    // The link probabilities are pure, so the relay ones are computed only when the
+    // direct frame failed (the draws are taken all the same).
+    let mut uav_home = None;
     for i in 0..b.jets.len() {
         let j = &b.jets[i];
         let core = in_core(b, j.pos);
         let k = if core { c.vortex_factor } else { 1.0 };
         let direct = p_link(j.pos.minus(b.home).norm(), b.home_radius, c.scale_m) * k;
-        let via = p_link(j.pos.minus(b.uav).norm(), b.relay_radius, c.scale_m) * k;
         let (u1, u2, u3) = (b.comms.uniform(), b.comms.uniform(), b.comms.uniform());
-        let ok = u1 < direct || (u2 < uav_home && u3 < via);
+        let ok = u1 < direct
+            || (u2
+                < *uav_home.get_or_insert_with(|| {
+                    p_link(b.uav.minus(b.home).norm(), b.home_radius, c.scale_m)
+                })
+                && u3 < p_link(j.pos.minus(b.uav).norm(), b.relay_radius, c.scale_m) * k);
         let noise = if b.degraded {
             h.nuisance.telemetry_noise_degraded_sd_m
         } else {
@@ -1155,15 +1194,15 @@ fn ew_scans(b: &mut Battle, h: &HighPreset) {
                 continue;
             }
             let range = j.pos.minus(g.pos).norm();
-            let s = snr(
+            let s = snr_with_gain(
                 r.ew_snr0,
                 r.rcs_m2,
                 r.reference_rcs_m2,
                 r.ew_reference_range_m,
                 range,
-                b.snr_bias,
+                b.every.snr_gain,
             );
-            if b.sensor.chance(detection_probability(r.false_alarm, s)) {
+            if b.every.swerling.detected(b.sensor.uniform(), s) {
                 cued[i] = true;
             }
         }
@@ -1190,18 +1229,15 @@ fn sam_scans(b: &mut Battle, h: &HighPreset, now: f64) {
                 continue;
             }
             let range = j.pos.minus(site).norm();
-            let pd = detection_probability(
-                r.false_alarm,
-                snr(
-                    r.snr0,
-                    r.rcs_m2,
-                    r.reference_rcs_m2,
-                    r.reference_range_m,
-                    range,
-                    b.snr_bias,
-                ),
+            let s = snr_with_gain(
+                r.snr0,
+                r.rcs_m2,
+                r.reference_rcs_m2,
+                r.reference_range_m,
+                range,
+                b.every.snr_gain,
             );
-            let hit = b.sensor.chance(pd);
+            let hit = b.every.swerling.detected(b.sensor.uniform(), s);
             let window = (1u32 << r.firm_window) - 1;
             tr.hits = ((tr.hits << 1) | u32::from(hit)) & window;
             if hit {
@@ -1384,8 +1420,11 @@ fn nearest_jet(b: &Battle, from: V2, radius: f64) -> Option<usize> {
         if !j.airborne() {
             continue;
         }
+        if !within(j.pos.minus(from), radius) {
+            continue;
+        }
         let d = j.pos.minus(from).norm();
-        if d <= radius && best.is_none_or(|(bd, _)| d < bd) {
+        if best.is_none_or(|(bd, _)| d < bd) {
             best = Some((d, i));
         }
     }
@@ -1416,7 +1455,7 @@ fn enemies(b: &mut Battle, h: &HighPreset, now: f64) {
             mm.last_move_s = now;
         }
     }
-    let frame = libm::round(h.comms.frame_s / dt).max(1.0) as u64;
+    let frame = b.every.frame;
     for fi in 0..b.fighters.len() {
         // Detection of the nearest aircraft inside the detect radius, once a second.
         if let Some((r, p)) = b.fighters[fi].detect {
@@ -1516,7 +1555,7 @@ fn enemies(b: &mut Battle, h: &HighPreset, now: f64) {
     }
     if let Some((c, r, p)) = b.swarm {
         for i in 0..b.jets.len() {
-            if b.jets[i].airborne() && b.jets[i].pos.minus(c).norm() <= r && b.threat.chance(p) {
+            if b.jets[i].airborne() && within(b.jets[i].pos.minus(c), r) && b.threat.chance(p) {
                 destroy_jet(b, i);
             }
         }

@@ -57,7 +57,17 @@ impl V2 {
 /// Wraps an angle to (−π, π].
 pub fn wrap(a: f64) -> f64 {
     let two_pi = 2.0 * std::f64::consts::PI;
-    let mut x = a - two_pi * libm::floor(a / two_pi);
+    let q = a / two_pi;
+    // floor(q) is exact, so its two common values need no libm call (±0 and every other
+    // q go through libm::floor, which returns the same value anyway).
+    let f = if q > 0.0 && q < 1.0 {
+        0.0
+    } else if (-1.0..0.0).contains(&q) {
+        -1.0
+    } else {
+        libm::floor(q)
+    };
+    let mut x = a - two_pi * f;
     if x > std::f64::consts::PI {
         x -= two_pi;
     }
@@ -66,13 +76,89 @@ pub fn wrap(a: f64) -> f64 {
 
 /// `SNR(R) = SNR₀ (σ/σ₀)(R₀/R)⁴ 10^{b/10}`.
 pub fn snr(snr0: f64, rcs: f64, rcs0: f64, r0: f64, range: f64, bias_db: f64) -> f64 {
+    snr_with_gain(snr0, rcs, rcs0, r0, range, snr_gain(bias_db))
+}
+
+/// The bias gain `10^{b/10}` of [`snr`] (constant in a battle, so computed once).
+pub fn snr_gain(bias_db: f64) -> f64 {
+    libm::pow(10.0, bias_db / 10.0)
+}
+
+/// [`snr`] with its bias gain already computed ([`snr_gain`]); the same operations in
+/// the same order, so the same value.
+pub fn snr_with_gain(snr0: f64, rcs: f64, rcs0: f64, r0: f64, range: f64, gain: f64) -> f64 {
     let q = r0 / range.max(1.0);
-    snr0 * (rcs / rcs0) * q * q * q * q * libm::pow(10.0, bias_db / 10.0)
+    snr0 * (rcs / rcs0) * q * q * q * q * gain
 }
 
 /// Swerling I: `P_d = P_fa^{1/(1+SNR)}`.
 pub fn detection_probability(pfa: f64, snr: f64) -> f64 {
     libm::pow(pfa, 1.0 / (1.0 + snr))
+}
+
+/// A Swerling I detection decided for a drawn uniform `u`: exactly
+/// `u < detection_probability(pfa, snr)`, with the `pow` evaluated only when `u` falls
+/// inside a cheap bracket of `P_d` (well under 1 % of scans).
+///
+/// `P_d = e^{−a}` with `a = −ln(P_fa)/(1 + SNR)`, and for `0 ≤ a < n`
+/// `(1 − a/n)^n ≤ e^{−a} ≤ (1 + a/n)^{−n}` (from `1 + t ≤ e^t`); n = 64 (six squarings).
+/// The computed `P_d`, `a` and the bounds are within 10⁻¹³ relative of their exact values,
+/// so widening the bracket by 10⁻⁹ makes both early answers exact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Swerling {
+    pfa: f64,
+    neg_ln_pfa: f64,
+}
+
+impl Swerling {
+    /// The test for false-alarm probability `pfa`.
+    pub fn new(pfa: f64) -> Self {
+        Swerling {
+            pfa,
+            neg_ln_pfa: -libm::log(pfa),
+        }
+    }
+
+    /// Whether the draw `u` detects at this SNR (`u < P_fa^{1/(1+SNR)}`).
+    pub fn detected(&self, u: f64, snr: f64) -> bool {
+        let x = 1.0 / (1.0 + snr);
+        let a = x * self.neg_ln_pfa;
+        if (0.0..64.0).contains(&a) {
+            let pow64 = |b: f64| {
+                let mut p = b;
+                for _ in 0..6 {
+                    p *= p;
+                }
+                p
+            };
+            let upper = 1.0 / pow64(1.0 + a / 64.0);
+            if u >= upper * (1.0 + 1e-9) {
+                return false;
+            }
+            let lower = pow64(1.0 - a / 64.0);
+            if u < lower * (1.0 - 1e-9) {
+                return true;
+            }
+        }
+        u < libm::pow(self.pfa, x)
+    }
+}
+
+/// `d.norm() <= r`, exactly, mostly without the square root: the computed norm is the
+/// correctly rounded `√(d·d)`, so `d·d` clearly below (above) `r²` decides it; only a
+/// relative 10⁻¹² band around `r²` (where `r·r` itself is exact to 10⁻¹⁶) takes the root.
+pub fn within(d: V2, r: f64) -> bool {
+    let d2 = d.dot(d);
+    if (1e-100..=1e100).contains(&r) {
+        let r2 = r * r;
+        if d2 <= r2 * (1.0 - 1e-12) {
+            return true;
+        }
+        if d2 >= r2 * (1.0 + 1e-12) {
+            return false;
+        }
+    }
+    libm::sqrt(d2) <= r
 }
 
 /// The SAM radar's P_d at `range` (no bias).
@@ -130,8 +216,30 @@ impl AlphaBeta {
 
 /// The exact OU step: `g' = g e^{−Δ/τ} + σ √(1 − e^{−2Δ/τ}) ξ`.
 pub fn ou_step(g: f64, sigma: f64, tau: f64, delta: f64, rng: &mut Rng) -> f64 {
-    let a = libm::exp(-delta / tau);
-    g * a + sigma * libm::sqrt(1.0 - a * a) * rng.standard_normal()
+    OuStep::new(sigma, tau, delta).step(g, rng)
+}
+
+/// [`ou_step`] with its coefficients computed once (they are constant in a battle).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct OuStep {
+    decay: f64,
+    scale: f64,
+}
+
+impl OuStep {
+    /// `e^{−Δ/τ}` and `σ √(1 − e^{−2Δ/τ})`.
+    pub fn new(sigma: f64, tau: f64, delta: f64) -> Self {
+        let a = libm::exp(-delta / tau);
+        OuStep {
+            decay: a,
+            scale: sigma * libm::sqrt(1.0 - a * a),
+        }
+    }
+
+    /// One step from `g` (one standard normal drawn).
+    pub fn step(&self, g: f64, rng: &mut Rng) -> f64 {
+        g * self.decay + self.scale * rng.standard_normal()
+    }
 }
 
 /// Rankine vortex wind at offset `d` from the centre with core radius `rc`: tangential
