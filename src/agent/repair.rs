@@ -497,6 +497,15 @@ pub fn place_zone(m: &mut Model, kind: ZoneKind, centre: (f64, f64), radius: f64
         y: centre.1,
         radius,
     };
+    // Never over HOME: shrink to the one cell if the radius would reach it.
+    let candidate = if covers(&candidate, home) {
+        Zone {
+            radius: 0.5,
+            ..candidate
+        }
+    } else {
+        candidate
+    };
     if covers(&candidate, home) {
         return false;
     }
@@ -644,7 +653,11 @@ mod tests {
     #[test]
     fn zones_never_cover_home() {
         let mut m = model();
-        assert!(!place_zone(&mut m, ZoneKind::Environment, (1.0, 2.0), 1.5));
+        // On HOME: refused. Next to HOME: shrunk to the one cell.
+        assert!(!place_zone(&mut m, ZoneKind::Environment, (1.0, 1.0), 1.0));
+        let mut near = m.clone();
+        assert!(place_zone(&mut near, ZoneKind::Environment, (1.0, 2.0), 1.5));
+        assert!(near.zones.iter().any(|z| z.active() && z.radius == 0.5));
         assert!(place_zone(&mut m, ZoneKind::Environment, (3.0, 1.0), 1.0));
         let zone_mmo = Mmo {
             id: "environment_zone".into(),

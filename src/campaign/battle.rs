@@ -209,7 +209,7 @@ impl CampaignExecutor for StackExecutor {
         };
         // The designers know their aircraft's bingo rule: plan with its margin plus a
         // few ticks for slips held back (docs/agent.md).
-        let prior = Model::from_scenario(scenario, preset.fire.collateral_chebyshev, 2)
+        let prior = Model::from_scenario(scenario, preset.fire.collateral_chebyshev, 3)
             .with_comms(preset.comms.home_radius, preset.comms.relay_radius)
             .with_fuel_reserve(f64::from(preset.fuel.bingo_margin + SLIP_RESERVE_TICKS));
         let mut agent = Agent::new(
