@@ -415,3 +415,101 @@ pub fn guidance_error(w: &Weapon, degraded: bool, rng: &mut Rng) -> V2 {
     let sigma = cep / libm::sqrt(2.0 * libm::log(2.0));
     V2::new(rng.normal(0.0, sigma), rng.normal(0.0, sigma))
 }
+
+#[cfg(test)]
+mod tests {
+    //! The shortcuts decide exactly what the direct formulas decide (same booleans, same
+    //! values), on the HF preset's false-alarm probability and around every boundary.
+    use super::*;
+    use crate::rng::{BattleKey, Stream};
+
+    fn rng() -> Rng {
+        BattleKey {
+            seed: 5,
+            trial: 0,
+            battle: 0,
+        }
+        .rng(Stream::Sensor)
+    }
+
+    #[test]
+    fn swerling_decides_as_the_pow() {
+        let mut r = rng();
+        let mut exact = 0;
+        for pfa in [1e-6, 1e-3, 0.5] {
+            let s = Swerling::new(pfa);
+            for k in 0..200_000 {
+                let snr = libm::pow(10.0, 6.0 * r.uniform() - 3.0);
+                let pd = detection_probability(pfa, snr);
+                // Every fourth draw sits right at P_d (the band where the pow decides).
+                let u = if k % 4 == 0 {
+                    pd * (1.0 + 1e-10 * (2.0 * r.uniform() - 1.0))
+                } else {
+                    r.uniform()
+                };
+                assert_eq!(s.detected(u, snr), u < pd, "pfa {pfa} snr {snr} u {u}");
+                exact += usize::from((u - pd).abs() < 1e-9 * pd);
+            }
+        }
+        assert!(exact > 100_000, "{exact}");
+    }
+
+    #[test]
+    fn within_decides_as_the_norm() {
+        let mut r = rng();
+        for rad in [1500.0, 20_000.0, 1e-3, 0.0, 7.3e5] {
+            for k in 0..100_000 {
+                let th = 2.0 * std::f64::consts::PI * r.uniform();
+                // Lengths within a few ulps of the radius, and anywhere up to 2×.
+                let len = if k % 2 == 0 {
+                    rad * (1.0 + 4e-16 * (2.0 * r.uniform() - 1.0))
+                } else {
+                    2.0 * rad * r.uniform()
+                };
+                let d = V2::polar(th).scale(len);
+                assert_eq!(within(d, rad), d.norm() <= rad, "{d:?} {rad}");
+            }
+        }
+        assert!(!within(V2::new(f64::NAN, 0.0), 1.0));
+        assert!(within(V2::new(3.0, 4.0), 5.0));
+        assert!(!within(V2::new(3.0, 4.0), 5.0 - 1e-15));
+    }
+
+    #[test]
+    fn wrap_matches_the_floor_formula() {
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let direct = |a: f64| {
+            let mut x = a - two_pi * libm::floor(a / two_pi);
+            if x > std::f64::consts::PI {
+                x -= two_pi;
+            }
+            x
+        };
+        let mut r = rng();
+        let special = [0.0, -0.0, two_pi, -two_pi, std::f64::consts::PI, 1e-300, -1e-300];
+        for a in special
+            .into_iter()
+            .chain((0..100_000).map(|_| 30.0 * r.uniform() - 15.0))
+        {
+            assert_eq!(wrap(a).to_bits(), direct(a).to_bits(), "{a}");
+        }
+    }
+
+    #[test]
+    fn ou_coefficients_once_give_the_same_steps() {
+        let (mut a, mut b) = (rng(), rng());
+        let ou = OuStep::new(2.0, 120.0, 1.0);
+        let (mut g, mut h) = (0.3, 0.3);
+        for _ in 0..1000 {
+            g = ou_step_direct(g, 2.0, 120.0, 1.0, &mut a);
+            h = ou.step(h, &mut b);
+            assert_eq!(g.to_bits(), h.to_bits());
+        }
+    }
+
+    /// The formula `ou_step` had before the coefficients were cached.
+    fn ou_step_direct(g: f64, sigma: f64, tau: f64, delta: f64, rng: &mut Rng) -> f64 {
+        let a = libm::exp(-delta / tau);
+        g * a + sigma * libm::sqrt(1.0 - a * a) * rng.standard_normal()
+    }
+}
