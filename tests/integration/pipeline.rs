@@ -25,6 +25,124 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
+fn column_names(df: &polars::prelude::DataFrame) -> Vec<String> {
+    df.get_column_names()
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+}
+
+fn u32s(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<u32>> {
+    let c = df.column(name).unwrap_or_else(|_| panic!("column {name}"));
+    c.u32()
+        .unwrap_or_else(|_| panic!("{name} is u32"))
+        .iter()
+        .collect()
+}
+
+fn bools(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<bool>> {
+    let c = df.column(name).unwrap_or_else(|_| panic!("column {name}"));
+    c.bool()
+        .unwrap_or_else(|_| panic!("{name} is bool"))
+        .iter()
+        .collect()
+}
+
+fn f64s(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<f64>> {
+    let c = df.column(name).unwrap_or_else(|_| panic!("column {name}"));
+    c.f64()
+        .unwrap_or_else(|_| panic!("{name} is f64"))
+        .iter()
+        .collect()
+}
+
+fn strs(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<String>> {
+    let c = df.column(name).unwrap_or_else(|_| panic!("column {name}"));
+    c.str()
+        .unwrap_or_else(|_| panic!("{name} is str"))
+        .iter()
+        .map(|v| v.map(str::to_string))
+        .collect()
+}
+
+/// Checks trials.parquet's schema and every metric column against a recount from the
+/// battle rows written by the same run, done here from METRICS.md §2's definitions (not
+/// with the crate's metrics code).
+fn recount_trials(trials: &polars::prelude::DataFrame, all: &[BattleRow]) {
+    assert_eq!(
+        column_names(trials),
+        [
+            "run_id",
+            "fidelity",
+            "agent",
+            "novelty",
+            "novelty_class",
+            "trial",
+            "t_n",
+            "battles",
+            "status",
+            "first_detect_battle",
+            "false_positives",
+            "true_negatives",
+            "true_positives",
+            "false_negatives",
+            "is_cdt",
+            "is_fp_trial",
+            "is_fn_trial"
+        ]
+    );
+    let ids = strs(trials, "run_id");
+    let (first, fp, tn, tp, fneg) = (
+        u32s(trials, "first_detect_battle"),
+        u32s(trials, "false_positives"),
+        u32s(trials, "true_negatives"),
+        u32s(trials, "true_positives"),
+        u32s(trials, "false_negatives"),
+    );
+    let (cdt, fpt, fnt) = (
+        bools(trials, "is_cdt"),
+        bools(trials, "is_fp_trial"),
+        bools(trials, "is_fn_trial"),
+    );
+    let battles = u32s(trials, "battles");
+    for (i, id) in ids.iter().enumerate() {
+        let id = id.as_deref().expect("run id");
+        let camp: Vec<&BattleRow> = all.iter().filter(|r| r.run_id == id).collect();
+        let n = camp.len() as u32;
+        let k = camp[0].t_n.unwrap_or(n).min(n);
+        let detector = camp[0].agent != "baseline";
+        let flagged = |r: &&&BattleRow| detector && r.detected;
+        let pre_fp = camp.iter().filter(|r| r.battle < k).filter(flagged).count() as u32;
+        let post_tp = camp
+            .iter()
+            .filter(|r| r.battle >= k)
+            .filter(flagged)
+            .count() as u32;
+        let first_det = camp
+            .iter()
+            .filter(|r| r.battle >= k)
+            .find(flagged)
+            .map(|r| r.battle);
+        assert_eq!(battles[i], Some(n), "{id}");
+        assert_eq!(fp[i], Some(pre_fp), "{id} false_positives");
+        assert_eq!(tn[i], Some(k - pre_fp), "{id} true_negatives");
+        assert_eq!(tp[i], Some(post_tp), "{id} true_positives");
+        assert_eq!(first[i], first_det, "{id} first_detect_battle");
+        assert_eq!(
+            fneg[i],
+            Some(first_det.map_or(n - k, |f| f - k)),
+            "{id} false_negatives"
+        );
+        assert_eq!(cdt[i], Some(pre_fp == 0 && post_tp > 0), "{id} is_cdt");
+        assert_eq!(fpt[i], Some(pre_fp > 0), "{id} is_fp_trial");
+        assert_eq!(
+            fnt[i],
+            Some(k < n && pre_fp == 0 && post_tp == 0),
+            "{id} is_fn_trial"
+        );
+    }
+}
+
 fn rows(dir: &std::path::Path) -> Vec<BattleRow> {
     let df = parquet::read(&dir.join("battles.parquet")).expect("battles.parquet");
     parquet::battles_from_frame(&df, "battles").expect("rows")
@@ -141,26 +259,28 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
     // trials.parquet and repairs.parquet agree with an independent recount from battles.
     let trials = parquet::read(&a.join("trials.parquet")).expect("trials.parquet");
     assert_eq!(trials.height(), 8);
-    let cdt = trials
-        .column("is_cdt")
-        .expect("is_cdt")
-        .bool()
-        .expect("bool")
-        .iter()
-        .filter(|v| *v == Some(true))
-        .count();
-    let recount = all
-        .chunk_by(|x, y| x.run_id == y.run_id)
-        .filter(|c| c[0].agent == "hydra")
-        .filter(|c| {
-            let t_n = c[0].t_n.unwrap_or(u32::MAX);
-            c.iter().all(|b| !(b.detected && b.battle < t_n))
-                && c.iter().any(|b| b.detected && b.battle >= t_n)
-        })
-        .count();
-    assert_eq!(cdt, recount);
+    recount_trials(&trials, &all);
     let repairs = parquet::read(&a.join("repairs.parquet")).expect("repairs.parquet");
-    assert_eq!(repairs.height(), all.iter().filter(|r| r.repaired).count());
+    assert_eq!(
+        column_names(&repairs),
+        [
+            "run_id",
+            "battle",
+            "novelty",
+            "repair_mmos",
+            "inconsistency_before",
+            "inconsistency_after",
+            "repair_candidates"
+        ]
+    );
+    let repaired: Vec<&BattleRow> = all.iter().filter(|r| r.repaired).collect();
+    assert_eq!(repairs.height(), repaired.len());
+    let mmos = strs(&repairs, "repair_mmos");
+    let before = f64s(&repairs, "inconsistency_before");
+    for (i, r) in repaired.iter().enumerate() {
+        assert_eq!(mmos[i].as_deref(), r.repair_mmos.as_deref());
+        assert_eq!(before[i], r.inconsistency);
+    }
     let report = std::fs::read_to_string(a.join("report.md")).expect("report");
     assert!(
         report.contains(
@@ -180,6 +300,66 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
         !report.contains("### Table 2"),
         "no high-fidelity results, no Table 2"
     );
+    // Table 3's battle-level cells for the two columns these results have, recounted.
+    let wilson = |k: usize, n: usize| {
+        let (k, n, z) = (k as f64, n as f64, 1.959_963_984_540_054_f64);
+        let p = k / n;
+        let d = 1.0 + z * z / n;
+        let c = (p + z * z / (2.0 * n)) / d;
+        let h = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / d;
+        format!(
+            "{:.0} [{:.0}–{:.0}]",
+            100.0 * p,
+            100.0 * (c - h).max(0.0),
+            100.0 * (c + h).min(1.0)
+        )
+    };
+    let line = |label: &str| {
+        report
+            .lines()
+            .find(|l| l.starts_with(&format!("| {label} |")))
+            .unwrap_or_default()
+            .to_string()
+    };
+    type Pick = fn(&BattleRow) -> bool;
+    let checks: [(&str, Pick, Pick); 4] = [
+        (
+            "Target destroy % post-nov",
+            |r| r.novelty_active,
+            |r| r.target_destroyed,
+        ),
+        (
+            "Aircraft survive % post-nov",
+            |r| r.novelty_active,
+            |r| r.aircraft_survived,
+        ),
+        ("False pos %", |r| !r.novelty_active, |r| r.detected),
+        (
+            "Target destroy % pre-nov",
+            |r| !r.novelty_active,
+            |r| r.target_destroyed,
+        ),
+    ];
+    for (label, within, count) in checks {
+        let cells: Vec<String> = line(label)
+            .split('|')
+            .map(|c| c.trim().to_string())
+            .collect();
+        // Columns: label, object, agent, relation, environment, goal, event.
+        for (col, novelty) in [(3, "sam_range"), (4, "target_hardening")] {
+            let b: Vec<&BattleRow> = all
+                .iter()
+                .filter(|r| r.novelty == novelty && r.agent == "hydra" && within(r))
+                .collect();
+            let k = b.iter().filter(|r| count(r)).count();
+            let want = wilson(k, b.len());
+            assert!(
+                cells[col].starts_with(&format!("{want} · ")),
+                "{label}, {novelty}: {} vs {want}",
+                cells[col]
+            );
+        }
+    }
     // One panel per novelty, two lines (target, aircraft) per agent.
     let svg = std::fs::read_to_string(a.join("plots/medium.svg")).expect("plot");
     assert_eq!(svg.matches("<polyline").count(), 2 * 2 * 2);
