@@ -107,6 +107,9 @@ struct Jet {
     /// value is the one `fly` would compute).
     leg_unit: Option<([u64; 4], V2)>,
     flown: Vec<V2>,
+    /// `(flown.len(), S)`: S = the summed computed lengths between consecutive flown
+    /// waypoints, for the bingo bound ([`Jet::way_home_bound`]).
+    flown_sum: (usize, f64),
     home_route: Vec<V2>,
     phase: Phase,
     target: Option<usize>,
@@ -353,6 +356,24 @@ impl Jet {
         self.leg_start = self.pos;
     }
 
+    /// An upper bound of [`Jet::way_home`] before the return (`|dx| + |dy|` to the last
+    /// flown waypoint plus the cached sum of the legs, widened by 10⁻⁹, which covers the
+    /// sums' rounding many times over). The bingo threshold is monotone in L_home, so fuel
+    /// above the threshold at the bound is above it at `way_home()`: no square roots on
+    /// the many steps far from bingo.
+    fn way_home_bound(&mut self) -> f64 {
+        if self.flown_sum.0 != self.flown.len() {
+            let mut s = 0.0;
+            for w in self.flown.windows(2).rev() {
+                s += w[0].minus(w[1]).norm();
+            }
+            self.flown_sum = (self.flown.len(), s);
+        }
+        let last = self.flown.last().copied().unwrap_or(self.pos);
+        let d = last.minus(self.pos);
+        (d.x.abs() + d.y.abs() + self.flown_sum.1) * (1.0 + 1e-9)
+    }
+
     /// The remaining way home along the flown legs, m (bingo's L_home).
     fn way_home(&self) -> f64 {
         let mut d = 0.0;
@@ -469,6 +490,7 @@ impl Simulator for HighSim {
                     leg_start: home,
                     leg_unit: None,
                     flown: vec![home],
+                    flown_sum: (1, 0.0),
                     home_route: Vec::new(),
                     phase: Phase::Outbound,
                     target: None,
@@ -814,11 +836,16 @@ impl Simulator for HighSim {
                 j.abort.get_or_insert(AbortReason::LostLink);
                 j.start_return();
             }
+            let f = &h.fuel;
+            let bingo = |l_home: f64| {
+                f.bingo_factor * f.cruise_burn_kgps * l_home / h.kinematics.cruise_speed_mps
+                    + f.bingo_reserve_kg
+            };
+            let monotone =
+                f.bingo_factor * f.cruise_burn_kgps >= 0.0 && h.kinematics.cruise_speed_mps > 0.0;
             if j.phase != Phase::Returning
-                && j.fuel
-                    <= h.fuel.bingo_factor * h.fuel.cruise_burn_kgps * j.way_home()
-                        / h.kinematics.cruise_speed_mps
-                        + h.fuel.bingo_reserve_kg
+                && !(monotone && j.fuel > bingo(j.way_home_bound()))
+                && j.fuel <= bingo(j.way_home())
             {
                 j.abort.get_or_insert(AbortReason::Bingo);
                 j.start_return();
