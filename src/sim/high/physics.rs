@@ -486,7 +486,15 @@ mod tests {
             x
         };
         let mut r = rng();
-        let special = [0.0, -0.0, two_pi, -two_pi, std::f64::consts::PI, 1e-300, -1e-300];
+        let special = [
+            0.0,
+            -0.0,
+            two_pi,
+            -two_pi,
+            std::f64::consts::PI,
+            1e-300,
+            -1e-300,
+        ];
         for a in special
             .into_iter()
             .chain((0..100_000).map(|_| 30.0 * r.uniform() - 15.0))
