@@ -656,7 +656,12 @@ mod tests {
         // On HOME: refused. Next to HOME: shrunk to the one cell.
         assert!(!place_zone(&mut m, ZoneKind::Environment, (1.0, 1.0), 1.0));
         let mut near = m.clone();
-        assert!(place_zone(&mut near, ZoneKind::Environment, (1.0, 2.0), 1.5));
+        assert!(place_zone(
+            &mut near,
+            ZoneKind::Environment,
+            (1.0, 2.0),
+            1.5
+        ));
         assert!(near.zones.iter().any(|z| z.active() && z.radius == 0.5));
         assert!(place_zone(&mut m, ZoneKind::Environment, (3.0, 1.0), 1.0));
         let zone_mmo = Mmo {

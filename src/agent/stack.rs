@@ -342,7 +342,7 @@ impl Agent {
         mission: &Mission,
     ) -> Result<TerminalSummary, StackError> {
         let sim = |plan: &crate::pddl::Plan| {
-            expect::simulate(&g, plan, self.planner.delta_t)
+            expect::simulate(g, plan, self.planner.delta_t)
                 .map_err(|e| StackError::Problem(e.to_string()))
         };
         let mut e = sim(&mission.timed_plan(m))?;
