@@ -259,6 +259,13 @@ pub struct HighSam {
     pub salvo_spacing_s: f64,
     /// Next salvo this long after the previous one's closest approach, s.
     pub reattack_delay_s: f64,
+    /// Launch only while the tracked target is within this multiple of R_max now, besides
+    /// the predicted intercept being inside R_max (absent: the bare SIMULATION.md rule).
+    /// Straight-line prediction from a leg that points into the envelope otherwise
+    /// launches at aircraft whose route turns away and never comes within R_max: see
+    /// docs/simulation.md, test 9.
+    #[serde(default)]
+    pub launch_present_range: Option<f64>,
 }
 
 /// SAM missile: proportional navigation and kill model.

@@ -290,7 +290,10 @@ pub fn launch_ok(s: &HighSam, track_age: f64, react: f64, rel: V2, vel: V2) -> O
     let t = intercept_time(s, rel, vel)?;
     let t_fmax = s.max_range_m / s.missile_speed_mps + s.flyout_margin_s;
     let p = rel.plus(vel.scale(t));
-    (p.norm() <= s.max_range_m && t <= t_fmax).then_some(t)
+    let present = s
+        .launch_present_range
+        .is_none_or(|k| rel.norm() <= k * s.max_range_m);
+    (present && p.norm() <= s.max_range_m && t <= t_fmax).then_some(t)
 }
 
 /// A SAM missile in flight (proportional navigation).
@@ -519,5 +522,23 @@ mod tests {
     fn ou_step_direct(g: f64, sigma: f64, tau: f64, delta: f64, rng: &mut Rng) -> f64 {
         let a = libm::exp(-delta / tau);
         g * a + sigma * libm::sqrt(1.0 - a * a) * rng.standard_normal()
+    }
+
+    /// The optional present-range rule only ever removes launches: a target heading at the
+    /// site from 35 km has its intercept inside 30 km (launch), unless the rule asks for the
+    /// target itself to be within R_max now.
+    #[test]
+    fn present_range_rule_gates_distant_launches() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("domains/military/fidelity/high.yaml");
+        let h = crate::config::load_high(&path, None).expect("high preset");
+        let mut s = h.sam.clone();
+        s.max_range_m = 30_000.0;
+        let rel = V2::new(35_000.0, 0.0);
+        let vel = V2::new(-250.0, 0.0);
+        assert!(launch_ok(&s, 100.0, 8.0, rel, vel).is_some());
+        s.launch_present_range = Some(1.0);
+        assert!(launch_ok(&s, 100.0, 8.0, rel, vel).is_none());
+        assert!(launch_ok(&s, 100.0, 8.0, V2::new(29_000.0, 0.0), vel).is_some());
     }
 }
