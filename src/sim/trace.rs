@@ -220,8 +220,8 @@ pub struct FighterState {
     pub magazine: u32,
 }
 
-/// The true state of a battle after a step.
-#[derive(Debug, Clone, PartialEq)]
+/// The true state of a battle after a step (default: before any reset).
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Snapshot {
     /// MF tick or HF step (0 before the first step).
     pub step: u64,

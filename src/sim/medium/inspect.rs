@@ -122,13 +122,7 @@ impl Inspect for MediumSim {
 
     fn snapshot(&self) -> Snapshot {
         let Some(b) = &self.battle else {
-            return Snapshot {
-                step: 0,
-                aircraft: Vec::new(),
-                entities: Vec::new(),
-                fighters: Vec::new(),
-                uav: [0.0, 0.0],
-            };
+            return Snapshot::default();
         };
         Snapshot {
             step: u64::from(b.tick),

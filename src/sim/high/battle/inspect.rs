@@ -114,13 +114,7 @@ impl Inspect for HighSim {
 
     fn snapshot(&self) -> Snapshot {
         let Some(b) = &self.battle else {
-            return Snapshot {
-                step: 0,
-                aircraft: Vec::new(),
-                entities: Vec::new(),
-                fighters: Vec::new(),
-                uav: [0.0, 0.0],
-            };
+            return Snapshot::default();
         };
         let m = b.cell_m;
         Snapshot {
