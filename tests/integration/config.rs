@@ -199,10 +199,10 @@ fn ids(runs: &[Run]) -> Vec<String> {
 #[test]
 fn paper_expands_to_the_full_matrix() {
     let runs = load("experiments/paper.yaml", &[]);
-    // 2 fidelities × 10 novelty variants × 2 agents × 10 trials.
-    assert_eq!(runs.len(), 400);
+    // 2 fidelities × 10 novelty variants × 2 agents × 96 trials.
+    assert_eq!(runs.len(), 3840);
     let unique: std::collections::BTreeSet<_> = ids(&runs).into_iter().collect();
-    assert_eq!(unique.len(), 400, "run ids collide");
+    assert_eq!(unique.len(), 3840, "run ids collide");
     for class in [
         "object",
         "agent",
@@ -230,11 +230,11 @@ fn paper_expands_to_the_full_matrix() {
         assert!((3..=12).contains(&t_n));
     }
     let (code, out, _) = hydra(&["expand", "experiments/paper.yaml", "--count"]);
-    assert_eq!((code, out.trim()), (0, "400"));
+    assert_eq!((code, out.trim()), (0, "3840"));
     let (code, out, _) = hydra(&["expand", "experiments/paper.yaml", "--json"]);
     assert_eq!(code, 0);
     let parsed: serde_json::Value = serde_json::from_str(&out).expect("JSON");
-    assert_eq!(parsed.as_array().map(Vec::len), Some(400));
+    assert_eq!(parsed.as_array().map(Vec::len), Some(3840));
 }
 
 #[test]
@@ -259,10 +259,10 @@ fn run_ids_are_stable_and_sensitive() {
         ))
     );
     // Adding trials keeps the existing trials' ids.
-    let more = load("experiments/paper.yaml", &["trials=11"]);
+    let more = load("experiments/paper.yaml", &["trials=97"]);
     let kept: Vec<String> = more
         .iter()
-        .filter(|r| r.trial < 10)
+        .filter(|r| r.trial < 96)
         .map(|r| r.id.0.clone())
         .collect();
     let mut sorted_base = base.clone();

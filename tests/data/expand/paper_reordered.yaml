@@ -5,7 +5,7 @@ agents: [baseline, hydra]
 fidelities: [medium, high]
 seed: 20240601
 battles: 20
-trials: 10
+trials: 96
 name: paper-reordered
 output: {dir: results/other}
 mmo: {}
