@@ -600,15 +600,12 @@ fn retarget(g: &mut Grounded, m: &Model) -> bool {
 /// The repaired battle model's repairable facts carried into the agent's standing model
 /// (positions stay those of the next survey).
 fn keep_repairs(standing: &Model, repaired: &Model) -> Model {
-    let mut m = standing.clone();
+    // The repairable values, plus the facts repair changes that are not values.
+    let mut m = with_values_of(standing, repaired);
     for (e, r) in m.enemies.iter_mut().zip(&repaired.enemies) {
-        e.hp = r.hp;
-        e.red_weapon_range = r.red_weapon_range;
         e.no_fire_near = r.no_fire_near;
     }
     m.zones = repaired.zones.clone();
-    m.comm_radius = repaired.comm_radius;
-    m.relay_radius = repaired.relay_radius;
     m
 }
 

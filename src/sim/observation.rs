@@ -261,3 +261,15 @@ pub enum Observation {
     /// After the battle ended.
     Terminal(TerminalObservation),
 }
+
+impl Observation {
+    /// What a simulator shows before its first reset: an empty step at tick 0.
+    pub fn before_reset() -> Self {
+        Observation::Step(StepObservation {
+            tick: 0,
+            aircraft: Vec::new(),
+            events: Vec::new(),
+            uav: Cell { x: 0, y: 0 },
+        })
+    }
+}

@@ -43,6 +43,16 @@ pub enum EntityRole {
 }
 
 impl EntityRole {
+    /// The role of a ground entity from how the survey lists it (`None`: kept out of it).
+    pub fn from_survey(kind: Option<crate::sim::observation::SurveyKind>) -> Self {
+        use crate::sim::observation::SurveyKind;
+        match kind {
+            Some(SurveyKind::Enemy(k)) => EntityRole::Enemy(k),
+            Some(SurveyKind::Neutral(k)) => EntityRole::Neutral(k),
+            None => EntityRole::Hidden,
+        }
+    }
+
     /// The kind's name (`sam_site`, `village`, `hidden`).
     pub fn name(self) -> &'static str {
         match self {

@@ -883,12 +883,7 @@ impl Simulator for HighSim {
                 Some(t) => Observation::Terminal(t.clone()),
                 None => Observation::Step(b.obs.clone()),
             },
-            None => Observation::Step(StepObservation {
-                tick: 0,
-                aircraft: Vec::new(),
-                events: Vec::new(),
-                uav: Cell { x: 0, y: 0 },
-            }),
+            None => Observation::before_reset(),
         }
     }
 

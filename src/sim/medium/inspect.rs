@@ -3,7 +3,6 @@
 //! streams or the battle state.
 
 use crate::config::domain::Cell;
-use crate::sim::observation::SurveyKind;
 use crate::sim::trace::{
     centre, AircraftState, EntityInfo, EntityRole, EntityState, FighterInfo, FighterState,
     FlightStatus, Inspect, Layout, Snapshot, Zone, ZoneKind, ZoneShape,
@@ -85,11 +84,7 @@ impl Inspect for MediumSim {
                 .enumerate()
                 .map(|(i, g)| EntityInfo {
                     id: g.id.clone(),
-                    role: match g.survey {
-                        Some(SurveyKind::Enemy(k)) => EntityRole::Enemy(k),
-                        Some(SurveyKind::Neutral(k)) => EntityRole::Neutral(k),
-                        None => EntityRole::Hidden,
-                    },
+                    role: EntityRole::from_survey(g.survey),
                     objective: b.target == Some(i),
                     engagement_range: g.engager.as_ref().map(|e| e.range),
                     mobile: g.mobility.is_some(),

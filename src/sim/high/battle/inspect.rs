@@ -3,7 +3,6 @@
 //! Read-only: nothing here touches the RNG streams or the battle state.
 
 use crate::config::domain::{Cell, Grid};
-use crate::sim::observation::SurveyKind;
 use crate::sim::trace::{
     AircraftState, EntityInfo, EntityRole, EntityState, FighterInfo, FighterState, FlightStatus,
     Inspect, Layout, MapPoint, Snapshot, Zone, ZoneKind, ZoneShape,
@@ -86,11 +85,7 @@ impl Inspect for HighSim {
                 .enumerate()
                 .map(|(i, g)| EntityInfo {
                     id: g.id.clone(),
-                    role: match g.survey {
-                        Some(SurveyKind::Enemy(k)) => EntityRole::Enemy(k),
-                        Some(SurveyKind::Neutral(k)) => EntityRole::Neutral(k),
-                        None => EntityRole::Hidden,
-                    },
+                    role: EntityRole::from_survey(g.survey),
                     objective: b.target == Some(i),
                     engagement_range: sam(i).map(|s| s.range / m),
                     mobile: sam(i).is_some_and(|s| s.mobile.is_some()),
