@@ -319,18 +319,17 @@ pub fn plots(rows: &[BattleRow], title: &str) -> Vec<(String, String)> {
             }
             m
         };
+        // One panel per novelty of this fidelity, in the cells' (sorted) order.
+        let novelties: std::collections::BTreeSet<(&str, &str)> = cells
+            .keys()
+            .filter(|k| k.0 == fid)
+            .map(|k| (k.1.as_str(), k.2.as_str()))
+            .collect();
         let mut panels: Vec<Panel> = Vec::new();
-        for (f, novelty, class, _) in cells.keys() {
-            if *f != fid
-                || panels
-                    .iter()
-                    .any(|p| p.title.starts_with(&format!("{novelty} ")))
-            {
-                continue;
-            }
+        for (novelty, class) in novelties {
             let agents = outcomes
                 .iter()
-                .filter(|((n, _), _)| n == novelty)
+                .filter(|((n, _), _)| *n == novelty)
                 .map(|((_, a), camps)| {
                     (
                         a.to_string(),
