@@ -629,8 +629,10 @@ fn ground_name(symbol: &str, args: &[&str]) -> GroundName {
     }
 }
 
+/// Applies a numeric effect's assignment `op` with value `v` to `slot` (shared by the
+/// library's semantics and the planner's compiled engine, so both agree exactly).
 #[inline]
-fn apply_op(op: AssignOp, slot: &mut f64, v: f64) {
+pub fn apply_op(op: AssignOp, slot: &mut f64, v: f64) {
     match op {
         AssignOp::Assign => *slot = v,
         AssignOp::Increase => *slot += v,

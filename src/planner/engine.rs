@@ -27,7 +27,7 @@
 
 use crate::pddl::ast::{AssignOp, CmpOp};
 use crate::pddl::ground::{
-    cmp_values, CondNode, Condition, ExprId, ExprNode, GroundOperator, Grounded, NodeId,
+    apply_op, cmp_values, CondNode, Condition, ExprId, ExprNode, GroundOperator, Grounded, NodeId,
     SimpleEffect, State,
 };
 use std::collections::HashMap;
@@ -420,17 +420,6 @@ fn compile_op(g: &Grounded, op: &GroundOperator) -> COp {
         effect,
         conditional,
         has_other,
-    }
-}
-
-#[inline]
-fn apply_op(op: AssignOp, slot: &mut f64, v: f64) {
-    match op {
-        AssignOp::Assign => *slot = v,
-        AssignOp::Increase => *slot += v,
-        AssignOp::Decrease => *slot -= v,
-        AssignOp::ScaleUp => *slot *= v,
-        AssignOp::ScaleDown => *slot /= v,
     }
 }
 
