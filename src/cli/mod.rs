@@ -3,6 +3,7 @@
 //! Invariant: this is the only module that prints or chooses exit codes. Exit codes:
 //! 0 success, 1 a run failed, 2 bad input (configuration, arguments).
 
+mod claims;
 mod expand;
 mod plan;
 mod run;
@@ -105,6 +106,17 @@ enum Command {
     Report {
         /// The results directory written by `run`.
         dir: PathBuf,
+    },
+    /// Judge the paper's qualitative claims on a results directory; exit 1 unless each holds.
+    #[command(
+        after_help = "Claims are judged on 95 % Wilson intervals (docs/metrics.md). A claim listed in --known (a YAML map: claim id → why it does not hold) must still fail; every claim must be evaluated.\n\nExample:\n  hydra-exp claims results/paper --known reports/paper/claims-known.yaml"
+    )]
+    Claims {
+        /// The results directory written by `run`.
+        dir: PathBuf,
+        /// Claims known not to hold, with the reason (YAML map).
+        #[arg(long, value_name = "FILE")]
+        known: Option<PathBuf>,
     },
     /// Plan with the PDDL+ planner, or validate a plan (--validate).
     #[command(
@@ -246,6 +258,7 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             out,
             err,
         ),
+        Command::Claims { dir, known } => claims::claims(&dir, known.as_deref(), out, err),
         Command::Report { dir } => {
             // The title is the experiment's name from run.json, when there is one.
             let title = crate::campaign::run::read_manifest(&dir)

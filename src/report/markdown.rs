@@ -13,6 +13,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::claims::Verdict;
 use super::parquet::{self, ParquetError};
 use super::plots::{self, Panel, Series};
 use super::published::{self, Metric, COLUMNS};
@@ -20,9 +21,9 @@ use crate::campaign::record::BattleRow;
 use crate::metrics::{paper_rows, sail_on, BattleRecord, Campaign, PaperRows, Rate};
 
 /// (fidelity, novelty, class, agent) → trial → battles in order.
-type Cells = BTreeMap<(String, String, String, String), BTreeMap<u32, Vec<BattleRow>>>;
+pub(super) type Cells = BTreeMap<(String, String, String, String), BTreeMap<u32, Vec<BattleRow>>>;
 
-fn cells(rows: &[BattleRow]) -> Cells {
+pub(super) fn cells(rows: &[BattleRow]) -> Cells {
     let mut c: Cells = BTreeMap::new();
     for r in rows {
         c.entry((
@@ -51,7 +52,7 @@ fn opt(x: Option<f64>, digits: usize) -> String {
 }
 
 /// The paper's rows of one cell; `detector` is false for the baseline.
-fn cell_rows(trials: &BTreeMap<u32, Vec<BattleRow>>, detector: bool) -> PaperRows {
+pub(super) fn cell_rows(trials: &BTreeMap<u32, Vec<BattleRow>>, detector: bool) -> PaperRows {
     let recs: Vec<(Option<u32>, Vec<BattleRecord>)> = trials
         .values()
         .map(|b| {
@@ -73,9 +74,16 @@ fn cell_rows(trials: &BTreeMap<u32, Vec<BattleRow>>, detector: bool) -> PaperRow
 }
 
 /// HYDRA's repairs in one cell (Table 1's columns).
-struct RepairSummary {
+pub(super) struct RepairSummary {
     /// Campaigns with a scored detection at or after t_N.
-    detected: usize,
+    pub(super) detected: usize,
+    /// The most frequent generated repair (at the first detection) and its count.
+    pub(super) top: Option<(String, u32)>,
+    /// Per campaign with a scored detection, in trial order: the battles from the first
+    /// detection at or after t_N to the first later battle the model explains (C ≤ T) —
+    /// the paper's "# Repairs", battles until the model is consistent; `None` when no later
+    /// battle is explained.
+    pub(super) battles_to_repair: Vec<Option<u32>>,
     inconsistency: Option<f64>,
     reduction_current: Option<f64>,
     reduction_next: Option<f64>,
@@ -84,12 +92,13 @@ struct RepairSummary {
     repairs_per_campaign: Option<f64>,
 }
 
-fn repair_summary(trials: &BTreeMap<u32, Vec<BattleRow>>) -> RepairSummary {
+pub(super) fn repair_summary(trials: &BTreeMap<u32, Vec<BattleRow>>) -> RepairSummary {
     let mut scores = Vec::new();
     let mut current = Vec::new();
     let mut next = Vec::new();
     let mut repairs: BTreeMap<String, u32> = BTreeMap::new();
     let mut counts = Vec::new();
+    let mut battles_to_repair = Vec::new();
     for battles in trials.values() {
         let t_n = battles.first().and_then(|b| b.t_n).unwrap_or(u32::MAX);
         counts.push(
@@ -106,6 +115,12 @@ fn repair_summary(trials: &BTreeMap<u32, Vec<BattleRow>>) -> RepairSummary {
             continue;
         };
         scores.push(c);
+        battles_to_repair.push(
+            battles[i + 1..]
+                .iter()
+                .position(|n| n.inconsistency.is_some() && !n.detected)
+                .map(|k| k as u32 + 1),
+        );
         if let Some(after) = b.inconsistency_after_repair {
             current.push(100.0 * (c - after) / c);
         }
@@ -122,6 +137,8 @@ fn repair_summary(trials: &BTreeMap<u32, Vec<BattleRow>>) -> RepairSummary {
         .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)));
     RepairSummary {
         detected: scores.len(),
+        top: top.map(|(m, n)| (m.clone(), *n)),
+        battles_to_repair,
         inconsistency: mean(&scores),
         reduction_current: mean(&current),
         reduction_next: mean(&next),
@@ -133,9 +150,29 @@ fn repair_summary(trials: &BTreeMap<u32, Vec<BattleRow>>) -> RepairSummary {
     }
 }
 
+impl RepairSummary {
+    /// Mean battles to repair over the detected campaigns whose model explains a later
+    /// battle, with `+k never` for the others.
+    fn battles_to_repair_text(&self) -> String {
+        let done: Vec<f64> = self
+            .battles_to_repair
+            .iter()
+            .flatten()
+            .map(|b| f64::from(*b))
+            .collect();
+        let never = self.battles_to_repair.len() - done.len();
+        let mean = (!done.is_empty()).then(|| done.iter().sum::<f64>() / done.len() as f64);
+        let mut t = opt(mean, 2);
+        if never > 0 {
+            let _ = write!(t, " (+{never} never)");
+        }
+        t
+    }
+}
+
 /// The cell of `fid` and `agent` that reproduces the paper's column `col` (see
 /// [`published`]): the named novelty, else the only novelty of the class.
-fn column_cell<'c>(
+pub(super) fn column_cell<'c>(
     cells: &'c Cells,
     fid: &str,
     col: usize,
@@ -195,7 +232,7 @@ fn paper_tables(o: &mut String, cells: &Cells) {
             o,
             "### Table 1 — medium fidelity: inconsistency and repair scores (HYDRA)\n"
         );
-        let _ = writeln!(o, "Inconsistency at the first detection at or after t_N; reduction in that battle (re-simulated on the repaired model) and in the next; repairs per campaign (the paper: battles until the model is consistent). Repair time is measured, so it is in timings.md, beside the paper's seconds.\n");
+        let _ = writeln!(o, "Inconsistency at the first detection at or after t_N; reduction in that battle (re-simulated on the repaired model) and in the next; # Repairs as the paper's: battles from the detection until the model explains a battle (C ≤ T), mean over detected campaigns (`+k never`: campaigns where it never does again). Repair time is measured, so it is in timings.md, beside the paper's seconds.\n");
         let _ = writeln!(o, "| Novelty | Inconsistency score | Repair time (s) | Reduction current battle % | Reduction next battle % | Generated repair (ours; paper) | # Repairs |");
         let _ = writeln!(o, "|---|---|---|---|---|---|---|");
         for (i, p) in published::TABLE1.iter().enumerate() {
@@ -221,7 +258,7 @@ fn paper_tables(o: &mut String, cells: &Cells) {
                 p.reduction_next,
                 r.repair,
                 p.repair,
-                opt(r.repairs_per_campaign, 2),
+                r.battles_to_repair_text(),
                 p.repairs
             );
         }
@@ -366,6 +403,7 @@ pub fn report(rows: &[BattleRow], title: &str) -> String {
     let _ = writeln!(o, "# {title}\n");
     let _ = writeln!(o, "Generated by `hydra-exp report` from battles.parquet ({} battles). Percentages: value (k/n; 95 % Wilson interval). Measured times are in timings.md.\n", rows.len());
     paper_tables(&mut o, &cells);
+    claims_section(&mut o, rows);
     let fids = fidelities(&cells);
     if !fids.is_empty() {
         let _ = writeln!(o, "## Plots\n");
@@ -420,6 +458,44 @@ pub fn report(rows: &[BattleRow], title: &str) -> String {
     o
 }
 
+/// The paper's qualitative claims judged on these results ([`super::claims`]); nothing
+/// when the results hold none of the paper's cells.
+fn claims_section(o: &mut String, rows: &[BattleRow]) {
+    let claims = super::claims::evaluate(rows);
+    if claims.iter().all(|c| c.verdict == Verdict::NotEvaluated) {
+        return;
+    }
+    let _ = writeln!(
+        o,
+        "## The paper's qualitative claims
+"
+    );
+    let _ = writeln!(o, "Judged on the 95 % intervals (docs/metrics.md): a lower bound holds when the interval reaches it, an upper bound when the interval's lower end is below it, \"beats\" when HYDRA's interval lies wholly above the baseline's; battles to repair is the median, over detected campaigns, of the battles from the detection to a battle the model explains. `hydra-exp claims` checks them.\n");
+    let _ = writeln!(o, "| claim | measured | verdict |");
+    let _ = writeln!(o, "|---|---|---|");
+    let skipped = claims
+        .iter()
+        .filter(|c| c.verdict == Verdict::NotEvaluated)
+        .count();
+    for c in claims.iter().filter(|c| c.verdict != Verdict::NotEvaluated) {
+        let _ = writeln!(
+            o,
+            "| `{}` {} | {} | {} |",
+            c.id,
+            c.statement,
+            c.measured,
+            super::claims::verdict_text(c.verdict)
+        );
+    }
+    if skipped > 0 {
+        let _ = writeln!(
+            o,
+            "\n{skipped} further claims are not evaluated: these results hold none of their cells."
+        );
+    }
+    let _ = writeln!(o);
+}
+
 /// ` (beyond the paper)` for a novelty no paper table has at this fidelity.
 fn beyond(fid: &str, novelty: &str) -> &'static str {
     let cols = if fid == "high" {
@@ -436,9 +512,9 @@ fn beyond(fid: &str, novelty: &str) -> &'static str {
 
 fn table1(o: &mut String, cells: &Cells, fid: &str) {
     let _ = writeln!(o, "#### {fid} fidelity: HYDRA's repairs\n");
-    let _ = writeln!(o, "Inconsistency at the first detection at or after t_N; reduction in the current battle (re-simulated on the repaired model) and the next battle; the most frequent generated repair; repairs per campaign.\n");
-    let _ = writeln!(o, "| novelty | class | campaigns detected | inconsistency | reduction current % | reduction next % | generated repair (share) | repairs per campaign |");
-    let _ = writeln!(o, "|---|---|---:|---:|---:|---:|---|---:|");
+    let _ = writeln!(o, "Inconsistency at the first detection at or after t_N; reduction in the current battle (re-simulated on the repaired model) and the next battle; the most frequent generated repair; repairs per campaign; battles from the detection until the model explains a battle (mean over detected campaigns).\n");
+    let _ = writeln!(o, "| novelty | class | campaigns detected | inconsistency | reduction current % | reduction next % | generated repair (share) | repairs per campaign | battles to repair |");
+    let _ = writeln!(o, "|---|---|---:|---:|---:|---:|---|---:|---:|");
     for ((f, novelty, class, agent), trials) in cells {
         if f != fid || agent != "hydra" {
             continue;
@@ -446,13 +522,14 @@ fn table1(o: &mut String, cells: &Cells, fid: &str) {
         let r = repair_summary(trials);
         let _ = writeln!(
             o,
-            "| {novelty} | {class} | {} | {} | {} | {} | {} | {} |",
+            "| {novelty} | {class} | {} | {} | {} | {} | {} | {} | {} |",
             r.detected,
             opt(r.inconsistency, 1),
             opt(r.reduction_current, 0),
             opt(r.reduction_next, 0),
             r.repair,
             opt(r.repairs_per_campaign, 2),
+            r.battles_to_repair_text(),
         );
     }
     let _ = writeln!(o);

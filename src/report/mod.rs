@@ -1,5 +1,6 @@
 //! Reports and result files: the only module that knows Parquet (and, later, Markdown).
 
+pub mod claims;
 pub mod markdown;
 pub mod parquet;
 pub mod plots;

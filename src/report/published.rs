@@ -28,6 +28,8 @@ pub struct Table1Row {
     pub reduction_next: f64,
     /// The generated repair, as printed.
     pub repair: &'static str,
+    /// The variable of domains/military/mmo.yaml that the printed repair changes.
+    pub mmo_variable: &'static str,
     /// Battles needed to reach a consistent model.
     pub repairs: f64,
 }
@@ -40,6 +42,7 @@ pub const TABLE1: [Table1Row; 6] = [
         reduction_current: 100.0,
         reduction_next: 100.0,
         repair: "No Fire Entity + 1",
+        mmo_variable: "no_fire_near",
         repairs: 1.0,
     },
     Table1Row {
@@ -48,6 +51,7 @@ pub const TABLE1: [Table1Row; 6] = [
         reduction_current: 95.0,
         reduction_next: 100.0,
         repair: "Red Weapon Range + 1",
+        mmo_variable: "red_weapon_range",
         repairs: 1.0,
     },
     Table1Row {
@@ -56,6 +60,7 @@ pub const TABLE1: [Table1Row; 6] = [
         reduction_current: 100.0,
         reduction_next: 100.0,
         repair: "Enemy target HP + 1",
+        mmo_variable: "enemy_hp",
         repairs: 1.0,
     },
     Table1Row {
@@ -64,6 +69,7 @@ pub const TABLE1: [Table1Row; 6] = [
         reduction_current: 100.0,
         reduction_next: 100.0,
         repair: "Zone Row - 2, Zone Col - 1",
+        mmo_variable: "environment_zone",
         repairs: 3.0,
     },
     Table1Row {
@@ -72,6 +78,7 @@ pub const TABLE1: [Table1Row; 6] = [
         reduction_current: 95.0,
         reduction_next: 100.0,
         repair: "Red Weapon Range + 1",
+        mmo_variable: "red_weapon_range",
         repairs: 1.0,
     },
     Table1Row {
@@ -80,6 +87,7 @@ pub const TABLE1: [Table1Row; 6] = [
         reduction_current: 95.0,
         reduction_next: 100.0,
         repair: "Red Weapon Range + 1",
+        mmo_variable: "red_weapon_range",
         repairs: 1.0,
     },
 ];

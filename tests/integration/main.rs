@@ -2,6 +2,7 @@
 
 mod agent_classes;
 mod campaign;
+mod claims_cli;
 mod config;
 mod durability;
 mod military;

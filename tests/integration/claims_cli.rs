@@ -1,0 +1,101 @@
+//! `hydra-exp claims` on a real (smoke) results directory: verdicts, the known-failures
+//! file and its errors (issue #8).
+
+use std::path::{Path, PathBuf};
+
+fn cli(args: &[&str]) -> (i32, String, String) {
+    let argv: Vec<String> = std::iter::once("hydra-exp")
+        .chain(args.iter().copied())
+        .map(str::to_string)
+        .collect();
+    let (mut o, mut e) = (Vec::new(), Vec::new());
+    let code = hydra_exp::cli::run(&argv, &mut o, &mut e);
+    (
+        code,
+        String::from_utf8_lossy(&o).into_owned(),
+        String::from_utf8_lossy(&e).into_owned(),
+    )
+}
+
+fn smoke_results(tag: &str) -> PathBuf {
+    let out = std::env::temp_dir().join(format!("hydra-exp-claims-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let (code, o, e) = cli(&[
+        "run",
+        "experiments/smoke.yaml",
+        "--quiet",
+        "--out",
+        &out.display().to_string(),
+    ]);
+    assert_eq!(code, 0, "{o}\n{e}");
+    out
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("write");
+    p.display().to_string()
+}
+
+#[test]
+fn claims_are_judged_and_the_known_file_is_checked() {
+    let dir = smoke_results("verdicts");
+    let d = dir.display().to_string();
+
+    // The smoke results hold only the agent and relation columns in medium fidelity: those
+    // claims are judged, the others are not evaluated, which fails the check.
+    let (code, out, _) = cli(&["claims", &d]);
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("holds         medium.repair.agent"), "{out}");
+    assert!(
+        out.contains("holds         medium.repair.relation"),
+        "{out}"
+    );
+    assert!(out.contains("NOT EVALUATED medium.detection.goal"), "{out}");
+    assert!(out.contains("`red_weapon_range SAM +1`"), "{out}");
+
+    // A claim listed as known not to hold that holds must leave the list.
+    let known = write(
+        &dir,
+        "known.yaml",
+        "medium.repair.agent: \"expected to fail\"\n",
+    );
+    let (code, out, _) = cli(&["claims", &d, "--known", &known]);
+    assert_eq!(code, 1);
+    assert!(out.contains("HOLDS but is listed"), "{out}");
+
+    // An unknown claim id: exit 2 with file:line.
+    let bad = write(
+        &dir,
+        "bad.yaml",
+        "medium.repair.agent: x\nmedium.detection.gaol: y\n",
+    );
+    let (code, _, err) = cli(&["claims", &d, "--known", &bad]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("unknown claim `medium.detection.gaol`"),
+        "{err}"
+    );
+    assert!(err.contains("bad.yaml:2:1"), "{err}");
+
+    // Not a map: exit 2 with the YAML error's place.
+    let bad = write(&dir, "bad2.yaml", "- a\n- b\n");
+    let (code, _, err) = cli(&["claims", &d, "--known", &bad]);
+    assert_eq!(code, 2);
+    assert!(err.contains("bad2.yaml:1"), "{err}");
+
+    // No results: exit 2.
+    let (code, _, err) = cli(&["claims", &dir.join("nothing").display().to_string()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("battles.parquet"), "{err}");
+
+    // report.md shows the judged claims.
+    let report = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
+    assert!(report.contains("## The paper's qualitative claims"));
+    assert!(report.contains("| `medium.repair.agent` "));
+    assert!(
+        !report.contains("| `medium.detection.goal` "),
+        "not evaluated: not listed"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
