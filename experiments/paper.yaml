@@ -2,7 +2,7 @@
 # injected at a random battle t_N ~ U{3..12}, both fidelity presets, all eight novelty
 # classes (ten variants), baseline vs HYDRA. 96 trials: every 95 % Wilson interval of a cell
 # is at most ±10 points (the widest, a campaign-level rate at 50 %, is ±9.6 with n = 96);
-# 3 840 runs, about 18 minutes on 2 cores. scripts/reproduce.sh regenerates reports/paper/.
+# 3 840 runs, about 16 minutes on 2 cores. scripts/reproduce.sh regenerates reports/paper/.
 name: paper
 description: "Reproduction of the paper's Tables 1-3, plus the classes it never tested."
 seed: 20240601

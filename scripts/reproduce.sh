@@ -7,7 +7,12 @@
 #   scripts/reproduce.sh                      # regenerate reports/paper/ (96 trials, ≈ 20 min)
 #   scripts/reproduce.sh --check              # regenerate into a temporary directory and compare
 #   scripts/reproduce.sh --reduced [--check]  # the same for reports/paper/reduced/ (10 trials,
-#                                             # ≈ 2 min; what CI checks)
+#                                             # ≈ 2 min)
+#   ... --results DIR                         # keep the results in DIR (rerunning resumes)
+#
+# Both modes then judge the paper's qualitative claims on the fresh results
+# (`hydra-exp claims`); a claim must hold unless $out/claims-known.yaml lists it with the
+# reason it does not, and a listed claim that starts to hold fails the check too.
 #
 # Needs the release binary: $HYDRA_EXP, or target/release/hydra-exp under $CARGO_TARGET_DIR.
 set -euo pipefail
@@ -16,12 +21,15 @@ cd "$(dirname "$0")/.."
 mode="write"
 out="reports/paper"
 set_args=()
-for arg in "$@"; do
-  case "$arg" in
+results=""
+while [ $# -gt 0 ]; do
+  case "$1" in
     --check) mode="check" ;;
     --reduced) out="reports/paper/reduced"; set_args=(--set trials=10) ;;
-    *) echo "usage: scripts/reproduce.sh [--reduced] [--check]" >&2; exit 2 ;;
+    --results) [ $# -ge 2 ] || { echo "--results needs a directory" >&2; exit 2; }; results="$2"; shift ;;
+    *) echo "usage: scripts/reproduce.sh [--reduced] [--check] [--results DIR]" >&2; exit 2 ;;
   esac
+  shift
 done
 
 bin="${HYDRA_EXP:-${CARGO_TARGET_DIR:-target}/release/hydra-exp}"
@@ -29,7 +37,16 @@ bin="${HYDRA_EXP:-${CARGO_TARGET_DIR:-target}/release/hydra-exp}"
 
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-"$bin" run experiments/paper.yaml "${set_args[@]}" --out "$work/results" --quiet
+if [ -n "$results" ]; then
+  resume=()
+  [ -e "$results/run.json" ] && resume=(--resume)
+  "$bin" run experiments/paper.yaml "${set_args[@]}" --out "$results" "${resume[@]}" --quiet
+  ln -s "$(cd "$results" && pwd)" "$work/results"
+else
+  "$bin" run experiments/paper.yaml "${set_args[@]}" --out "$work/results" --quiet
+fi
+claims_status=0
+"$bin" claims "$work/results" --known "$out/claims-known.yaml" > "$work/claims.txt" || claims_status=$?
 
 # What is committed: the report with its regenerating command on top, the plots, and
 # trials.parquet as the summary table (one row per campaign with its metrics).
@@ -53,6 +70,12 @@ if [ "$mode" = write ]; then
   cp "$staged/plots/"*.svg "$out/plots/"
   cp "$work/results/timings.md" "$out/timings.md"
   echo "wrote $out/ (report.md, plots/, trials.parquet; timings.md is not compared)"
+  tail -n 1 "$work/claims.txt"
+  if [ "$claims_status" != 0 ]; then
+    cat "$work/claims.txt" >&2
+    echo "the paper's claims do not hold as $out/claims-known.yaml expects" >&2
+    exit 1
+  fi
   exit 0
 fi
 
@@ -74,5 +97,12 @@ for p in "$out"/plots/*.svg; do
 done
 if [ "$status" = 0 ]; then
   echo "$out/ reproduces byte for byte"
+fi
+if [ "$claims_status" = 0 ]; then
+  echo "the paper's claims: $(tail -n 1 "$work/claims.txt")"
+else
+  cat "$work/claims.txt" >&2
+  echo "the paper's claims do not hold as $out/claims-known.yaml expects" >&2
+  status=1
 fi
 exit "$status"
