@@ -148,16 +148,11 @@ fn medium_claims(cells: &Cells, col: usize, out: &mut Vec<Claim>) {
         measured: format!("detection {}", show(d)),
         verdict: verdict(d.wilson95().is_some_and(|(_, hi)| hi >= DETECTION_AT_LEAST)),
     });
-    let (fp_text, fp_ok) = match &rows.false_positive {
-        Some(r) => (format!("false positives {}", show(r)), r.k == 0),
-        None => ("no detector".to_string(), false),
-    };
-    out.push(Claim {
-        id: fp.0,
-        statement: fp.1,
-        measured: fp_text,
-        verdict: verdict(fp_ok),
-    });
+    out.push(false_positive_claim(
+        fp,
+        rows.false_positive.as_ref(),
+        |r| r.k == 0,
+    ));
     let want = TABLE1[col].mmo_variable;
     let (rep_text, rep_ok) = match &repairs.top {
         Some((m, n)) => (
@@ -244,21 +239,28 @@ fn high_claims(cells: &Cells, col: usize, out: &mut Vec<Claim>) {
         ),
         verdict: verdict(target || survived),
     });
-    let (fp_text, fp_ok) = match &h.false_positive {
-        Some(r) => (
-            format!("false positives {}", show(r)),
-            r.k > 0
-                && r.wilson95()
-                    .is_some_and(|(lo, _)| lo < HF_FALSE_POSITIVES_BELOW),
+    out.push(false_positive_claim(fp, h.false_positive.as_ref(), |r| {
+        r.k > 0
+            && r.wilson95()
+                .is_some_and(|(lo, _)| lo < HF_FALSE_POSITIVES_BELOW)
+    }));
+}
+
+/// A claim on HYDRA's false-positive rate (`None`: no detector, which fails it).
+fn false_positive_claim(
+    (id, statement): (String, String),
+    rate: Option<&Rate>,
+    holds: impl Fn(&Rate) -> bool,
+) -> Claim {
+    Claim {
+        id,
+        statement,
+        measured: rate.map_or_else(
+            || "no detector".to_string(),
+            |r| format!("false positives {}", show(r)),
         ),
-        None => ("no detector".to_string(), false),
-    };
-    out.push(Claim {
-        id: fp.0,
-        statement: fp.1,
-        measured: fp_text,
-        verdict: verdict(fp_ok),
-    });
+        verdict: verdict(rate.is_some_and(holds)),
+    }
 }
 
 /// Every claim, judged on `rows`, in a fixed order: medium fidelity by column, then high.

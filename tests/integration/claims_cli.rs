@@ -3,19 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-fn cli(args: &[&str]) -> (i32, String, String) {
-    let argv: Vec<String> = std::iter::once("hydra-exp")
-        .chain(args.iter().copied())
-        .map(str::to_string)
-        .collect();
-    let (mut o, mut e) = (Vec::new(), Vec::new());
-    let code = hydra_exp::cli::run(&argv, &mut o, &mut e);
-    (
-        code,
-        String::from_utf8_lossy(&o).into_owned(),
-        String::from_utf8_lossy(&e).into_owned(),
-    )
-}
+use crate::pipeline::hydra as cli;
 
 fn smoke_results(tag: &str) -> PathBuf {
     let out = std::env::temp_dir().join(format!("hydra-exp-claims-{}-{tag}", std::process::id()));

@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use hydra_exp::campaign::record::BattleRow;
 use hydra_exp::report::parquet;
 
-fn hydra(args: &[&str]) -> (i32, String, String) {
+/// Runs the command line in-process: (exit code, stdout, stderr).
+pub(crate) fn hydra(args: &[&str]) -> (i32, String, String) {
     let mut argv = vec!["hydra-exp".to_string()];
     argv.extend(args.iter().map(|s| s.to_string()));
     let (mut out, mut err) = (Vec::new(), Vec::new());
