@@ -231,34 +231,28 @@ pub fn run(
     })
 }
 
-/// Generate the successors of `id` into `out` (new states only). Returns a goal id if one
-/// was generated and `goal_on_generation`.
-fn expand_into(
-    s: &mut Search<'_, '_>,
-    g: &Grounded,
-    id: u32,
-    goal_on_generation: bool,
-    out: &mut Vec<u32>,
-    open_len: usize,
-) -> Result<Option<u32>, Limit> {
-    s.store.load(id, &mut s.space.cur);
-    let k = s.store.k(id);
-    let depth = s.nodes.get(id as usize).map_or(0, |n| n.g);
-    s.stats.expanded += 1;
-    let mut goal = None;
-    let mut out_of_memory = false;
-    let Search {
-        space,
-        store,
-        nodes,
-        stats,
-        batch,
-        ..
-    } = s;
-    let limit = s.opts.memory_limit;
+/// The successors of stored state `of`, generated ([`generate`]) but not yet counted or
+/// inserted; `failed` of them failed.
+struct Generated {
+    of: u32,
+    failed: u64,
+    batch: Batch,
+}
+
+/// Generate the successors of stored state `id` into `batch` with their key sums, and
+/// prefetch their table slots. Returns how many successors failed. Nothing is counted
+/// and the store is not changed: the expansion is counted when its batch is inserted
+/// ([`insert_batch`]), so a batch that BFS generated ahead and never inserted (the search
+/// ended first) leaves no trace. Expanding states in the same order is all the engine's
+/// memo needs ([`Space::expand`]), however the insertions are interleaved. (This and
+/// [`insert_batch`] are always inlined so that [`expand_into`] compiles to one loop as
+/// before they were split: ≈ 1–2 % on small BFS searches.)
+#[inline(always)]
+fn generate(space: &mut Space<'_>, store: &Store, id: u32, batch: &mut Batch) -> u64 {
+    store.load(id, &mut space.cur);
+    let k = store.k(id);
     batch.clear();
     let failed = space.expand(k, batch);
-    stats.generated += batch.len() as u64;
     let parent_sum = store.sum(id);
     for i in 0..batch.len() {
         if let Some((succ, st)) = batch.get(i) {
@@ -271,15 +265,79 @@ fn expand_into(
             batch.hashes.push(sum);
         }
     }
-    // A separate loop of independent loads, so that the misses overlap (interleaved with
-    // the hash computations they would not).
-    let mut sink = 0u64;
+    // All in one loop, so that the misses overlap.
     for i in 0..batch.len() {
         if let (Some((succ, _)), Some(&sum)) = (batch.get(i), batch.hashes.get(i)) {
-            sink ^= store.touch(store.finish(sum, succ.k));
+            store.prefetch_slot(store.finish(sum, succ.k));
         }
     }
-    std::hint::black_box(sink);
+    failed
+}
+
+/// Prefetch the stored rows the insertion of `batch` will compare first. It reads the
+/// successors' table slots, so it pays off some time after [`generate`] prefetched those.
+#[inline(always)]
+fn prefetch_rows(store: &Store, batch: &Batch) {
+    for i in 0..batch.len() {
+        if let (Some((succ, _)), Some(&sum)) = (batch.get(i), batch.hashes.get(i)) {
+            store.prefetch_row(store.finish(sum, succ.k));
+        }
+    }
+}
+
+/// Generate and insert the successors of `id`, appending the new states to `out`. Returns
+/// a goal id if one was generated and `goal_on_generation`.
+fn expand_into(
+    s: &mut Search<'_, '_>,
+    g: &Grounded,
+    id: u32,
+    goal_on_generation: bool,
+    out: &mut Vec<u32>,
+    open_len: usize,
+) -> Result<Option<u32>, Limit> {
+    let mut batch = std::mem::take(&mut s.batch);
+    let failed = generate(&mut s.space, &s.store, id, &mut batch);
+    prefetch_rows(&s.store, &batch);
+    let gen = Generated {
+        of: id,
+        failed,
+        batch,
+    };
+    let result = insert_batch(s, g, &gen, goal_on_generation, out, open_len);
+    s.batch = gen.batch;
+    result
+}
+
+/// Count the expansion whose successors are `gen` and insert them in generation order,
+/// appending the new states to `out`. Returns a goal id if one was generated and
+/// `goal_on_generation`.
+#[inline(always)]
+fn insert_batch(
+    s: &mut Search<'_, '_>,
+    g: &Grounded,
+    gen: &Generated,
+    goal_on_generation: bool,
+    out: &mut Vec<u32>,
+    open_len: usize,
+) -> Result<Option<u32>, Limit> {
+    let Generated {
+        of: id,
+        failed,
+        batch,
+    } = gen;
+    let id = *id;
+    let depth = s.nodes.get(id as usize).map_or(0, |n| n.g);
+    s.stats.expanded += 1;
+    let mut goal = None;
+    let mut out_of_memory = false;
+    let Search {
+        store,
+        nodes,
+        stats,
+        ..
+    } = s;
+    let limit = s.opts.memory_limit;
+    stats.generated += batch.len() as u64;
     for (i, &h) in batch.hashes.iter().enumerate() {
         let Some((succ, st)) = batch.get(i) else {
             break;
@@ -325,10 +383,33 @@ fn expand_into(
     Ok(goal)
 }
 
+/// States BFS generates ahead of the one it expands.
+const LOOKAHEAD: usize = 2;
+
+/// Store size (bytes) from which BFS generates ahead. In a smaller store most slots and
+/// rows are in cache, and the bookkeeping of generating ahead cost more than it saved
+/// (≈ 5 % on car and descent BFS rows of a few MiB); it paid on stores of ≈ 75 MiB and
+/// more (BENCHMARKS.md, military third round).
+const LOOKAHEAD_BYTES: usize = 32 << 20;
+
 /// BFS (FIFO) or DFS (LIFO, first successor explored first).
+///
+/// BFS generates [`LOOKAHEAD`] expansions ahead: a batch's table slots are prefetched two
+/// expansions before its insertion reads them, and its stored rows (found through those
+/// slots) one expansion before, so that the misses overlap with the work of generating
+/// and inserting other batches instead of stalling the insertion. The states generated
+/// ahead are the first ones in the queue, which stay there (insertions append at the
+/// back) until they are popped in that order; a batch is counted and inserted only when
+/// its state is popped. So expansion order, insertion order, ids, counts and limits are
+/// those of generating and inserting one state at a time. DFS cannot look ahead: its next
+/// state is a successor not yet inserted. Generating ahead starts once the store holds
+/// [`LOOKAHEAD_BYTES`] (which changes nothing but speed).
 fn blind(s: &mut Search<'_, '_>, g: &Grounded, init: u32, dfs: bool) -> Result<u32, Option<Limit>> {
     let mut queue: VecDeque<u32> = VecDeque::from([init]);
     let mut succ = Vec::new();
+    // Invariant: `ahead[j]` holds the successors of `queue[j]`.
+    let mut ahead: VecDeque<Generated> = VecDeque::new();
+    let mut spare: Vec<Batch> = Vec::new();
     loop {
         let next = if dfs {
             queue.pop_back()
@@ -346,7 +427,46 @@ fn blind(s: &mut Search<'_, '_>, g: &Grounded, init: u32, dfs: bool) -> Result<u
             return Err(Some(Limit::Memory));
         }
         let open_len = queue.capacity();
-        match expand_into(s, g, id, true, &mut succ, open_len) {
+        // Once on, generating ahead stays on (the store never shrinks).
+        let ahead_on = !dfs && (!ahead.is_empty() || s.store.bytes() >= LOOKAHEAD_BYTES);
+        let expanded = if !ahead_on {
+            expand_into(s, g, id, true, &mut succ, open_len)
+        } else {
+            let gen = match ahead.pop_front() {
+                Some(gen) if gen.of == id => gen,
+                // Nothing generated ahead: the queue was empty at the last expansion.
+                // (A batch of another state cannot be there, by the invariant; if it were,
+                // it and the rest are dropped, which is also correct.)
+                stale => {
+                    spare.extend(stale.into_iter().chain(ahead.drain(..)).map(|a| a.batch));
+                    let mut batch = spare.pop().unwrap_or_default();
+                    let failed = generate(&mut s.space, &s.store, id, &mut batch);
+                    prefetch_rows(&s.store, &batch);
+                    Generated {
+                        of: id,
+                        failed,
+                        batch,
+                    }
+                }
+            };
+            while let Some(&front) = queue.get(ahead.len()).filter(|_| ahead.len() < LOOKAHEAD) {
+                let mut batch = spare.pop().unwrap_or_default();
+                let failed = generate(&mut s.space, &s.store, front, &mut batch);
+                ahead.push_back(Generated {
+                    of: front,
+                    failed,
+                    batch,
+                });
+            }
+            // The next batch's slots were prefetched an expansion ago: now its rows.
+            if let Some(next) = ahead.front() {
+                prefetch_rows(&s.store, &next.batch);
+            }
+            let expanded = insert_batch(s, g, &gen, true, &mut succ, open_len);
+            spare.push(gen.batch);
+            expanded
+        };
+        match expanded {
             Ok(Some(goal)) => return Ok(goal),
             Ok(None) => {}
             Err(l) => return Err(Some(l)),

@@ -157,7 +157,7 @@ impl<'g> Space<'g> {
 }
 
 /// The successors of one expansion, kept so that they can be hashed and their store
-/// memory touched together before they are inserted. The states are reused buffers, so
+/// memory prefetched together before they are inserted. The states are reused buffers, so
 /// collecting allocates only while the largest expansion so far grows.
 #[derive(Default)]
 pub struct Batch {
@@ -240,6 +240,23 @@ pub struct Store {
 
 const EMPTY: u64 = u64::MAX;
 const HASH_BITS: u64 = 0xffff_ffff_0000_0000;
+/// Slots [`Store::prefetch_row`] looks at: at half load at most, a probe sequence is
+/// rarely longer.
+const PROBE_HINT: usize = 4;
+
+/// A hint that the cache line holding `x` will be read soon: a prefetch, which (unlike a
+/// load) does not hold up the instructions after it, so the miss overlaps with other
+/// work. It has no effect on any value. `safe_arch` wraps the SSE instruction (baseline
+/// on x86-64) safely; elsewhere it is a no-op.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn prefetch<T>(x: &T) {
+    safe_arch::prefetch_t0(x);
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+#[inline(always)]
+fn prefetch<T>(_: &T) {}
 
 #[inline]
 fn mix(h: u64, w: u64) -> u64 {
@@ -441,31 +458,62 @@ impl Store {
         }
         let (atoms, fluents) = row.split_at(self.atom_words);
         // Equal bits are equal keys; quantising only where they differ makes the common
-        // exact duplicate a plain comparison.
+        // exact duplicate a plain comparison (a fold without early exit, so that it
+        // vectorises).
         atoms == s.atoms.as_slice()
-            && fluents.iter().zip(&s.fluents).all(|(&a, &b)| {
-                a == b.to_bits() || self.quantise(f64::from_bits(a)) == self.quantise(b)
-            })
+            && (fluents
+                .iter()
+                .zip(&s.fluents)
+                .fold(true, |eq, (&a, &b)| eq & (a == b.to_bits()))
+                || fluents.iter().zip(&s.fluents).all(|(&a, &b)| {
+                    a == b.to_bits() || self.quantise(f64::from_bits(a)) == self.quantise(b)
+                }))
     }
 
-    /// Read the memory a later insertion of a state with hash `h` will read first (its
-    /// table slot and, on a likely match, the stored row), returning a value to feed to
-    /// `std::hint::black_box`. Touching all successors of an expansion before inserting
-    /// them lets their cache misses overlap instead of being paid one after another (the
-    /// misses were most of the store's time on large searches).
-    pub fn touch(&self, h: u64) -> u64 {
-        let slot = self
-            .table
-            .get((h as usize) & self.mask)
-            .copied()
-            .unwrap_or(EMPTY);
-        if slot != EMPTY && slot & HASH_BITS == h & HASH_BITS {
-            // One word per cache line of the row, all of which the comparison reads.
-            let base = (slot as u32 as usize) * self.words;
-            let row = self.data.get(base..base + self.words).unwrap_or(&[]);
-            return row.iter().step_by(8).fold(slot, |acc, &w| acc ^ w);
+    /// Prefetch the table slot a lookup of hash `h` reads first. A hint only: it never
+    /// changes what a lookup finds.
+    #[inline]
+    pub fn prefetch_slot(&self, h: u64) {
+        if let Some(slot) = self.table.get((h as usize) & self.mask) {
+            prefetch(slot);
         }
-        slot
+    }
+
+    /// Prefetch every cache line of the row that a lookup of hash `h` will compare first:
+    /// that of the first slot on `h`'s probe sequence (at most [`PROBE_HINT`] slots, up to
+    /// an empty one) whose hash bits match. Reads the slots, so it pays off when they were
+    /// prefetched ([`Store::prefetch_slot`]) some time before. A hint only.
+    #[inline]
+    pub fn prefetch_row(&self, h: u64) {
+        let tag = h & HASH_BITS;
+        let mut i = (h as usize) & self.mask;
+        for _ in 0..PROBE_HINT {
+            let Some(&slot) = self.table.get(i) else {
+                return;
+            };
+            if slot == EMPTY {
+                return;
+            }
+            if slot & HASH_BITS == tag {
+                let id = slot as u32 as usize;
+                let base = id * self.words;
+                if let Some(row) = self.data.get(base..base + self.words) {
+                    // Rows are 8-byte aligned, so one word in eight plus the last one lands
+                    // on every cache line the row spans.
+                    row.iter().step_by(8).for_each(prefetch);
+                    if let Some(last) = row.last() {
+                        prefetch(last);
+                    }
+                }
+                if self.timed {
+                    if let Some(k) = self.ks.get(id) {
+                        prefetch(k);
+                    }
+                }
+                return;
+            }
+            i = (i + 1) & self.mask;
+        }
     }
 
     /// Insert `s` (at time step `k`) unless a duplicate is stored. Returns the state's id and
