@@ -99,6 +99,12 @@ fn missing(id: String, statement: String, fid: &str, col: usize) -> Claim {
     }
 }
 
+/// The paper's # Repairs for column `col` (Table 1: 1, or 3 for the environment), the
+/// most battles to repair the claim allows.
+fn repair_limit(col: usize) -> u32 {
+    TABLE1[col].repairs.round().max(1.0) as u32
+}
+
 fn medium_claims(cells: &Cells, col: usize, out: &mut Vec<Claim>) {
     let (class, _, label) = COLUMNS[col];
     let hydra = column_cell(cells, "medium", col, "hydra");
@@ -123,10 +129,9 @@ fn medium_claims(cells: &Cells, col: usize, out: &mut Vec<Claim>) {
         ),
         (
             id("battles_to_repair"),
-            if class == "environment" {
-                format!("MF {label}: the model is repaired within 3 battles")
-            } else {
-                format!("MF {label}: the model is repaired in 1 battle")
+            match repair_limit(col) {
+                1 => format!("MF {label}: the model is repaired in 1 battle"),
+                n => format!("MF {label}: the model is repaired within {n} battles"),
             },
         ),
     ];
@@ -171,7 +176,7 @@ fn medium_claims(cells: &Cells, col: usize, out: &mut Vec<Claim>) {
         measured: rep_text,
         verdict: verdict(rep_ok),
     });
-    let limit = if class == "environment" { 3 } else { 1 };
+    let limit = repair_limit(col);
     // A campaign whose model never explains a later battle counts as above every limit.
     let counts: Vec<u32> = repairs
         .battles_to_repair
