@@ -9,54 +9,74 @@ use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
 
-use crate::config::diag::{Diagnostic, Location};
+use std::sync::Arc;
+
+use yaml_serde::Value;
+
+use crate::config::diag::{Diagnostic, KeyPath, Location};
+use crate::config::load::{kind_name, parse_yaml, read_error_diag, read_source, Loaded, Origin};
 use crate::report::claims::{self, Verdict};
 use crate::report::parquet;
-
-fn diagnostic(file: &Path, text: &str, line: usize, column: usize, msg: String) -> Diagnostic {
-    let mut d = Diagnostic::file_level(&file.display().to_string(), msg);
-    d.location = Location {
-        file: file.display().to_string(),
-        line,
-        column,
-        excerpt: text.lines().nth(line.wrapping_sub(1)).map(str::to_string),
-    };
-    d
-}
 
 /// Reads the known-failures file: claim id → reason; the error is a rendered diagnostic.
 fn read_known(file: &Path, ids: &[&str]) -> Result<BTreeMap<String, String>, String> {
     read_known_diag(file, ids).map_err(|d| d.render())
 }
 
+/// The known-failures file through the configuration reader (size bound, UTF-8 and YAML
+/// errors with their place, keys located by the parser); an empty file lists nothing.
 fn read_known_diag(file: &Path, ids: &[&str]) -> Result<BTreeMap<String, String>, Box<Diagnostic>> {
-    let text = std::fs::read_to_string(file).map_err(|e| {
-        Box::new(Diagnostic::file_level(
-            &file.display().to_string(),
-            format!("cannot read: {e}"),
-        ))
-    })?;
-    let known: BTreeMap<String, String> = match yaml_serde::from_str::<Option<_>>(&text) {
-        Ok(k) => k.unwrap_or_default(),
-        Err(e) => {
-            let (line, column) = e.location().map_or((0, 0), |l| (l.line(), l.column()));
-            return Err(Box::new(
-                diagnostic(file, &text, line, column, e.to_string())
-                    .expected("a map from claim id to the reason it does not hold"),
-            ));
+    const EXPECTED: &str = "a map from claim id to the reason it does not hold";
+    let source =
+        Arc::new(read_source(file).map_err(|e| Box::new(read_error_diag(file, &e, None)))?);
+    let value = parse_yaml(&source)?;
+    let (display, first_line) = (source.display.clone(), source.line(1));
+    let doc = Loaded {
+        value,
+        origins: vec![Origin::File {
+            source,
+            prefix: KeyPath::root(),
+        }],
+    };
+    let map = match &doc.value {
+        Value::Null => return Ok(BTreeMap::new()),
+        Value::Mapping(m) => m,
+        other => {
+            let mut d =
+                Diagnostic::file_level(&display, format!("the top level is {}", kind_name(other)))
+                    .expected(EXPECTED);
+            d.location = Location {
+                file: display,
+                line: 1,
+                column: 1,
+                excerpt: first_line,
+            };
+            return Err(Box::new(d));
         }
     };
-    for id in known.keys() {
-        if !ids.contains(&id.as_str()) {
-            let line = text
-                .lines()
-                .position(|l| l.trim_start().starts_with(&format!("{id}:")))
-                .map_or(0, |i| i + 1);
+    let mut known = BTreeMap::new();
+    for (key, why) in map {
+        let Some(id) = key.as_str() else {
             return Err(Box::new(
-                diagnostic(file, &text, line, 1, format!("unknown claim `{id}`"))
-                    .expected("a claim id that `hydra-exp claims` prints"),
+                doc.diag(&KeyPath::root(), format!("a {} key", kind_name(key)))
+                    .expected(EXPECTED),
             ));
+        };
+        let at = KeyPath::root().key(id);
+        if !ids.contains(&id) {
+            let mut d = doc
+                .diag(&at, format!("unknown claim `{id}`"))
+                .expected("a claim id that `hydra-exp claims` prints");
+            d.location = doc.locate(&at, true);
+            return Err(Box::new(d));
         }
+        let Some(why) = why.as_str() else {
+            return Err(Box::new(
+                doc.diag(&at, format!("the reason is {}", kind_name(why)))
+                    .expected("the reason, as text"),
+            ));
+        };
+        known.insert(id.to_string(), why.to_string());
     }
     Ok(known)
 }
