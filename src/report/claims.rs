@@ -57,7 +57,8 @@ const HF_FALSE_POSITIVES_BELOW: f64 = 25.0;
 const HF_COLUMNS: usize = 4;
 
 fn interval(r: &Rate) -> Option<(f64, f64, f64)> {
-    Some((r.percent()?, r.wilson95()?.0, r.wilson95()?.1))
+    let (lo, hi) = r.wilson95()?;
+    Some((r.percent()?, lo, hi))
 }
 
 fn show(r: &Rate) -> String {
@@ -270,13 +271,17 @@ fn false_positive_claim(
 
 /// Every claim, judged on `rows`, in a fixed order: medium fidelity by column, then high.
 pub fn evaluate(rows: &[BattleRow]) -> Vec<Claim> {
-    let cells = cells(rows);
+    evaluate_cells(&cells(rows))
+}
+
+/// [`evaluate`] on rows already grouped into cells (report.md has them).
+pub(super) fn evaluate_cells(cells: &Cells) -> Vec<Claim> {
     let mut out = Vec::new();
     for col in 0..COLUMNS.len() {
-        medium_claims(&cells, col, &mut out);
+        medium_claims(cells, col, &mut out);
     }
     for col in 0..HF_COLUMNS {
-        high_claims(&cells, col, &mut out);
+        high_claims(cells, col, &mut out);
     }
     out
 }
