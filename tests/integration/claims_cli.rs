@@ -3,11 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::pipeline::hydra as cli;
+use crate::pipeline::{hydra as cli, tmp};
 
 fn smoke_results(tag: &str) -> PathBuf {
-    let out = std::env::temp_dir().join(format!("hydra-exp-claims-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
+    let out = tmp(&format!("claims-{tag}"));
     let (code, o, e) = cli(&[
         "run",
         "experiments/smoke.yaml",

@@ -20,7 +20,8 @@ pub(crate) fn hydra(args: &[&str]) -> (i32, String, String) {
     )
 }
 
-fn tmp(name: &str) -> PathBuf {
+/// A fresh temporary path for `name` (whatever an earlier run left there is removed).
+pub(crate) fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("hydra-exp-pipeline-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     d
