@@ -285,6 +285,19 @@ fn prefetch_rows(store: &Store, batch: &Batch) {
     }
 }
 
+/// The successors of `id` generated into `batch` for insertion right away: slots and rows
+/// prefetched back to back (nothing was generated ahead to hide them behind).
+#[inline(always)]
+fn generate_now(space: &mut Space<'_>, store: &Store, id: u32, mut batch: Batch) -> Generated {
+    let failed = generate(space, store, id, &mut batch);
+    prefetch_rows(store, &batch);
+    Generated {
+        of: id,
+        failed,
+        batch,
+    }
+}
+
 /// Generate and insert the successors of `id`, appending the new states to `out`. Returns
 /// a goal id if one was generated and `goal_on_generation`.
 fn expand_into(
@@ -295,14 +308,7 @@ fn expand_into(
     out: &mut Vec<u32>,
     open_len: usize,
 ) -> Result<Option<u32>, Limit> {
-    let mut batch = std::mem::take(&mut s.batch);
-    let failed = generate(&mut s.space, &s.store, id, &mut batch);
-    prefetch_rows(&s.store, &batch);
-    let gen = Generated {
-        of: id,
-        failed,
-        batch,
-    };
+    let gen = generate_now(&mut s.space, &s.store, id, std::mem::take(&mut s.batch));
     let result = insert_batch(s, g, &gen, goal_on_generation, out, open_len);
     s.batch = gen.batch;
     result
@@ -439,14 +445,8 @@ fn blind(s: &mut Search<'_, '_>, g: &Grounded, init: u32, dfs: bool) -> Result<u
                 // it and the rest are dropped, which is also correct.)
                 stale => {
                     spare.extend(stale.into_iter().chain(ahead.drain(..)).map(|a| a.batch));
-                    let mut batch = spare.pop().unwrap_or_default();
-                    let failed = generate(&mut s.space, &s.store, id, &mut batch);
-                    prefetch_rows(&s.store, &batch);
-                    Generated {
-                        of: id,
-                        failed,
-                        batch,
-                    }
+                    let batch = spare.pop().unwrap_or_default();
+                    generate_now(&mut s.space, &s.store, id, batch)
                 }
             };
             while let Some(&front) = queue.get(ahead.len()).filter(|_| ahead.len() < LOOKAHEAD) {
