@@ -154,6 +154,10 @@ enum Command {
         /// Latest time a plan may reach (plan-time horizon).
         #[arg(long)]
         horizon: Option<f64>,
+        /// Threads generating successors (BFS only; the plan and every count are the same
+        /// for any number, only the time changes).
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
     },
     /// Fly one battle along a scripted route; write its trajectory (JSON lines) and an SVG map.
     #[command(
@@ -288,6 +292,7 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             node_limit,
             memory_mb,
             horizon,
+            threads,
         } => plan::plan(
             &plan::PlanArgs {
                 domain: &domain,
@@ -301,6 +306,7 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 node_limit,
                 memory_mb,
                 horizon,
+                threads,
             },
             out,
             err,

@@ -31,6 +31,7 @@ pub(super) struct PlanArgs<'a> {
     pub node_limit: Option<u64>,
     pub memory_mb: Option<u64>,
     pub horizon: Option<f64>,
+    pub threads: usize,
 }
 
 fn source(path: &Path) -> String {
@@ -92,6 +93,10 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
         let _ = writeln!(err, "--delta must be finite and > 0, got {}", a.delta);
         return super::EXIT_BAD_INPUT;
     }
+    if a.threads == 0 {
+        let _ = writeln!(err, "--threads must be at least 1, got 0");
+        return super::EXIT_BAD_INPUT;
+    }
     let (domain, problem) = match load_pair(a, err) {
         Ok(x) => x,
         Err(code) => return code,
@@ -137,6 +142,7 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
             .memory_mb
             .map(|m| usize::try_from(m.saturating_mul(1 << 20)).unwrap_or(usize::MAX))
             .or(PlanOptions::default().memory_limit),
+        threads: a.threads,
         ..PlanOptions::default()
     };
     let result = match planner.plan(&opts) {

@@ -19,6 +19,7 @@
 
 pub mod engine;
 pub mod heuristic;
+pub mod parallel;
 pub mod search;
 pub mod space;
 
@@ -57,6 +58,10 @@ pub struct PlanOptions {
     pub max_cascade_rounds: usize,
     /// Most layers the relaxed-reachability heuristics build per evaluation.
     pub max_relaxed_layers: usize,
+    /// Threads that generate successors (BFS only; other searches use one). The result
+    /// is the same for every value: only the wall-clock time changes (see
+    /// [`parallel`]). 0 is taken as 1.
+    pub threads: usize,
 }
 
 impl Default for PlanOptions {
@@ -72,6 +77,7 @@ impl Default for PlanOptions {
             epsilon: 1e-9,
             max_cascade_rounds: 1000,
             max_relaxed_layers: 2000,
+            threads: 1,
         }
     }
 }

@@ -14,7 +14,7 @@
 //! table), checked before each insertion.
 
 use super::heuristic::Heuristic;
-use super::space::{Batch, Space, Store, WAIT};
+use super::space::{Batch, Space, Store, Successors, WAIT};
 use super::{make_plan, Happening, Limit, Outcome, PlanError, PlanOptions, SearchResult, Stats};
 use crate::pddl::ground::{Grounded, State};
 use std::cmp::Ordering;
@@ -97,16 +97,18 @@ impl Ord for Entry {
 const NODE_BYTES: usize = std::mem::size_of::<Node>();
 const ENTRY_BYTES: usize = std::mem::size_of::<Entry>();
 
-struct Search<'a, 'g> {
-    opts: &'a PlanOptions,
-    space: Space<'g>,
-    store: Store,
+pub(super) struct Search<'a, 'g> {
+    pub(super) opts: &'a PlanOptions,
+    pub(super) space: Space<'g>,
+    pub(super) store: Store,
     nodes: Vec<Node>,
     stats: Stats,
     start: Instant,
     per_state: usize,
     /// Successors of the expansion in progress.
     batch: Batch,
+    /// A state buffer for insertion ([`Successors::state`]).
+    tmp: State,
 }
 
 impl Search<'_, '_> {
@@ -117,7 +119,7 @@ impl Search<'_, '_> {
 
     /// Whether one more state fits in the memory limit, given the open list's length and
     /// capacity (a full open list doubles on its next push).
-    fn fits(&self, open_len: usize, open_cap: usize) -> bool {
+    pub(super) fn fits(&self, open_len: usize, open_cap: usize) -> bool {
         match self.opts.memory_limit {
             None => true,
             Some(limit) => {
@@ -131,7 +133,7 @@ impl Search<'_, '_> {
         }
     }
 
-    fn check_limits(&self) -> Option<Limit> {
+    pub(super) fn check_limits(&self) -> Option<Limit> {
         if self
             .opts
             .node_limit
@@ -191,6 +193,7 @@ pub fn run(
         start: Instant::now(),
         per_state,
         batch: Batch::default(),
+        tmp: g.init.clone(),
     };
     let outcome = match s.space.initial() {
         None => Outcome::Unsolvable,
@@ -205,6 +208,8 @@ pub fn run(
                 best_first(&mut s, g, h, id, &init)
             } else if g.goal_holds(&init) {
                 Ok(id)
+            } else if opts.search == SearchKind::Bfs && opts.threads > 1 {
+                super::parallel::bfs(&mut s, g, id, opts.threads)
             } else if opts.search == SearchKind::Bfs {
                 blind(&mut s, g, id, false)
             } else {
@@ -233,10 +238,10 @@ pub fn run(
 
 /// The successors of stored state `of`, generated ([`generate`]) but not yet counted or
 /// inserted; `failed` of them failed.
-struct Generated {
-    of: u32,
-    failed: u64,
-    batch: Batch,
+pub(super) struct Generated {
+    pub(super) of: u32,
+    pub(super) failed: u64,
+    pub(super) batch: Batch,
 }
 
 /// Generate the successors of stored state `id` into `batch` with their key sums, and
@@ -253,7 +258,15 @@ fn generate(space: &mut Space<'_>, store: &Store, id: u32, batch: &mut Batch) ->
     let k = store.k(id);
     batch.clear();
     let failed = space.expand(k, batch);
-    let parent_sum = store.sum(id);
+    hash_batch(space, store, store.sum(id), batch);
+    prefetch_slots(store, batch);
+    failed
+}
+
+/// Fill `batch.hashes` with the key sums of the successors of `space.cur`, whose key sum
+/// is `parent_sum` (`store` supplies the key only: [`Store::keys_only`] will do).
+#[inline(always)]
+pub(super) fn hash_batch(space: &Space<'_>, store: &Store, parent_sum: u64, batch: &mut Batch) {
     for i in 0..batch.len() {
         if let Some((succ, st)) = batch.get(i) {
             let sum = if batch.is_local(i) {
@@ -265,21 +278,25 @@ fn generate(space: &mut Space<'_>, store: &Store, id: u32, batch: &mut Batch) ->
             batch.hashes.push(sum);
         }
     }
-    // All in one loop, so that the misses overlap.
-    for i in 0..batch.len() {
-        if let (Some((succ, _)), Some(&sum)) = (batch.get(i), batch.hashes.get(i)) {
+}
+
+/// Prefetch the table slots the insertion of `batch` reads first, all in one loop so
+/// that the misses overlap.
+#[inline(always)]
+pub(super) fn prefetch_slots<B: Successors>(store: &Store, batch: &B) {
+    for i in 0..batch.count() {
+        if let Some((succ, sum)) = batch.key(i) {
             store.prefetch_slot(store.finish(sum, succ.k));
         }
     }
-    failed
 }
 
 /// Prefetch the stored rows the insertion of `batch` will compare first. It reads the
 /// successors' table slots, so it pays off some time after [`generate`] prefetched those.
 #[inline(always)]
-fn prefetch_rows(store: &Store, batch: &Batch) {
-    for i in 0..batch.len() {
-        if let (Some((succ, _)), Some(&sum)) = (batch.get(i), batch.hashes.get(i)) {
+pub(super) fn prefetch_rows<B: Successors>(store: &Store, batch: &B) {
+    for i in 0..batch.count() {
+        if let Some((succ, sum)) = batch.key(i) {
             store.prefetch_row(store.finish(sum, succ.k));
         }
     }
@@ -288,7 +305,12 @@ fn prefetch_rows(store: &Store, batch: &Batch) {
 /// The successors of `id` generated into `batch` for insertion right away: slots and rows
 /// prefetched back to back (nothing was generated ahead to hide them behind).
 #[inline(always)]
-fn generate_now(space: &mut Space<'_>, store: &Store, id: u32, mut batch: Batch) -> Generated {
+pub(super) fn generate_now(
+    space: &mut Space<'_>,
+    store: &Store,
+    id: u32,
+    mut batch: Batch,
+) -> Generated {
     let failed = generate(space, store, id, &mut batch);
     prefetch_rows(store, &batch);
     Generated {
@@ -309,7 +331,15 @@ fn expand_into(
     open_len: usize,
 ) -> Result<Option<u32>, Limit> {
     let gen = generate_now(&mut s.space, &s.store, id, std::mem::take(&mut s.batch));
-    let result = insert_batch(s, g, &gen, goal_on_generation, out, open_len);
+    let result = insert_batch(
+        s,
+        g,
+        (id, gen.failed),
+        &gen.batch,
+        goal_on_generation,
+        out,
+        open_len,
+    );
     s.batch = gen.batch;
     result
 }
@@ -318,20 +348,15 @@ fn expand_into(
 /// appending the new states to `out`. Returns a goal id if one was generated and
 /// `goal_on_generation`.
 #[inline(always)]
-fn insert_batch(
+pub(super) fn insert_batch<B: Successors>(
     s: &mut Search<'_, '_>,
     g: &Grounded,
-    gen: &Generated,
+    (id, failed): (u32, u64),
+    batch: &B,
     goal_on_generation: bool,
     out: &mut Vec<u32>,
     open_len: usize,
 ) -> Result<Option<u32>, Limit> {
-    let Generated {
-        of: id,
-        failed,
-        batch,
-    } = gen;
-    let id = *id;
     let depth = s.nodes.get(id as usize).map_or(0, |n| n.g);
     s.stats.expanded += 1;
     let mut goal = None;
@@ -340,12 +365,13 @@ fn insert_batch(
         store,
         nodes,
         stats,
+        tmp,
         ..
     } = s;
     let limit = s.opts.memory_limit;
-    stats.generated += batch.len() as u64;
-    for (i, &h) in batch.hashes.iter().enumerate() {
-        let Some((succ, st)) = batch.get(i) else {
+    stats.generated += batch.count() as u64;
+    for i in 0..batch.count() {
+        let (Some((succ, h)), Some(st)) = (batch.key(i), batch.state(i, tmp)) else {
             break;
         };
         // State ids are u32: the id space is a memory limit too.
@@ -462,7 +488,15 @@ fn blind(s: &mut Search<'_, '_>, g: &Grounded, init: u32, dfs: bool) -> Result<u
             if let Some(next) = ahead.front() {
                 prefetch_rows(&s.store, &next.batch);
             }
-            let expanded = insert_batch(s, g, &gen, true, &mut succ, open_len);
+            let expanded = insert_batch(
+                s,
+                g,
+                (gen.of, gen.failed),
+                &gen.batch,
+                true,
+                &mut succ,
+                open_len,
+            );
             spare.push(gen.batch);
             expanded
         };

@@ -219,6 +219,109 @@ impl Batch {
     }
 }
 
+/// A [`Batch`] written as differences from its parent, to move it to another thread cheaply:
+/// per successor, the places (atom words, then fluents, numbered as in a stored row) whose
+/// bits differ from the parent's, with the new bits, and the key sums. Read through
+/// [`Rebuild`], it is the batch it was made from.
+#[derive(Default)]
+pub struct Diffs {
+    succ: Vec<Successor>,
+    hashes: Vec<u64>,
+    /// One past each successor's last entry of `words`.
+    ends: Vec<u32>,
+    words: Vec<(u32, u64)>,
+}
+
+impl Batch {
+    /// Write this batch, whose successors have parent `parent`, into `out` as differences.
+    pub fn diff_into(&self, parent: &State, out: &mut Diffs) {
+        out.succ.clone_from(&self.succ);
+        out.hashes.clone_from(&self.hashes);
+        out.ends.clear();
+        out.words.clear();
+        let base = parent.atoms.len();
+        for st in self.states.iter().take(self.succ.len()) {
+            for (j, (&a, &b)) in parent.atoms.iter().zip(&st.atoms).enumerate() {
+                if a != b {
+                    out.words.push((j as u32, b));
+                }
+            }
+            for (i, (&a, &b)) in parent.fluents.iter().zip(&st.fluents).enumerate() {
+                if a.to_bits() != b.to_bits() {
+                    out.words.push(((base + i) as u32, b.to_bits()));
+                }
+            }
+            out.ends.push(out.words.len() as u32);
+        }
+    }
+}
+
+/// The successors of one expansion as insertion reads them: in generation order, each with
+/// its key sum, and its state (which a source that does not keep whole states builds in a
+/// buffer of the caller's).
+pub trait Successors {
+    /// Number of successors.
+    fn count(&self) -> usize;
+    /// Successor `i` and its key sum.
+    fn key(&self, i: usize) -> Option<(Successor, u64)>;
+    /// The state of successor `i`, in `self` or built in `tmp` (shaped like the parent).
+    fn state<'a>(&'a self, i: usize, tmp: &'a mut State) -> Option<&'a State>;
+}
+
+impl Successors for Batch {
+    fn count(&self) -> usize {
+        self.len()
+    }
+
+    fn key(&self, i: usize) -> Option<(Successor, u64)> {
+        Some((*self.succ.get(i)?, *self.hashes.get(i)?))
+    }
+
+    fn state<'a>(&'a self, i: usize, _: &'a mut State) -> Option<&'a State> {
+        self.states.get(i).filter(|_| i < self.succ.len())
+    }
+}
+
+/// A [`Diffs`] with its parent: each successor's state is the parent with the differences
+/// written over it, bit for bit the state it was made from.
+pub struct Rebuild<'a> {
+    /// The differences.
+    pub diffs: &'a Diffs,
+    /// The parent they were taken from.
+    pub parent: &'a State,
+}
+
+impl Successors for Rebuild<'_> {
+    fn count(&self) -> usize {
+        self.diffs.succ.len()
+    }
+
+    fn key(&self, i: usize) -> Option<(Successor, u64)> {
+        Some((*self.diffs.succ.get(i)?, *self.diffs.hashes.get(i)?))
+    }
+
+    fn state<'a>(&'a self, i: usize, tmp: &'a mut State) -> Option<&'a State> {
+        let end = *self.diffs.ends.get(i)? as usize;
+        let start = match i {
+            0 => 0,
+            _ => *self.diffs.ends.get(i - 1)? as usize,
+        };
+        copy_state(tmp, self.parent);
+        let base = self.parent.atoms.len();
+        for &(w, bits) in self.diffs.words.get(start..end)? {
+            let w = w as usize;
+            if w < base {
+                if let Some(a) = tmp.atoms.get_mut(w) {
+                    *a = bits;
+                }
+            } else if let Some(f) = tmp.fluents.get_mut(w - base) {
+                *f = f64::from_bits(bits);
+            }
+        }
+        Some(tmp)
+    }
+}
+
 /// Visited states, stored once each, with an open-addressing hash table over their keys.
 pub struct Store {
     atom_words: usize,
@@ -279,6 +382,24 @@ impl Store {
             sums: Vec::new(),
             table: vec![EMPTY; 1024],
             mask: 1023,
+        }
+    }
+
+    /// A store with the same key (atoms, ε, timed) and no states: what a thread that only
+    /// generates successors needs to compute their key sums ([`Store::key_sum_local`],
+    /// [`Store::key_sum_from`]), which depend on the key alone.
+    pub fn keys_only(&self) -> Store {
+        Store {
+            atom_words: self.atom_words,
+            fluents: self.fluents,
+            words: self.words,
+            inv_eps: self.inv_eps,
+            timed: self.timed,
+            data: Vec::new(),
+            ks: Vec::new(),
+            sums: Vec::new(),
+            table: vec![EMPTY; 1],
+            mask: 0,
         }
     }
 
@@ -513,6 +634,19 @@ impl Store {
                 return;
             }
             i = (i + 1) & self.mask;
+        }
+    }
+
+    /// Prefetch every cache line of stored state `id`'s row (a [`Store::load`] of it soon).
+    /// A hint only.
+    #[inline]
+    pub fn prefetch_state(&self, id: u32) {
+        let base = id as usize * self.words;
+        if let Some(row) = self.data.get(base..base + self.words) {
+            row.iter().step_by(8).for_each(prefetch);
+            if let Some(last) = row.last() {
+                prefetch(last);
+            }
         }
     }
 

@@ -499,6 +499,86 @@ fn same_input_same_plan() {
     }
 }
 
+/// BFS with helper threads ([`PlanOptions::threads`]) returns what BFS with one thread
+/// does: the same outcome and plan, and the same counts (expanded, generated, duplicates,
+/// failed successors, stored), on solved rows, on searches ended by the node and the
+/// memory limit, on exhausted spaces, and on the military reference (whose store is large
+/// enough for every prefetching path).
+#[test]
+fn parallel_bfs_is_sequential_bfs() {
+    let same = |pl: &Planner, o: &PlanOptions, what: &str| {
+        let one = pl.plan(o).unwrap_or_else(|e| panic!("{what}: {e}"));
+        for threads in [2, 3] {
+            let mut ot = o.clone();
+            ot.threads = threads;
+            let r = pl.plan(&ot).unwrap_or_else(|e| panic!("{what}: {e}"));
+            assert_eq!(r.outcome, one.outcome, "{what}, {threads} threads");
+            let counts = |r: &SearchResult| {
+                let s = &r.stats;
+                (
+                    s.expanded,
+                    s.generated,
+                    s.duplicates,
+                    s.failed_successors,
+                    s.stored,
+                    s.memory_bytes,
+                )
+            };
+            assert_eq!(counts(&r), counts(&one), "{what}, {threads} threads");
+        }
+        one
+    };
+    let rows = nyx_rows();
+    let pick = [
+        "car/p03",
+        "convoys/p02",
+        "descent/p02",
+        "cartpole/p01",
+        "linear-generator-processes/p01",
+    ];
+    for row in rows
+        .iter()
+        .filter(|r| r.search == "bfs" && pick.contains(&r.problem.as_str()))
+    {
+        let (dom, prob) = row.problem.split_once('/').unwrap_or_default();
+        let dir = benchmarks_dir().join(dom);
+        let (d, p) = load(&dir.join("domain.pddl"), &dir.join(format!("{prob}.pddl")));
+        let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+        let o = opts(row.delta, SearchKind::Bfs, HeuristicKind::Blind);
+        let r = same(&pl, &o, &row.problem);
+        assert!(
+            matches!(r.outcome, Outcome::Solved(_)),
+            "{}: {:?}",
+            row.problem,
+            r.outcome
+        );
+        let mut o = o.clone();
+        o.node_limit = Some(777);
+        same(&pl, &o, &format!("{} node limit", row.problem));
+        o.node_limit = None;
+        o.memory_limit = Some(3 << 20);
+        same(&pl, &o, &format!("{} memory limit", row.problem));
+    }
+    let (_, _, pl) = tiny("unreachable-domain", "unreachable-finite");
+    let r = same(
+        &pl,
+        &opts(1.0, SearchKind::Bfs, HeuristicKind::Blind),
+        "unreachable-finite",
+    );
+    assert_eq!(r.outcome, Outcome::Unsolvable);
+    let root = repo_root();
+    let (d, p) = load(
+        &root.join("domains/military/domain.pddl"),
+        &root.join("tests/data/military/reference.pddl"),
+    );
+    let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+    let mut o = opts(1.0, SearchKind::Bfs, HeuristicKind::Blind);
+    o.node_limit = Some(300_000);
+    let r = same(&pl, &o, "military reference");
+    assert_eq!(r.outcome, Outcome::LimitReached(Limit::Nodes));
+    assert_eq!(r.stats.expanded, 300_000);
+}
+
 /// Search time, expansions/s and plan length per benchmark row, beside Nyx's time: first
 /// with the per-row portfolio ([`our_config`]), then with the single robust configuration.
 #[test]

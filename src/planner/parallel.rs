@@ -1,0 +1,552 @@
+//! Breadth-first search with successor generation shared among threads
+//! ([`PlanOptions::threads`](super::PlanOptions::threads) > 1).
+//!
+//! One thread (the caller's, the *owner*) owns the store, the node table and the queue and
+//! does every insertion. The states at the front of the queue are handed out in *jobs* of
+//! up to [`CHUNK`] consecutive states (a copy of each, its time step and key sum) that any
+//! thread may claim and generate with its own [`Space`]; helpers claim from the front, the
+//! owner (while the batch it needs next is still being generated) from the back, so that
+//! they rarely want the same job. A helper returns each batch as differences from its
+//! parent ([`Diffs`]: a few words per successor rather than whole states, which are slow to
+//! move between cores), in the job's slot; the owner inserts the batches strictly in queue
+//! order, reading each state through [`Rebuild`].
+//!
+//! Invariant (what makes the result independent of the thread count and of timing): a
+//! state's batch is a pure function of the state and its time step ([`Space::expand`]:
+//! each engine's memo is exact, so which engine generated a batch, and what it generated
+//! before, changes nothing; a rebuilt state is bit for bit the generated one), and batches
+//! are counted and inserted in the order in which sequential BFS pops their states. So
+//! expansion order, ids, every count, every limit and the plan are those of
+//! [`super::search`]'s BFS with one thread. Jobs in flight hold at most [`DEPTH`] states'
+//! successors, outside the memory estimate like the sequential search's lookahead batches.
+//!
+//! If every helper has ended (they end when the search does, or by a panic), the owner
+//! generates what is missing itself.
+
+use super::search::{
+    generate_now, hash_batch, insert_batch, prefetch_rows, prefetch_slots, Generated, Search,
+};
+use super::space::{Batch, Diffs, Rebuild, Space, Store};
+use super::{Limit, PlanOptions};
+use crate::pddl::ground::{Grounded, State};
+use std::collections::VecDeque;
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Mutex, PoisonError};
+
+/// Most queued states handed out at once: enough that a helper rarely runs out of work
+/// while the owner inserts, few enough that the batches stay in cache.
+const DEPTH: usize = 64;
+
+/// States per job: taking and returning a job costs a few cache lines moved between
+/// cores, shared by this many expansions.
+const CHUNK: usize = 8;
+
+/// Queued states whose rows are prefetched before they are handed out.
+const ROW_AHEAD: usize = 4;
+
+/// Batches after the next one that the owner takes early when they are back, so that
+/// their table slots and rows are prefetched before their insertion.
+const COLLECT_AHEAD: usize = 2;
+
+/// One state of a job: its place in the queue order (`seq`), store id, time step, key sum
+/// and a copy of it; after generation, its batch as differences and the failed count.
+struct Item {
+    seq: u64,
+    id: u32,
+    k: u64,
+    sum: u64,
+    parent: State,
+    diffs: Diffs,
+    failed: u64,
+}
+
+impl Item {
+    fn rebuild(&self) -> Rebuild<'_> {
+        Rebuild {
+            diffs: &self.diffs,
+            parent: &self.parent,
+        }
+    }
+}
+
+/// Consecutive states of the queue, numbered in the order they were handed out.
+struct Job {
+    number: u64,
+    items: Vec<Item>,
+}
+
+/// Where a helper leaves a generated job (number modulo [`DEPTH`]: jobs in flight have
+/// distinct slots), on a cache line of its own.
+#[repr(align(128))]
+#[derive(Default)]
+struct Slot {
+    ready: AtomicBool,
+    done: Mutex<Option<Job>>,
+}
+
+/// Which job to claim.
+#[derive(Clone, Copy, PartialEq)]
+enum Pick {
+    /// The lowest unclaimed one.
+    First,
+    /// The lowest, only if it is this one.
+    Exactly(u64),
+    /// The highest.
+    Last,
+}
+
+/// What the threads share.
+struct Shared {
+    /// Unclaimed jobs, ascending numbers.
+    jobs: Mutex<VecDeque<Job>>,
+    /// How many jobs are unclaimed and the lowest unclaimed number (updated under the
+    /// lock, read without it), so that a thread looking for work, or for whether its
+    /// batch is taken, does not hold up the others by taking the lock.
+    unclaimed: AtomicUsize,
+    front: AtomicU64,
+    slots: Vec<Slot>,
+    /// Helpers still running.
+    helpers: AtomicUsize,
+    stop: AtomicBool,
+}
+
+impl Shared {
+    fn claim(&self, pick: Pick) -> Option<Job> {
+        if self.unclaimed.load(Ordering::Acquire) == 0 {
+            return None;
+        }
+        if let Pick::Exactly(n) = pick {
+            if self.front.load(Ordering::Acquire) != n {
+                return None;
+            }
+        }
+        let mut jobs = self.jobs.lock().unwrap_or_else(PoisonError::into_inner);
+        let job = match pick {
+            Pick::First => jobs.pop_front(),
+            Pick::Exactly(n) if jobs.front().is_some_and(|j| j.number == n) => jobs.pop_front(),
+            Pick::Exactly(_) => None,
+            Pick::Last => jobs.pop_back(),
+        };
+        self.publish(&jobs);
+        job
+    }
+
+    /// Update the lock-free view after a change to `jobs` (called with the lock held).
+    fn publish(&self, jobs: &VecDeque<Job>) {
+        self.unclaimed.store(jobs.len(), Ordering::Release);
+        if let Some(j) = jobs.front() {
+            self.front.store(j.number, Ordering::Release);
+        }
+    }
+
+    fn slot(&self, number: u64) -> Option<&Slot> {
+        self.slots.get((number % DEPTH as u64) as usize)
+    }
+
+    /// Leave a generated job in its slot.
+    fn deliver(&self, job: Job) {
+        if let Some(slot) = self.slot(job.number) {
+            *slot.done.lock().unwrap_or_else(PoisonError::into_inner) = Some(job);
+            slot.ready.store(true, Ordering::Release);
+        }
+    }
+
+    /// Take generated job `number` from its slot, if it is there.
+    fn collect(&self, number: u64) -> Option<Job> {
+        let slot = self.slot(number)?;
+        if !slot.ready.load(Ordering::Acquire) {
+            return None;
+        }
+        let mut done = slot.done.lock().unwrap_or_else(PoisonError::into_inner);
+        if done.as_ref().is_some_and(|j| j.number == number) {
+            slot.ready.store(false, Ordering::Release);
+            done.take()
+        } else {
+            None
+        }
+    }
+}
+
+/// Generate `item` into `batch` with `space` (`keys` supplies the key for the key sums);
+/// returns how many successors failed.
+fn generate_item(space: &mut Space<'_>, keys: &Store, item: &mut Item, batch: &mut Batch) -> u64 {
+    std::mem::swap(&mut space.cur, &mut item.parent);
+    batch.clear();
+    let failed = space.expand(item.k, batch);
+    hash_batch(space, keys, item.sum, batch);
+    std::mem::swap(&mut space.cur, &mut item.parent);
+    failed
+}
+
+/// Counts a helper out when it ends, however it ends.
+struct Running<'a>(&'a AtomicUsize);
+
+impl Drop for Running<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::AcqRel);
+    }
+}
+
+/// A helper thread: claim and generate jobs until the search stops.
+fn helper(g: &Grounded, opts: &PlanOptions, keys: &Store, shared: &Shared) {
+    let _running = Running(&shared.helpers);
+    let mut space = Space::new(g, opts.delta, opts.max_cascade_rounds, opts.horizon);
+    let mut batch = Batch::default();
+    let mut idle = 0u32;
+    while !shared.stop.load(Ordering::Acquire) {
+        match shared.claim(Pick::First) {
+            Some(mut job) => {
+                idle = 0;
+                for item in &mut job.items {
+                    item.failed = generate_item(&mut space, keys, item, &mut batch);
+                    batch.diff_into(&item.parent, &mut item.diffs);
+                }
+                shared.deliver(job);
+            }
+            None => {
+                idle = idle.saturating_add(1);
+                if idle < 256 {
+                    std::hint::spin_loop();
+                } else {
+                    std::thread::yield_now();
+                }
+            }
+        }
+    }
+}
+
+/// BFS with `threads - 1` helper threads (see the module documentation).
+pub(super) fn bfs(
+    s: &mut Search<'_, '_>,
+    g: &Grounded,
+    init: u32,
+    threads: usize,
+) -> Result<u32, Option<Limit>> {
+    let keys = s.store.keys_only();
+    let helpers = threads.saturating_sub(1);
+    let shared = Shared {
+        jobs: Mutex::new(VecDeque::new()),
+        unclaimed: AtomicUsize::new(0),
+        front: AtomicU64::new(0),
+        slots: (0..DEPTH).map(|_| Slot::default()).collect(),
+        helpers: AtomicUsize::new(helpers),
+        stop: AtomicBool::new(false),
+    };
+    let opts = s.opts;
+    std::thread::scope(|scope| {
+        for _ in 0..helpers {
+            let (keys, shared) = (&keys, &shared);
+            scope.spawn(move || helper(g, opts, keys, shared));
+        }
+        let result = owner(s, g, init, &keys, &shared);
+        shared.stop.store(true, Ordering::Release);
+        result
+    })
+}
+
+/// A batch waiting for insertion: generated here, or by a helper (as differences).
+enum Ready {
+    Here(Generated),
+    Helper(Item),
+}
+
+/// A batch waiting for insertion, and whether its rows were prefetched.
+struct Waiting {
+    ready: Ready,
+    rows: bool,
+}
+
+impl Waiting {
+    /// A waiting batch, with its table slots prefetched.
+    fn new(ready: Ready, store: &Store) -> Waiting {
+        let w = Waiting { ready, rows: false };
+        w.prefetch(store, false);
+        w
+    }
+
+    /// Prefetch the table slots or (`rows`) the stored rows its insertion reads first.
+    fn prefetch(&self, store: &Store, rows: bool) {
+        match (&self.ready, rows) {
+            (Ready::Here(gen), false) => prefetch_slots(store, &gen.batch),
+            (Ready::Here(gen), true) => prefetch_rows(store, &gen.batch),
+            (Ready::Helper(item), false) => prefetch_slots(store, &item.rebuild()),
+            (Ready::Helper(item), true) => prefetch_rows(store, &item.rebuild()),
+        }
+    }
+}
+
+/// A job handed out and not yet back: its number, first seq and size.
+#[derive(Clone, Copy)]
+struct Out {
+    number: u64,
+    first: u64,
+    len: usize,
+}
+
+/// The owner's side: the queue, the jobs out, the batches back, and buffers to reuse.
+struct Owner {
+    queue: VecDeque<u32>,
+    /// Jobs exist for `queue[..submitted]`, seqs `want..want + submitted`.
+    submitted: usize,
+    want: u64,
+    jobs_made: u64,
+    out: VecDeque<Out>,
+    /// `waiting[j]` holds the batch of seq `want + j` once the owner has it.
+    waiting: VecDeque<Option<Waiting>>,
+    batches: Vec<Batch>,
+    states: Vec<State>,
+    diffs: Vec<Diffs>,
+    item_lists: Vec<Vec<Item>>,
+}
+
+impl Owner {
+    /// An item for stored state `id` at queue position `seq`.
+    fn item(&mut self, g: &Grounded, store: &Store, seq: u64, id: u32) -> Item {
+        let mut parent = self.states.pop().unwrap_or_else(|| g.init.clone());
+        store.load(id, &mut parent);
+        Item {
+            seq,
+            id,
+            k: store.k(id),
+            sum: store.sum(id),
+            parent,
+            diffs: self.diffs.pop().unwrap_or_default(),
+            failed: 0,
+        }
+    }
+
+    /// Hand out the front of the queue: whole jobs while there is room, a smaller one
+    /// only when nothing is out (so that the queue's last states are not held back).
+    fn hand_out(&mut self, g: &Grounded, store: &Store, shared: &Shared) {
+        let mut made = Vec::new();
+        loop {
+            let left = self.queue.len() - self.submitted.min(self.queue.len());
+            let room = DEPTH.saturating_sub(self.submitted);
+            let len = CHUNK.min(left).min(room);
+            if len == 0 || (len < CHUNK && self.submitted > 0) {
+                break;
+            }
+            let mut items = self.item_lists.pop().unwrap_or_default();
+            let first = self.want + self.submitted as u64;
+            for j in 0..len {
+                let pos = self.submitted + j;
+                if let Some(&ahead) = self.queue.get(pos + ROW_AHEAD) {
+                    store.prefetch_state(ahead);
+                }
+                if let Some(&id) = self.queue.get(pos) {
+                    items.push(self.item(g, store, first + j as u64, id));
+                }
+            }
+            self.submitted += len;
+            self.waiting.extend((0..len).map(|_| None));
+            self.out.push_back(Out {
+                number: self.jobs_made,
+                first,
+                len,
+            });
+            made.push(Job {
+                number: self.jobs_made,
+                items,
+            });
+            self.jobs_made += 1;
+        }
+        if !made.is_empty() {
+            let mut jobs = shared.jobs.lock().unwrap_or_else(PoisonError::into_inner);
+            jobs.extend(made);
+            shared.publish(&jobs);
+        }
+    }
+
+    /// File the batches of a job that is back (or was generated here) and forget it as out.
+    fn file(
+        &mut self,
+        store: &Store,
+        number: u64,
+        mut items: Vec<Item>,
+        here: Option<Vec<Generated>>,
+    ) {
+        self.out.retain(|o| o.number != number);
+        match here {
+            Some(gens) => {
+                for (item, gen) in items.drain(..).zip(gens) {
+                    let j = item.seq.wrapping_sub(self.want) as usize;
+                    self.states.push(item.parent);
+                    self.diffs.push(item.diffs);
+                    if let Some(w) = self.waiting.get_mut(j) {
+                        *w = Some(Waiting::new(Ready::Here(gen), store));
+                    }
+                }
+            }
+            None => {
+                for item in items.drain(..) {
+                    let j = item.seq.wrapping_sub(self.want) as usize;
+                    if let Some(w) = self.waiting.get_mut(j) {
+                        *w = Some(Waiting::new(Ready::Helper(item), store));
+                    }
+                }
+            }
+        }
+        self.item_lists.push(items);
+    }
+
+    /// Take the jobs that are back and cover the next batches.
+    fn collect(&mut self, store: &Store, shared: &Shared) {
+        let horizon = self.want + 1 + COLLECT_AHEAD as u64;
+        // Jobs cover consecutive seqs, so at most this many start below the horizon.
+        let mut due = [u64::MAX; 1 + COLLECT_AHEAD];
+        for (d, o) in due
+            .iter_mut()
+            .zip(self.out.iter().filter(|o| o.first < horizon))
+        {
+            *d = o.number;
+        }
+        for number in due.into_iter().filter(|&n| n != u64::MAX) {
+            if let Some(job) = shared.collect(number) {
+                self.file(store, job.number, job.items, None);
+            }
+        }
+    }
+
+    /// The job out that holds seq `seq`.
+    fn job_of(&self, seq: u64) -> Option<u64> {
+        self.out
+            .iter()
+            .find(|o| o.first <= seq && seq < o.first + o.len as u64)
+            .map(|o| o.number)
+    }
+}
+
+/// The owner's loop: sequential BFS whose batches come from jobs.
+fn owner(
+    s: &mut Search<'_, '_>,
+    g: &Grounded,
+    init: u32,
+    keys: &Store,
+    shared: &Shared,
+) -> Result<u32, Option<Limit>> {
+    let mut o = Owner {
+        queue: VecDeque::from([init]),
+        submitted: 0,
+        want: 0,
+        jobs_made: 0,
+        out: VecDeque::new(),
+        waiting: VecDeque::new(),
+        batches: Vec::new(),
+        states: Vec::new(),
+        diffs: Vec::new(),
+        item_lists: Vec::new(),
+    };
+    let mut succ = Vec::new();
+    loop {
+        o.hand_out(g, &s.store, shared);
+        let Some(id) = o.queue.pop_front() else {
+            return Err(None);
+        };
+        if let Some(l) = s.check_limits() {
+            return Err(Some(l));
+        }
+        succ.clear();
+        if !s.fits(o.queue.len(), o.queue.capacity()) {
+            return Err(Some(Limit::Memory));
+        }
+        let open_len = o.queue.capacity();
+        // Wait for this state's batch, generating meanwhile: its job if nobody has taken
+        // it, else the last job.
+        loop {
+            o.collect(&s.store, shared);
+            if o.waiting.front().is_some_and(Option::is_some) {
+                break;
+            }
+            let mine = o.job_of(o.want);
+            let job = mine
+                .and_then(|n| shared.claim(Pick::Exactly(n)))
+                .or_else(|| shared.claim(Pick::Last));
+            match job {
+                Some(mut job) => {
+                    let mut gens = Vec::with_capacity(job.items.len());
+                    for item in &mut job.items {
+                        let mut batch = o.batches.pop().unwrap_or_default();
+                        let failed = generate_item(&mut s.space, keys, item, &mut batch);
+                        gens.push(Generated {
+                            of: item.id,
+                            failed,
+                            batch,
+                        });
+                    }
+                    o.file(&s.store, job.number, job.items, Some(gens));
+                }
+                // A helper that ended may have taken this state's job with it: then its
+                // batch is made here.
+                None if shared.helpers.load(Ordering::Acquire) == 0 => {
+                    let batch = o.batches.pop().unwrap_or_default();
+                    let gen = generate_now(&mut s.space, &s.store, id, batch);
+                    if let Some(w) = o.waiting.front_mut() {
+                        *w = Some(Waiting::new(Ready::Here(gen), &s.store));
+                    }
+                }
+                None => std::hint::spin_loop(),
+            }
+        }
+        let Some(Some(w)) = o.waiting.pop_front() else {
+            return Err(None);
+        };
+        o.want += 1;
+        o.submitted = o.submitted.saturating_sub(1);
+        if !w.rows {
+            w.prefetch(&s.store, true);
+        }
+        if let Some(Some(next)) = o.waiting.front_mut() {
+            next.prefetch(&s.store, true);
+            next.rows = true;
+        }
+        // Jobs follow the queue, so the batch is `id`'s; were it not, generating it here
+        // would still be correct.
+        let expanded = match w.ready {
+            Ready::Here(gen) if gen.of == id => {
+                let r = insert_batch(
+                    s,
+                    g,
+                    (id, gen.failed),
+                    &gen.batch,
+                    true,
+                    &mut succ,
+                    open_len,
+                );
+                o.batches.push(gen.batch);
+                r
+            }
+            Ready::Helper(item) if item.id == id => {
+                let r = insert_batch(
+                    s,
+                    g,
+                    (id, item.failed),
+                    &item.rebuild(),
+                    true,
+                    &mut succ,
+                    open_len,
+                );
+                o.states.push(item.parent);
+                o.diffs.push(item.diffs);
+                r
+            }
+            _ => {
+                let gen = generate_now(&mut s.space, &s.store, id, Batch::default());
+                insert_batch(
+                    s,
+                    g,
+                    (id, gen.failed),
+                    &gen.batch,
+                    true,
+                    &mut succ,
+                    open_len,
+                )
+            }
+        };
+        match expanded {
+            Ok(Some(goal)) => return Ok(goal),
+            Ok(None) => {}
+            Err(l) => return Err(Some(l)),
+        }
+        o.queue.extend(succ.iter());
+    }
+}
