@@ -20,8 +20,8 @@
 //! why the others provably change nothing) and returns the same state as a full cascade.
 //!
 //! [`Engine::applicable`] lists the applicable actions of a state, remembering every
-//! action's numeric part between calls and recomputing only those whose inputs changed
-//! (see [`Applicability`] for why that is exact); it lists what [`Engine::action_holds`]
+//! action's numeric part by the bits of what it reads and computing it only for inputs it
+//! has not seen (see [`Applicability`] for why that is exact); it lists what [`Engine::action_holds`]
 //! accepts, which `cross_check` tests too. Each operator owns the register files of its
 //! programs, so that the constants are written once, not on every run.
 
@@ -591,39 +591,118 @@ impl Wakes {
     }
 }
 
-/// Incremental applicability: the value of every action's *numeric part* (its comparisons
-/// and complex sub-conditions) is remembered for the last state [`Engine::applicable`] was
-/// asked about, and recomputed only for the actions that read an atom or fluent whose bits
-/// changed since (the atom literals are re-tested every time: one mask test per word).
+/// Remembered applicability: the value of every action's *numeric part* (its comparisons
+/// and complex sub-conditions) is kept in a cache keyed by the bits of what it reads, so
+/// that it is computed once per distinct input rather than once per state (the atom
+/// literals are tested every time: one mask test per word).
 ///
-/// Why this is exact: the numeric part is a pure function of the atoms and fluents it reads
-/// (its footprint: the fluents its program loads, the atoms and fluents of its complex
-/// parts). A remembered value stays valid while none of those changed, compared bit for
-/// bit, which is stricter than value equality. Invalidation accumulates, so a value is
-/// valid for the state it was computed on and every later one until its footprint moves.
-/// Consecutive expansions are often close (siblings or cousins in the search tree): an
-/// aircraft's 21 military actions are re-tested only when that aircraft's fluents changed,
-/// and in the reference BFS 38% of the numeric parts the atom test lets through are
-/// remembered rather than recomputed.
+/// Actions whose numeric parts read the same atoms and fluents (their *footprint*) form a
+/// group (at most 64 actions, one bit each); a group's cache is a direct-mapped table of
+/// [`CACHE_ENTRIES`] entries, each a key (the footprint's fluent bit patterns, then its
+/// atoms packed 64 to a word), a mask of the members whose value is known for that key and
+/// a mask of their values. A state looks its key up once per group (when the first member
+/// passes its atom test); a different key in the entry is replaced, forgetting what was
+/// known.
+///
+/// Why this is exact: a numeric part is a pure function of its footprint, so its value
+/// for a key is its value in every state with that key (bit for bit, which is stricter
+/// than value equality). A cache hit returns what computing would, and what is cached
+/// (and evicted) changes only how often it is computed.
+///
+/// In the military domain an aircraft's 8 moves read its position and fuel, its 12 strikes
+/// its position and missiles: BFS meets the same few hundred keys again and again.
 struct Applicability {
-    /// The state the remembered values are for (`None` before the first call).
-    last: Option<State>,
-    /// Per action: whether its numeric part is remembered (bit set), and its value.
+    /// Per action: its group and its bit in the group's masks (`u32::MAX` if the action has
+    /// no numeric part).
+    member: Vec<(u32, u64)>,
+    groups: Vec<Group>,
+    /// Counts the states asked about; a group whose `at` equals it has found its entry.
+    stamp: u64,
+}
+
+/// Entries of a group's cache (a power of two).
+const CACHE_ENTRIES: usize = 1024;
+
+/// The cache of one group of actions with the same footprint ([`Applicability`]).
+struct Group {
+    fluents: Vec<u32>,
+    atoms: Vec<u32>,
+    /// Key words per entry.
+    width: usize,
+    keys: Vec<u64>,
     known: Vec<u64>,
     value: Vec<u64>,
-    /// Per atom and per fluent: the actions whose numeric part reads it, as (word of
-    /// `known`, bits) pairs, so that forgetting them is one mask per word.
-    by_atom: Vec<Vec<(u32, u64)>>,
-    by_fluent: Vec<Vec<(u32, u64)>>,
-    /// Whether any numeric part reads an atom (if not, atom changes need no look-up).
-    reads_atoms: bool,
+    /// The state (stamp) whose entry `entry` is, and the key being looked up.
+    at: u64,
+    entry: usize,
+    key: Vec<u64>,
+}
+
+impl Group {
+    fn new(fluents: Vec<u32>, atoms: Vec<u32>) -> Group {
+        let width = fluents.len() + atoms.len().div_ceil(64);
+        Group {
+            fluents,
+            atoms,
+            width,
+            keys: Vec::new(),
+            known: Vec::new(),
+            value: Vec::new(),
+            at: 0,
+            entry: 0,
+            key: vec![0; width],
+        }
+    }
+
+    /// Find (or claim) the entry for `s`'s key. The table is made on first use (most
+    /// searches of the agent are short and touch few groups).
+    fn find(&mut self, s: &State, stamp: u64) {
+        if self.known.is_empty() {
+            self.keys = vec![0; self.width * CACHE_ENTRIES];
+            self.known = vec![0; CACHE_ENTRIES];
+            self.value = vec![0; CACHE_ENTRIES];
+        }
+        self.key.fill(0);
+        let nf = self.fluents.len();
+        for (k, &f) in self.key.iter_mut().zip(&self.fluents) {
+            *k = s.fluent(f).to_bits();
+        }
+        for (j, &a) in self.atoms.iter().enumerate() {
+            if s.atom(a) {
+                if let Some(k) = self.key.get_mut(nf + j / 64) {
+                    *k |= 1 << (j % 64);
+                }
+            }
+        }
+        let mut h = 0x243f_6a88_85a3_08d3u64;
+        for &k in &self.key {
+            h = (h ^ k).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+            h ^= h >> 29;
+        }
+        let e = (h as usize) & (CACHE_ENTRIES - 1);
+        let range = e * self.width..(e + 1) * self.width;
+        if let Some(stored) = self.keys.get_mut(range) {
+            if stored != self.key.as_slice() {
+                stored.copy_from_slice(&self.key);
+                if let Some(k) = self.known.get_mut(e) {
+                    *k = 0;
+                }
+            }
+        }
+        self.at = stamp;
+        self.entry = e;
+    }
 }
 
 impl Applicability {
     fn new(g: &Grounded, actions: &[COp]) -> Applicability {
-        let mut by_atom: Vec<Vec<u32>> = vec![Vec::new(); g.atoms.len()];
-        let mut by_fluent: Vec<Vec<u32>> = vec![Vec::new(); g.init.fluents.len()];
+        // Footprint → members, in a deterministic order.
+        let mut by_footprint: std::collections::BTreeMap<(Vec<u32>, Vec<u32>), Vec<u32>> =
+            std::collections::BTreeMap::new();
         for (i, op) in actions.iter().enumerate() {
+            if op.pre.cmps.is_empty() && op.pre.complex.is_empty() {
+                continue;
+            }
             let mut fp = Footprint::default();
             prog_fluents(&op.pre_prog, &mut fp.reads_fluents);
             for &n in &op.pre.complex {
@@ -633,86 +712,61 @@ impl Applicability {
                 v.sort_unstable();
                 v.dedup();
             }
-            for &a in &fp.reads_atoms {
-                if let Some(v) = by_atom.get_mut(a as usize) {
-                    v.push(i as u32);
+            by_footprint
+                .entry((fp.reads_fluents, fp.reads_atoms))
+                .or_default()
+                .push(i as u32);
+        }
+        let mut member = vec![(u32::MAX, 0u64); actions.len()];
+        let mut groups = Vec::new();
+        for ((fluents, atoms), list) in by_footprint {
+            for chunk in list.chunks(64) {
+                let gi = groups.len() as u32;
+                for (bit, &i) in chunk.iter().enumerate() {
+                    if let Some(m) = member.get_mut(i as usize) {
+                        *m = (gi, 1u64 << bit);
+                    }
                 }
-            }
-            for &f in &fp.reads_fluents {
-                if let Some(v) = by_fluent.get_mut(f as usize) {
-                    v.push(i as u32);
-                }
+                groups.push(Group::new(fluents.clone(), atoms.clone()));
             }
         }
-        let words = actions.len().div_ceil(64);
-        // Action lists are ascending, so equal words are adjacent.
-        let masks = |lists: Vec<Vec<u32>>| -> Vec<Vec<(u32, u64)>> {
-            lists
-                .into_iter()
-                .map(|list| {
-                    let mut out: Vec<(u32, u64)> = Vec::new();
-                    for i in list {
-                        let (w, bit) = (i / 64, 1u64 << (i % 64));
-                        match out.last_mut() {
-                            Some((lw, m)) if *lw == w => *m |= bit,
-                            _ => out.push((w, bit)),
-                        }
-                    }
-                    out
-                })
-                .collect()
-        };
         Applicability {
-            last: None,
-            known: vec![0; words],
-            value: vec![0; words],
-            reads_atoms: by_atom.iter().any(|v| !v.is_empty()),
-            by_atom: masks(by_atom),
-            by_fluent: masks(by_fluent),
+            member,
+            groups,
+            stamp: 0,
         }
     }
 
-    fn forget(known: &mut [u64], actions: &[(u32, u64)]) {
-        for &(w, m) in actions {
-            if let Some(k) = known.get_mut(w as usize) {
-                *k &= !m;
-            }
+    /// What is known of action `i`'s numeric part in `s` (`stamp` names `s`): `Some(value)`
+    /// or `None` (then [`Applicability::learn`] it).
+    #[inline]
+    fn lookup(&mut self, i: usize, s: &State) -> Option<bool> {
+        let &(gi, bit) = self.member.get(i)?;
+        let group = self.groups.get_mut(gi as usize)?;
+        if group.at != self.stamp {
+            group.find(s, self.stamp);
         }
+        let e = group.entry;
+        let known = group.known.get(e).copied().unwrap_or(0);
+        if known & bit == 0 {
+            return None;
+        }
+        Some(group.value.get(e).copied().unwrap_or(0) & bit != 0)
     }
 
-    /// Forget the values whose footprint differs between the last state and `s`, and make
-    /// `s` the last state.
-    fn moved_to(&mut self, s: &State) {
-        let Some(last) = self.last.as_mut() else {
-            self.known.fill(0);
-            self.last = Some(s.clone());
+    /// Record the value of action `i`'s numeric part for the key just looked up.
+    #[inline]
+    fn learn(&mut self, i: usize, ok: bool) {
+        let Some(&(gi, bit)) = self.member.get(i) else {
             return;
         };
-        if last.atoms.len() != s.atoms.len() || last.fluents.len() != s.fluents.len() {
-            self.known.fill(0);
-            last.clone_from(s);
-            return;
-        }
-        if self.reads_atoms {
-            for (w, (&a, &b)) in last.atoms.iter().zip(&s.atoms).enumerate() {
-                let mut x = a ^ b;
-                while x != 0 {
-                    let atom = w * 64 + x.trailing_zeros() as usize;
-                    if let Some(v) = self.by_atom.get(atom) {
-                        Self::forget(&mut self.known, v);
-                    }
-                    x &= x - 1;
-                }
+        if let Some(group) = self.groups.get_mut(gi as usize) {
+            let e = group.entry;
+            if let (Some(k), Some(v)) = (group.known.get_mut(e), group.value.get_mut(e)) {
+                *k |= bit;
+                *v = if ok { *v | bit } else { *v & !bit };
             }
         }
-        for (f, (&a, &b)) in last.fluents.iter().zip(&s.fluents).enumerate() {
-            if a.to_bits() != b.to_bits() {
-                if let Some(v) = self.by_fluent.get(f) {
-                    Self::forget(&mut self.known, v);
-                }
-            }
-        }
-        copy_state(last, s);
     }
 }
 
@@ -800,7 +854,7 @@ pub struct Engine<'g> {
     wakes: Wakes,
     /// Bitset of the events the running cascade must check.
     dirty: Vec<u64>,
-    /// Numeric parts of the action preconditions, remembered between states.
+    /// Numeric parts of the action preconditions, remembered by their inputs.
     memo: Applicability,
     /// Per action, its precondition's atom test and whether it has a numeric part.
     guards: Vec<Guard>,
@@ -940,34 +994,25 @@ impl<'g> Engine<'g> {
     }
 
     /// The actions whose precondition holds in `s`, in index order, into `out`: the same
-    /// as [`Engine::action_holds`] on each, but numeric parts whose inputs did not change
-    /// since the previous call are not recomputed (see [`Applicability`]).
+    /// as [`Engine::action_holds`] on each, but a numeric part is not recomputed for
+    /// inputs whose value is remembered (see [`Applicability`]).
     pub fn applicable(&mut self, s: &State, out: &mut Vec<u32>) {
         out.clear();
-        self.memo.moved_to(s);
+        self.memo.stamp += 1;
         let mut actions = std::mem::take(&mut self.actions);
         for (i, (op, guard)) in actions.iter_mut().zip(&self.guards).enumerate() {
             if !guard.atoms_hold(op, s) {
                 continue;
             }
             if guard.numeric {
-                let (w, bit) = (i / 64, 1u64 << (i % 64));
-                let (Some(known), Some(value)) = (self.memo.known.get(w), self.memo.value.get(w))
-                else {
-                    continue;
-                };
-                let ok = if known & bit != 0 {
-                    value & bit != 0
-                } else {
-                    op.pre_prog.run_own(s, 0.0, &mut op.pre_regs);
-                    let ok = self.cond_with(&op.pre, s, &op.pre_regs);
-                    if let (Some(k), Some(v)) =
-                        (self.memo.known.get_mut(w), self.memo.value.get_mut(w))
-                    {
-                        *k |= bit;
-                        *v = if ok { *v | bit } else { *v & !bit };
+                let ok = match self.memo.lookup(i, s) {
+                    Some(ok) => ok,
+                    None => {
+                        op.pre_prog.run_own(s, 0.0, &mut op.pre_regs);
+                        let ok = self.cond_with(&op.pre, s, &op.pre_regs);
+                        self.memo.learn(i, ok);
+                        ok
                     }
-                    ok
                 };
                 if !ok {
                     continue;
