@@ -46,7 +46,7 @@ const ROW_AHEAD: usize = 4;
 
 /// Batches after the next one that the owner takes early when they are back, so that
 /// their table slots and rows are prefetched before their insertion.
-const COLLECT_AHEAD: usize = 2;
+const COLLECT_AHEAD: usize = 4;
 
 /// One state of a job: its place in the queue order (`seq`), store id, time step, key sum
 /// and a copy of it; after generation, its batch as differences and the failed count.
@@ -199,7 +199,7 @@ fn helper(g: &Grounded, opts: &PlanOptions, keys: &Store, shared: &Shared) {
                 idle = 0;
                 for item in &mut job.items {
                     item.failed = generate_item(&mut space, keys, item, &mut batch);
-                    batch.diff_into(&item.parent, &mut item.diffs);
+                    batch.diff_into(&item.parent, &mut item.diffs, |a| space.writes(a as usize));
                 }
                 shared.deliver(job);
             }
@@ -250,27 +250,33 @@ enum Ready {
     Helper(Item),
 }
 
-/// A batch waiting for insertion, and whether its rows were prefetched.
+/// A batch waiting for insertion, and how far its memory is prefetched: 0 its own data
+/// (differences from another core), 1 also its table slots, 2 also the stored rows those
+/// point to. Each stage reads what the one before prefetched, so they are spread over
+/// consecutive insertions.
 struct Waiting {
     ready: Ready,
-    rows: bool,
+    stage: u8,
 }
 
 impl Waiting {
-    /// A waiting batch, with its table slots prefetched.
-    fn new(ready: Ready, store: &Store) -> Waiting {
-        let w = Waiting { ready, rows: false };
-        w.prefetch(store, false);
-        w
+    fn new(ready: Ready) -> Waiting {
+        if let Ready::Helper(item) = &ready {
+            item.diffs.prefetch();
+        }
+        Waiting { ready, stage: 0 }
     }
 
-    /// Prefetch the table slots or (`rows`) the stored rows its insertion reads first.
-    fn prefetch(&self, store: &Store, rows: bool) {
-        match (&self.ready, rows) {
-            (Ready::Here(gen), false) => prefetch_slots(store, &gen.batch),
-            (Ready::Here(gen), true) => prefetch_rows(store, &gen.batch),
-            (Ready::Helper(item), false) => prefetch_slots(store, &item.rebuild()),
-            (Ready::Helper(item), true) => prefetch_rows(store, &item.rebuild()),
+    /// Prefetch the next stage, or every stage up to `upto`.
+    fn advance(&mut self, store: &Store, upto: u8) {
+        while self.stage < upto {
+            match (&self.ready, self.stage) {
+                (Ready::Here(gen), 0) => prefetch_slots(store, &gen.batch),
+                (Ready::Here(gen), _) => prefetch_rows(store, &gen.batch),
+                (Ready::Helper(item), 0) => prefetch_slots(store, &item.rebuild()),
+                (Ready::Helper(item), _) => prefetch_rows(store, &item.rebuild()),
+            }
+            self.stage += 1;
         }
     }
 }
@@ -358,13 +364,7 @@ impl Owner {
     }
 
     /// File the batches of a job that is back (or was generated here) and forget it as out.
-    fn file(
-        &mut self,
-        store: &Store,
-        number: u64,
-        mut items: Vec<Item>,
-        here: Option<Vec<Generated>>,
-    ) {
+    fn file(&mut self, number: u64, mut items: Vec<Item>, here: Option<Vec<Generated>>) {
         self.out.retain(|o| o.number != number);
         match here {
             Some(gens) => {
@@ -373,7 +373,7 @@ impl Owner {
                     self.states.push(item.parent);
                     self.diffs.push(item.diffs);
                     if let Some(w) = self.waiting.get_mut(j) {
-                        *w = Some(Waiting::new(Ready::Here(gen), store));
+                        *w = Some(Waiting::new(Ready::Here(gen)));
                     }
                 }
             }
@@ -381,7 +381,7 @@ impl Owner {
                 for item in items.drain(..) {
                     let j = item.seq.wrapping_sub(self.want) as usize;
                     if let Some(w) = self.waiting.get_mut(j) {
-                        *w = Some(Waiting::new(Ready::Helper(item), store));
+                        *w = Some(Waiting::new(Ready::Helper(item)));
                     }
                 }
             }
@@ -390,7 +390,7 @@ impl Owner {
     }
 
     /// Take the jobs that are back and cover the next batches.
-    fn collect(&mut self, store: &Store, shared: &Shared) {
+    fn collect(&mut self, shared: &Shared) {
         let horizon = self.want + 1 + COLLECT_AHEAD as u64;
         // Jobs cover consecutive seqs, so at most this many start below the horizon.
         let mut due = [u64::MAX; 1 + COLLECT_AHEAD];
@@ -402,7 +402,7 @@ impl Owner {
         }
         for number in due.into_iter().filter(|&n| n != u64::MAX) {
             if let Some(job) = shared.collect(number) {
-                self.file(store, job.number, job.items, None);
+                self.file(job.number, job.items, None);
             }
         }
     }
@@ -453,7 +453,7 @@ fn owner(
         // Wait for this state's batch, generating meanwhile: its job if nobody has taken
         // it, else the last job.
         loop {
-            o.collect(&s.store, shared);
+            o.collect(shared);
             if o.waiting.front().is_some_and(Option::is_some) {
                 break;
             }
@@ -473,7 +473,7 @@ fn owner(
                             batch,
                         });
                     }
-                    o.file(&s.store, job.number, job.items, Some(gens));
+                    o.file(job.number, job.items, Some(gens));
                 }
                 // A helper that ended may have taken this state's job with it: then its
                 // batch is made here.
@@ -481,7 +481,7 @@ fn owner(
                     let batch = o.batches.pop().unwrap_or_default();
                     let gen = generate_now(&mut s.space, &s.store, id, batch);
                     if let Some(w) = o.waiting.front_mut() {
-                        *w = Some(Waiting::new(Ready::Here(gen), &s.store));
+                        *w = Some(Waiting::new(Ready::Here(gen)));
                     }
                 }
                 None => std::hint::spin_loop(),
@@ -492,12 +492,12 @@ fn owner(
         };
         o.want += 1;
         o.submitted = o.submitted.saturating_sub(1);
-        if !w.rows {
-            w.prefetch(&s.store, true);
-        }
-        if let Some(Some(next)) = o.waiting.front_mut() {
-            next.prefetch(&s.store, true);
-            next.rows = true;
+        let mut w = w;
+        w.advance(&s.store, 2);
+        for (j, next) in o.waiting.iter_mut().take(2).enumerate() {
+            if let Some(next) = next {
+                next.advance(&s.store, 2 - j as u8);
+            }
         }
         // Jobs follow the queue, so the batch is `id`'s; were it not, generating it here
         // would still be correct.

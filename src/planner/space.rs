@@ -232,23 +232,72 @@ pub struct Diffs {
     words: Vec<(u32, u64)>,
 }
 
+impl Diffs {
+    /// Prefetch every cache line of the lists (a read of them soon, typically by another
+    /// thread than the one that wrote them). A hint only.
+    pub fn prefetch(&self) {
+        fn lines<T>(v: &[T]) {
+            let per_line = (64 / std::mem::size_of::<T>().max(1)).max(1);
+            v.iter().step_by(per_line).for_each(prefetch);
+            if let Some(last) = v.last() {
+                prefetch(last);
+            }
+        }
+        lines(&self.succ);
+        lines(&self.hashes);
+        lines(&self.ends);
+        lines(&self.words);
+    }
+}
+
 impl Batch {
     /// Write this batch, whose successors have parent `parent`, into `out` as differences.
-    pub fn diff_into(&self, parent: &State, out: &mut Diffs) {
+    /// A successor marked local ([`Batch::commit`]) is compared only where its action
+    /// writes (`writes`: the action's atom words and fluents, [`Space::writes`]), the
+    /// others everywhere.
+    pub fn diff_into<'w>(
+        &self,
+        parent: &State,
+        out: &mut Diffs,
+        writes: impl Fn(u32) -> (&'w [u32], &'w [u32]),
+    ) {
         out.succ.clone_from(&self.succ);
         out.hashes.clone_from(&self.hashes);
         out.ends.clear();
         out.words.clear();
         let base = parent.atoms.len();
-        for st in self.states.iter().take(self.succ.len()) {
-            for (j, (&a, &b)) in parent.atoms.iter().zip(&st.atoms).enumerate() {
-                if a != b {
-                    out.words.push((j as u32, b));
+        for (i, st) in self.states.iter().take(self.succ.len()).enumerate() {
+            match self.succ.get(i) {
+                Some(succ) if self.is_local(i) => {
+                    let (words, fluents) = writes(succ.action);
+                    for &j in words {
+                        let j = j as usize;
+                        if let (Some(&a), Some(&b)) = (parent.atoms.get(j), st.atoms.get(j)) {
+                            if a != b {
+                                out.words.push((j as u32, b));
+                            }
+                        }
+                    }
+                    for &f in fluents {
+                        let f = f as usize;
+                        if let (Some(&a), Some(&b)) = (parent.fluents.get(f), st.fluents.get(f)) {
+                            if a.to_bits() != b.to_bits() {
+                                out.words.push(((base + f) as u32, b.to_bits()));
+                            }
+                        }
+                    }
                 }
-            }
-            for (i, (&a, &b)) in parent.fluents.iter().zip(&st.fluents).enumerate() {
-                if a.to_bits() != b.to_bits() {
-                    out.words.push(((base + i) as u32, b.to_bits()));
+                _ => {
+                    for (j, (&a, &b)) in parent.atoms.iter().zip(&st.atoms).enumerate() {
+                        if a != b {
+                            out.words.push((j as u32, b));
+                        }
+                    }
+                    for (f, (&a, &b)) in parent.fluents.iter().zip(&st.fluents).enumerate() {
+                        if a.to_bits() != b.to_bits() {
+                            out.words.push(((base + f) as u32, b.to_bits()));
+                        }
+                    }
                 }
             }
             out.ends.push(out.words.len() as u32);
