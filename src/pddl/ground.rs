@@ -111,7 +111,14 @@ impl State {
     /// Bitwise equality (unlike `==`, an undefined `NaN` fluent equals itself), as used to
     /// detect that an event changed nothing.
     pub fn same_as(&self, other: &State) -> bool {
-        self.atoms == other.atoms
+        // Word by word rather than `==` on the vectors, which calls `memcmp` (a call and
+        // its set-up cost more than comparing the one or two words of a typical bitset).
+        self.atoms.len() == other.atoms.len()
+            && self
+                .atoms
+                .iter()
+                .zip(&other.atoms)
+                .fold(true, |eq, (a, b)| eq & (a == b))
             && self.fluents.len() == other.fluents.len()
             && self
                 .fluents

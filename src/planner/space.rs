@@ -630,7 +630,12 @@ impl Store {
         // Equal bits are equal keys; quantising only where they differ makes the common
         // exact duplicate a plain comparison (a fold without early exit, so that it
         // vectorises).
-        atoms == s.atoms.as_slice()
+        // (Word by word: `==` on the slices calls `memcmp`, dearer than one or two words.)
+        atoms.len() == s.atoms.len()
+            && atoms
+                .iter()
+                .zip(&s.atoms)
+                .fold(true, |eq, (a, b)| eq & (a == b))
             && (fluents
                 .iter()
                 .zip(&s.fluents)
