@@ -369,8 +369,19 @@ pub(super) fn insert_batch<B: Successors>(
         ..
     } = s;
     let limit = s.opts.memory_limit;
-    stats.generated += batch.count() as u64;
-    for i in 0..batch.count() {
+    let n = batch.count();
+    stats.generated += n as u64;
+    // The memory test before each insertion passes for the whole batch when the most it
+    // can grow fits (each vector doubles at most once in it): then it is not repeated.
+    let limit = limit.filter(|&limit| {
+        let bound = store
+            .growth_bound(n)
+            .filter(|_| n <= nodes.capacity())
+            .map(|b| b + n * NODE_BYTES + NODE_BYTES * nodes.capacity().max(4) + ENTRY_BYTES);
+        let used = store.bytes() + NODE_BYTES * nodes.capacity() + ENTRY_BYTES * open_len;
+        bound.is_none_or(|b| used + b > limit)
+    });
+    for i in 0..n {
         let (Some((succ, h)), Some(st)) = (batch.key(i), batch.state(i, tmp)) else {
             break;
         };

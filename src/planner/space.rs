@@ -479,6 +479,22 @@ impl Store {
         b
     }
 
+    /// An upper bound on what `n` more insertions can add to [`Store::bytes`], counting
+    /// [`Store::next_insert_bytes`] for each (so every one of those estimates, made along
+    /// the way, is at most the bound): `n` states' worth plus one doubling of each vector.
+    /// `None` when `n` is too large for that (a vector could double twice).
+    pub fn growth_bound(&self, n: usize) -> Option<usize> {
+        let fits = n * self.words <= self.data.capacity()
+            && n <= self.ks.capacity()
+            && 2 * n <= self.table.len();
+        fits.then(|| {
+            n * (8 * self.words + 16)
+                + 8 * self.data.capacity().max(self.words)
+                + 16 * self.ks.capacity().max(4)
+                + 8 * 2 * self.table.len()
+        })
+    }
+
     /// Number of stored states.
     pub fn len(&self) -> usize {
         self.ks.len()

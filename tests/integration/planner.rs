@@ -579,6 +579,53 @@ fn parallel_bfs_is_sequential_bfs() {
     assert_eq!(r.stats.expanded, 300_000);
 }
 
+/// `hydra-exp plan --threads`: 0 is refused (exit 2, nothing printed on stdout); 2 prints
+/// the same plan and statistics as 1, times aside.
+#[test]
+fn plan_cli_threads() {
+    let dir = benchmarks_dir().join("car");
+    let (d, p) = (dir.join("domain.pddl"), dir.join("p03.pddl"));
+    let (d, p) = (d.to_string_lossy(), p.to_string_lossy());
+    let args = |t: &'static str| -> Vec<String> {
+        [
+            "plan",
+            &d,
+            &p,
+            "--search",
+            "bfs",
+            "--delta",
+            "1",
+            "--json",
+            "--threads",
+            t,
+        ]
+        .iter()
+        .map(|x| x.to_string())
+        .collect()
+    };
+    let run = |t: &'static str| {
+        let a = args(t);
+        let refs: Vec<&str> = a.iter().map(String::as_str).collect();
+        crate::pipeline::hydra(&refs)
+    };
+    let (code, out, err) = run("0");
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty(), "{out}");
+    assert!(err.contains("--threads"), "{err}");
+    let untimed = |json: &str| -> String {
+        // The two timing fields are the only ones that may differ.
+        json.split(',')
+            .filter(|f| !f.contains("search_time_s") && !f.contains("expansions_per_s"))
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let (c1, o1, e1) = run("1");
+    let (c2, o2, e2) = run("2");
+    assert_eq!((c1, c2), (0, 0), "{e1}{e2}");
+    assert!(o1.contains("\"happenings\""), "{o1}");
+    assert_eq!(untimed(&o1), untimed(&o2));
+}
+
 /// Search time, expansions/s and plan length per benchmark row, beside Nyx's time: first
 /// with the per-row portfolio ([`our_config`]), then with the single robust configuration.
 #[test]
