@@ -35,7 +35,7 @@ use std::sync::{Mutex, PoisonError};
 
 /// Most queued states handed out at once: enough that a helper rarely runs out of work
 /// while the owner inserts, few enough that the batches stay in cache.
-const DEPTH: usize = 64;
+const DEPTH: usize = 128;
 
 /// States per job: taking and returning a job costs a few cache lines moved between
 /// cores, shared by this many expansions.
