@@ -24,7 +24,7 @@
 //! generates what is missing itself.
 
 use super::search::{
-    generate_now, hash_batch, insert_batch, prefetch_rows, prefetch_slots, Generated, Search,
+    expand_hashed, generate_now, insert_batch, prefetch_rows, prefetch_slots, Generated, Search,
 };
 use super::space::{Batch, Diffs, Rebuild, Space, Store};
 use super::{Limit, PlanOptions};
@@ -171,9 +171,7 @@ impl Shared {
 /// returns how many successors failed.
 fn generate_item(space: &mut Space<'_>, keys: &Store, item: &mut Item, batch: &mut Batch) -> u64 {
     std::mem::swap(&mut space.cur, &mut item.parent);
-    batch.clear();
-    let failed = space.expand(item.k, batch);
-    hash_batch(space, keys, item.sum, batch);
+    let failed = expand_hashed(space, keys, item.k, item.sum, batch);
     std::mem::swap(&mut space.cur, &mut item.parent);
     failed
 }
@@ -303,6 +301,8 @@ struct Owner {
     states: Vec<State>,
     diffs: Vec<Diffs>,
     item_lists: Vec<Vec<Item>>,
+    /// Jobs made by one [`Owner::hand_out`], before they are published.
+    made: Vec<Job>,
 }
 
 impl Owner {
@@ -324,7 +324,6 @@ impl Owner {
     /// Hand out the front of the queue: whole jobs while there is room, a smaller one
     /// only when nothing is out (so that the queue's last states are not held back).
     fn hand_out(&mut self, g: &Grounded, store: &Store, shared: &Shared) {
-        let mut made = Vec::new();
         loop {
             let left = self.queue.len() - self.submitted.min(self.queue.len());
             let room = DEPTH.saturating_sub(self.submitted);
@@ -350,43 +349,52 @@ impl Owner {
                 first,
                 len,
             });
-            made.push(Job {
+            self.made.push(Job {
                 number: self.jobs_made,
                 items,
             });
             self.jobs_made += 1;
         }
-        if !made.is_empty() {
+        if !self.made.is_empty() {
             let mut jobs = shared.jobs.lock().unwrap_or_else(PoisonError::into_inner);
-            jobs.extend(made);
+            jobs.extend(self.made.drain(..));
             shared.publish(&jobs);
         }
     }
 
-    /// File the batches of a job that is back (or was generated here) and forget it as out.
-    fn file(&mut self, number: u64, mut items: Vec<Item>, here: Option<Vec<Generated>>) {
+    /// Keep the batch of seq `seq` for its insertion.
+    fn place(&mut self, seq: u64, ready: Ready) {
+        let j = seq.wrapping_sub(self.want) as usize;
+        if let Some(w) = self.waiting.get_mut(j) {
+            *w = Some(Waiting::new(ready));
+        }
+    }
+
+    /// Job `number` is back from a helper: keep its batches, forget it as out.
+    fn file(&mut self, number: u64, mut items: Vec<Item>) {
         self.out.retain(|o| o.number != number);
-        match here {
-            Some(gens) => {
-                for (item, gen) in items.drain(..).zip(gens) {
-                    let j = item.seq.wrapping_sub(self.want) as usize;
-                    self.states.push(item.parent);
-                    self.diffs.push(item.diffs);
-                    if let Some(w) = self.waiting.get_mut(j) {
-                        *w = Some(Waiting::new(Ready::Here(gen)));
-                    }
-                }
-            }
-            None => {
-                for item in items.drain(..) {
-                    let j = item.seq.wrapping_sub(self.want) as usize;
-                    if let Some(w) = self.waiting.get_mut(j) {
-                        *w = Some(Waiting::new(Ready::Helper(item)));
-                    }
-                }
-            }
+        for item in items.drain(..) {
+            self.place(item.seq, Ready::Helper(item));
         }
         self.item_lists.push(items);
+    }
+
+    /// Generate job `job` here, keep its batches, forget it as out.
+    fn run_here(&mut self, space: &mut Space<'_>, keys: &Store, mut job: Job) {
+        self.out.retain(|o| o.number != job.number);
+        for mut item in job.items.drain(..) {
+            let mut batch = self.batches.pop().unwrap_or_default();
+            let failed = generate_item(space, keys, &mut item, &mut batch);
+            let gen = Generated {
+                of: item.id,
+                failed,
+                batch,
+            };
+            self.place(item.seq, Ready::Here(gen));
+            self.states.push(item.parent);
+            self.diffs.push(item.diffs);
+        }
+        self.item_lists.push(job.items);
     }
 
     /// Take the jobs that are back and cover the next batches.
@@ -402,7 +410,7 @@ impl Owner {
         }
         for number in due.into_iter().filter(|&n| n != u64::MAX) {
             if let Some(job) = shared.collect(number) {
-                self.file(job.number, job.items, None);
+                self.file(job.number, job.items);
             }
         }
     }
@@ -435,6 +443,7 @@ fn owner(
         states: Vec::new(),
         diffs: Vec::new(),
         item_lists: Vec::new(),
+        made: Vec::new(),
     };
     let mut succ = Vec::new();
     loop {
@@ -462,37 +471,22 @@ fn owner(
                 .and_then(|n| shared.claim(Pick::Exactly(n)))
                 .or_else(|| shared.claim(Pick::Last));
             match job {
-                Some(mut job) => {
-                    let mut gens = Vec::with_capacity(job.items.len());
-                    for item in &mut job.items {
-                        let mut batch = o.batches.pop().unwrap_or_default();
-                        let failed = generate_item(&mut s.space, keys, item, &mut batch);
-                        gens.push(Generated {
-                            of: item.id,
-                            failed,
-                            batch,
-                        });
-                    }
-                    o.file(job.number, job.items, Some(gens));
-                }
+                Some(job) => o.run_here(&mut s.space, keys, job),
                 // A helper that ended may have taken this state's job with it: then its
                 // batch is made here.
                 None if shared.helpers.load(Ordering::Acquire) == 0 => {
                     let batch = o.batches.pop().unwrap_or_default();
                     let gen = generate_now(&mut s.space, &s.store, id, batch);
-                    if let Some(w) = o.waiting.front_mut() {
-                        *w = Some(Waiting::new(Ready::Here(gen)));
-                    }
+                    o.place(o.want, Ready::Here(gen));
                 }
                 None => std::hint::spin_loop(),
             }
         }
-        let Some(Some(w)) = o.waiting.pop_front() else {
+        let Some(Some(mut w)) = o.waiting.pop_front() else {
             return Err(None);
         };
         o.want += 1;
         o.submitted = o.submitted.saturating_sub(1);
-        let mut w = w;
         w.advance(&s.store, 2);
         for (j, next) in o.waiting.iter_mut().take(2).enumerate() {
             if let Some(next) = next {
@@ -501,8 +495,16 @@ fn owner(
         }
         // Jobs follow the queue, so the batch is `id`'s; were it not, generating it here
         // would still be correct.
-        let expanded = match w.ready {
-            Ready::Here(gen) if gen.of == id => {
+        let ready = match w.ready {
+            Ready::Here(gen) if gen.of == id => Ready::Here(gen),
+            Ready::Helper(item) if item.id == id => Ready::Helper(item),
+            Ready::Here(gen) => Ready::Here(generate_now(&mut s.space, &s.store, id, gen.batch)),
+            Ready::Helper(_) => {
+                Ready::Here(generate_now(&mut s.space, &s.store, id, Batch::default()))
+            }
+        };
+        let expanded = match ready {
+            Ready::Here(gen) => {
                 let r = insert_batch(
                     s,
                     g,
@@ -515,7 +517,7 @@ fn owner(
                 o.batches.push(gen.batch);
                 r
             }
-            Ready::Helper(item) if item.id == id => {
+            Ready::Helper(item) => {
                 let r = insert_batch(
                     s,
                     g,
@@ -528,18 +530,6 @@ fn owner(
                 o.states.push(item.parent);
                 o.diffs.push(item.diffs);
                 r
-            }
-            _ => {
-                let gen = generate_now(&mut s.space, &s.store, id, Batch::default());
-                insert_batch(
-                    s,
-                    g,
-                    (id, gen.failed),
-                    &gen.batch,
-                    true,
-                    &mut succ,
-                    open_len,
-                )
             }
         };
         match expanded {

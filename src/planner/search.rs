@@ -255,18 +255,32 @@ pub(super) struct Generated {
 #[inline(always)]
 fn generate(space: &mut Space<'_>, store: &Store, id: u32, batch: &mut Batch) -> u64 {
     store.load(id, &mut space.cur);
-    let k = store.k(id);
-    batch.clear();
-    let failed = space.expand(k, batch);
-    hash_batch(space, store, store.sum(id), batch);
+    let failed = expand_hashed(space, store, store.k(id), store.sum(id), batch);
     prefetch_slots(store, batch);
     failed
 }
 
-/// Fill `batch.hashes` with the key sums of the successors of `space.cur`, whose key sum
-/// is `parent_sum` (`store` supplies the key only: [`Store::keys_only`] will do).
+/// The successors of `space.cur` (at time step `k`, key sum `parent_sum`) into `batch`,
+/// with their key sums (`store` supplies the key only: [`Store::keys_only`] will do).
+/// Returns how many successors failed.
 #[inline(always)]
-pub(super) fn hash_batch(space: &Space<'_>, store: &Store, parent_sum: u64, batch: &mut Batch) {
+pub(super) fn expand_hashed(
+    space: &mut Space<'_>,
+    store: &Store,
+    k: u64,
+    parent_sum: u64,
+    batch: &mut Batch,
+) -> u64 {
+    batch.clear();
+    let failed = space.expand(k, batch);
+    hash_batch(space, store, parent_sum, batch);
+    failed
+}
+
+/// Fill `batch.hashes` with the key sums of the successors of `space.cur`, whose key sum
+/// is `parent_sum`.
+#[inline(always)]
+fn hash_batch(space: &Space<'_>, store: &Store, parent_sum: u64, batch: &mut Batch) {
     for i in 0..batch.len() {
         if let Some((succ, st)) = batch.get(i) {
             let sum = if batch.is_local(i) {

@@ -236,17 +236,10 @@ impl Diffs {
     /// Prefetch every cache line of the lists (a read of them soon, typically by another
     /// thread than the one that wrote them). A hint only.
     pub fn prefetch(&self) {
-        fn lines<T>(v: &[T]) {
-            let per_line = (64 / std::mem::size_of::<T>().max(1)).max(1);
-            v.iter().step_by(per_line).for_each(prefetch);
-            if let Some(last) = v.last() {
-                prefetch(last);
-            }
-        }
-        lines(&self.succ);
-        lines(&self.hashes);
-        lines(&self.ends);
-        lines(&self.words);
+        prefetch_lines(&self.succ);
+        prefetch_lines(&self.hashes);
+        prefetch_lines(&self.ends);
+        prefetch_lines(&self.words);
     }
 }
 
@@ -267,40 +260,53 @@ impl Batch {
         out.words.clear();
         let base = parent.atoms.len();
         for (i, st) in self.states.iter().take(self.succ.len()).enumerate() {
+            let words = &mut out.words;
             match self.succ.get(i) {
                 Some(succ) if self.is_local(i) => {
-                    let (words, fluents) = writes(succ.action);
-                    for &j in words {
-                        let j = j as usize;
-                        if let (Some(&a), Some(&b)) = (parent.atoms.get(j), st.atoms.get(j)) {
-                            if a != b {
-                                out.words.push((j as u32, b));
-                            }
-                        }
-                    }
-                    for &f in fluents {
-                        let f = f as usize;
-                        if let (Some(&a), Some(&b)) = (parent.fluents.get(f), st.fluents.get(f)) {
-                            if a.to_bits() != b.to_bits() {
-                                out.words.push(((base + f) as u32, b.to_bits()));
-                            }
-                        }
-                    }
+                    let (ws, fs) = writes(succ.action);
+                    push_atoms(words, parent, st, ws.iter().map(|&j| j as usize));
+                    push_fluents(words, base, parent, st, fs.iter().map(|&f| f as usize));
                 }
                 _ => {
-                    for (j, (&a, &b)) in parent.atoms.iter().zip(&st.atoms).enumerate() {
-                        if a != b {
-                            out.words.push((j as u32, b));
-                        }
-                    }
-                    for (f, (&a, &b)) in parent.fluents.iter().zip(&st.fluents).enumerate() {
-                        if a.to_bits() != b.to_bits() {
-                            out.words.push(((base + f) as u32, b.to_bits()));
-                        }
-                    }
+                    push_atoms(words, parent, st, 0..parent.atoms.len());
+                    push_fluents(words, base, parent, st, 0..parent.fluents.len());
                 }
             }
             out.ends.push(out.words.len() as u32);
+        }
+    }
+}
+
+/// Append to `words` the atom words among `which` that differ between `parent` and `st`.
+fn push_atoms(
+    words: &mut Vec<(u32, u64)>,
+    parent: &State,
+    st: &State,
+    which: impl Iterator<Item = usize>,
+) {
+    for j in which {
+        if let (Some(&a), Some(&b)) = (parent.atoms.get(j), st.atoms.get(j)) {
+            if a != b {
+                words.push((j as u32, b));
+            }
+        }
+    }
+}
+
+/// Append to `words` the fluents among `which` whose bits differ between `parent` and `st`
+/// (as row places: `base` + fluent).
+fn push_fluents(
+    words: &mut Vec<(u32, u64)>,
+    base: usize,
+    parent: &State,
+    st: &State,
+    which: impl Iterator<Item = usize>,
+) {
+    for f in which {
+        if let (Some(&a), Some(&b)) = (parent.fluents.get(f), st.fluents.get(f)) {
+            if a.to_bits() != b.to_bits() {
+                words.push(((base + f) as u32, b.to_bits()));
+            }
         }
     }
 }
@@ -409,6 +415,17 @@ fn prefetch<T>(x: &T) {
 #[cfg(not(target_arch = "x86_64"))]
 #[inline(always)]
 fn prefetch<T>(_: &T) {}
+
+/// [`prefetch`] every cache line `v` spans: one element per 64 bytes from the first (so
+/// every line it starts on, whatever the alignment), then the last.
+#[inline(always)]
+fn prefetch_lines<T>(v: &[T]) {
+    let per_line = (64 / std::mem::size_of::<T>().max(1)).max(1);
+    v.iter().step_by(per_line).for_each(prefetch);
+    if let Some(last) = v.last() {
+        prefetch(last);
+    }
+}
 
 #[inline]
 fn mix(h: u64, w: u64) -> u64 {
@@ -687,15 +704,7 @@ impl Store {
             }
             if slot & HASH_BITS == tag {
                 let id = slot as u32 as usize;
-                let base = id * self.words;
-                if let Some(row) = self.data.get(base..base + self.words) {
-                    // Rows are 8-byte aligned, so one word in eight plus the last one lands
-                    // on every cache line the row spans.
-                    row.iter().step_by(8).for_each(prefetch);
-                    if let Some(last) = row.last() {
-                        prefetch(last);
-                    }
-                }
+                self.prefetch_state(id as u32);
                 if self.timed {
                     if let Some(k) = self.ks.get(id) {
                         prefetch(k);
@@ -713,10 +722,7 @@ impl Store {
     pub fn prefetch_state(&self, id: u32) {
         let base = id as usize * self.words;
         if let Some(row) = self.data.get(base..base + self.words) {
-            row.iter().step_by(8).for_each(prefetch);
-            if let Some(last) = row.last() {
-                prefetch(last);
-            }
+            prefetch_lines(row);
         }
     }
 
