@@ -158,6 +158,10 @@ enum Command {
         /// for any number, only the time changes).
         #[arg(long, default_value_t = 1)]
         threads: usize,
+        /// Generate commuting successors too (BFS prunes them by default: same states in
+        /// the same order, fewer duplicates; see docs/planner.md, "Commuting actions").
+        #[arg(long)]
+        keep_commuting: bool,
     },
     /// Fly one battle along a scripted route; write its trajectory (JSON lines) and an SVG map.
     #[command(
@@ -293,6 +297,7 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             memory_mb,
             horizon,
             threads,
+            keep_commuting,
         } => plan::plan(
             &plan::PlanArgs {
                 domain: &domain,
@@ -307,6 +312,7 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 memory_mb,
                 horizon,
                 threads,
+                keep_commuting,
             },
             out,
             err,

@@ -32,6 +32,7 @@ pub(super) struct PlanArgs<'a> {
     pub memory_mb: Option<u64>,
     pub horizon: Option<f64>,
     pub threads: usize,
+    pub keep_commuting: bool,
 }
 
 fn source(path: &Path) -> String {
@@ -143,6 +144,7 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
             .map(|m| usize::try_from(m.saturating_mul(1 << 20)).unwrap_or(usize::MAX))
             .or(PlanOptions::default().memory_limit),
         threads: a.threads,
+        prune_commuting: !a.keep_commuting,
         ..PlanOptions::default()
     };
     let result = match planner.plan(&opts) {
@@ -210,6 +212,7 @@ fn json(r: &SearchResult, opts: &PlanOptions) -> serde_json::Value {
             "generated": s.generated,
             "evaluated": s.evaluated,
             "duplicates": s.duplicates,
+            "pruned": s.pruned,
             "stored": s.stored,
             "memory_bytes": s.memory_bytes,
             "search_time_s": s.search_time.as_secs_f64(),

@@ -591,6 +591,128 @@ impl Wakes {
     }
 }
 
+/// Which actions commute when their happenings are *quiet* (their cascades fire nothing):
+/// `a` and `b` are *independent* when neither writes anything the other, or an event the
+/// other can wake ([`Wakes`]), reads or writes.
+///
+/// Why a quiet `a` and a quiet `b` commute: let `X` be an event fixed point and `a` quiet
+/// in `X` (so `X·a` differs from `X` only where `a` writes). `b` reads nothing `a` writes,
+/// so it is applicable in `X·a` if and only if in `X`, with the same effect values; the
+/// events `b` wakes see nothing `a` wrote, so if `b`'s cascade is quiet in `X·a` it is
+/// quiet in `X` too. Symmetrically `a` is applicable in `X·b`, with the same effects and a
+/// quiet cascade. The two write disjoint places, so `X·a·b` and `X·b·a` are, bit for bit,
+/// the same state.
+///
+/// Built only for models with at most [`COMMUTE_MAX_ACTIONS`] actions, when the work of
+/// building it stays below [`COMMUTE_MAX_WORK`] and when some pair is independent;
+/// otherwise no pair counts as independent.
+pub(super) struct Commute {
+    /// Row `a` (`words` words): bit `b` set when `b < a` and `a`, `b` are independent.
+    bits: Vec<u64>,
+    words: usize,
+}
+
+/// Largest model (in actions) for which [`Commute`] is built: its table has `n²` bits.
+const COMMUTE_MAX_ACTIONS: usize = 4096;
+/// Most list entries [`Commute::new`] may visit.
+const COMMUTE_MAX_WORK: usize = 1 << 26;
+
+impl Commute {
+    fn new(g: &Grounded, actions: &[COp], events: &[COp], wakes: &Wakes) -> Option<Commute> {
+        let n = actions.len();
+        if n > COMMUTE_MAX_ACTIONS {
+            return None;
+        }
+        let atoms = g.atoms.len() as u32;
+        let places = atoms as usize + g.init.fluents.len();
+        let event_fps: Vec<Footprint> = events.iter().map(|e| footprint(g, e)).collect();
+        let mut work = 0usize;
+        // Per action, the places it and the events it wakes touch (read or write), and the
+        // places it writes.
+        let mut touches: Vec<Vec<u32>> = Vec::with_capacity(n);
+        let mut writes: Vec<Vec<u32>> = Vec::with_capacity(n);
+        for (i, a) in actions.iter().enumerate() {
+            let own = footprint(g, a);
+            let woken = wakes.actions.get(i).map_or(&[][..], Vec::as_slice);
+            work += woken.len();
+            let reach = woken.iter().filter_map(|&e| event_fps.get(e as usize));
+            let mut w: Vec<u32> = own.writes_atoms.clone();
+            w.extend(own.writes_fluents.iter().map(|&f| atoms + f));
+            let mut t = w.clone();
+            for fp in std::iter::once(&own).chain(reach) {
+                t.extend(fp.reads_atoms.iter().chain(&fp.writes_atoms).copied());
+                t.extend(
+                    fp.reads_fluents
+                        .iter()
+                        .chain(&fp.writes_fluents)
+                        .map(|&f| atoms + f),
+                );
+            }
+            for v in [&mut t, &mut w] {
+                v.sort_unstable();
+                v.dedup();
+                work += v.len();
+            }
+            if work > COMMUTE_MAX_WORK {
+                return None;
+            }
+            touches.push(t);
+            writes.push(w);
+        }
+        let mut touched_by: Vec<Vec<u32>> = vec![Vec::new(); places];
+        let mut written_by: Vec<Vec<u32>> = vec![Vec::new(); places];
+        for (a, (t, w)) in touches.iter().zip(&writes).enumerate() {
+            for &x in t {
+                touched_by.get_mut(x as usize)?.push(a as u32);
+            }
+            for &x in w {
+                written_by.get_mut(x as usize)?.push(a as u32);
+            }
+        }
+        let words = n.div_ceil(64);
+        let mut bits = vec![0u64; n * words];
+        let mut dep = vec![0u64; words];
+        for (a, (t, w)) in touches.iter().zip(&writes).enumerate() {
+            dep.fill(0);
+            let lists = w
+                .iter()
+                .filter_map(|&x| touched_by.get(x as usize))
+                .chain(t.iter().filter_map(|&x| written_by.get(x as usize)));
+            for list in lists {
+                work += list.len();
+                for &b in list {
+                    if let Some(d) = dep.get_mut(b as usize / 64) {
+                        *d |= 1 << (b % 64);
+                    }
+                }
+            }
+            if work > COMMUTE_MAX_WORK {
+                return None;
+            }
+            let row = bits.get_mut(a * words..(a + 1) * words)?;
+            for b in 0..a {
+                if dep.get(b / 64).is_some_and(|d| d & (1 << (b % 64)) == 0) {
+                    if let Some(r) = row.get_mut(b / 64) {
+                        *r |= 1 << (b % 64);
+                    }
+                }
+            }
+        }
+        // Without a single independent pair there is nothing to prune.
+        bits.iter()
+            .any(|&w| w != 0)
+            .then_some(Commute { bits, words })
+    }
+
+    /// Whether `b < a` and the two are independent.
+    #[inline]
+    fn before(&self, a: usize, b: usize) -> bool {
+        self.bits
+            .get(a * self.words + b / 64)
+            .is_some_and(|w| w & (1 << (b % 64)) != 0)
+    }
+}
+
 /// Remembered applicability: the value of every action's *numeric part* (its comparisons
 /// and complex sub-conditions) is kept in a cache keyed by the bits of what it reads, so
 /// that it is computed once per distinct input rather than once per state (the atom
@@ -863,6 +985,8 @@ pub struct Engine<'g> {
     writes: Vec<(Vec<u32>, Vec<u32>)>,
     /// Whether the last cascade changed the state (some event fired and changed it).
     fired: bool,
+    /// Which actions commute, once [`Engine::find_commuting`] has run.
+    commute: Option<Commute>,
 }
 
 impl<'g> Engine<'g> {
@@ -896,6 +1020,7 @@ impl<'g> Engine<'g> {
             guards,
             writes,
             fired: false,
+            commute: None,
             dirty: vec![0; events.len().div_ceil(64)],
             wakes,
             actions,
@@ -986,6 +1111,22 @@ impl<'g> Engine<'g> {
             Some((w, f)) => (w, f),
             None => (&[], &[]),
         }
+    }
+
+    /// Work out which actions commute ([`Commute`]), for [`Engine::commutes_before`].
+    /// Returns false if the model is too large for it.
+    pub fn find_commuting(&mut self) -> bool {
+        if self.commute.is_none() {
+            self.commute = Commute::new(self.g, &self.actions, &self.events, &self.wakes);
+        }
+        self.commute.is_some()
+    }
+
+    /// Whether `b < a` and actions `a` and `b` commute (see [`Commute`]; false for every
+    /// pair until [`Engine::find_commuting`] has run, and for models too large for it).
+    #[inline]
+    pub fn commutes_before(&self, a: usize, b: usize) -> bool {
+        self.commute.as_ref().is_some_and(|c| c.before(a, b))
     }
 
     /// Whether the last event cascade changed the state.

@@ -62,6 +62,11 @@ pub struct PlanOptions {
     /// is the same for every value: only the wall-clock time changes (see
     /// [`parallel`]). 0 is taken as 1.
     pub threads: usize,
+    /// Breadth-first search skips an action that comes before the one that made the
+    /// state it expands (at the same time point) and commutes with it: the same states are
+    /// reached in the same order, with fewer duplicate successors (docs/planner.md,
+    /// "Commuting actions"). Other searches ignore it.
+    pub prune_commuting: bool,
 }
 
 impl Default for PlanOptions {
@@ -78,6 +83,7 @@ impl Default for PlanOptions {
             max_cascade_rounds: 1000,
             max_relaxed_layers: 2000,
             threads: 1,
+            prune_commuting: true,
         }
     }
 }
@@ -174,6 +180,9 @@ pub struct Stats {
     pub duplicates: u64,
     /// Successors dropped because an event cascade did not settle or effects conflicted.
     pub failed_successors: u64,
+    /// Successors not generated because they commute with the happening before them
+    /// ([`PlanOptions::prune_commuting`]): each is a state reached another way.
+    pub pruned: u64,
     /// Distinct states stored.
     pub stored: u64,
     /// Estimated bytes in use at the end.

@@ -26,7 +26,7 @@
 use super::search::{
     expand_hashed, generate_now, insert_batch, prefetch_rows, prefetch_slots, Generated, Search,
 };
-use super::space::{Batch, Diffs, Rebuild, Space, Store};
+use super::space::{Batch, Diffs, Quiet, Rebuild, Space, Store};
 use super::{Limit, PlanOptions};
 use crate::pddl::ground::{Grounded, State};
 use std::collections::VecDeque;
@@ -48,11 +48,13 @@ const ROW_AHEAD: usize = 4;
 /// their table slots and rows are prefetched before their insertion.
 const COLLECT_AHEAD: usize = 4;
 
-/// One state of a job: its place in the queue order (`seq`), store id, time step, key sum
-/// and a copy of it; after generation, its batch as differences and the failed count.
+/// One state of a job: its place in the queue order (`seq`), store id, what pruning needs
+/// ([`Search::prune_for`]), time step, key sum and a copy of it; after generation, its batch as differences and the failed count.
 struct Item {
     seq: u64,
     id: u32,
+    /// [`Search::prune_for`] of the state.
+    after: Option<(u32, Quiet)>,
     k: u64,
     sum: u64,
     parent: State,
@@ -65,6 +67,7 @@ impl Item {
         Rebuild {
             diffs: &self.diffs,
             parent: &self.parent,
+            held: std::cell::Cell::new(None),
         }
     }
 }
@@ -171,7 +174,7 @@ impl Shared {
 /// returns how many successors failed.
 fn generate_item(space: &mut Space<'_>, keys: &Store, item: &mut Item, batch: &mut Batch) -> u64 {
     std::mem::swap(&mut space.cur, &mut item.parent);
-    let failed = expand_hashed(space, keys, item.k, item.sum, batch);
+    let failed = expand_hashed(space, keys, (item.k, item.sum, item.after), batch);
     std::mem::swap(&mut space.cur, &mut item.parent);
     failed
 }
@@ -189,6 +192,9 @@ impl Drop for Running<'_> {
 fn helper(g: &Grounded, opts: &PlanOptions, keys: &Store, shared: &Shared) {
     let _running = Running(&shared.helpers);
     let mut space = Space::new(g, opts.delta, opts.max_cascade_rounds, opts.horizon);
+    if opts.prune_commuting {
+        space.find_commuting();
+    }
     let mut batch = Batch::default();
     let mut idle = 0u32;
     while !shared.stop.load(Ordering::Acquire) {
@@ -307,12 +313,14 @@ struct Owner {
 
 impl Owner {
     /// An item for stored state `id` at queue position `seq`.
-    fn item(&mut self, g: &Grounded, store: &Store, seq: u64, id: u32) -> Item {
+    fn item(&mut self, g: &Grounded, s: &Search<'_, '_>, seq: u64, id: u32) -> Item {
+        let store = &s.store;
         let mut parent = self.states.pop().unwrap_or_else(|| g.init.clone());
         store.load(id, &mut parent);
         Item {
             seq,
             id,
+            after: s.prune_for(id),
             k: store.k(id),
             sum: store.sum(id),
             parent,
@@ -323,7 +331,8 @@ impl Owner {
 
     /// Hand out the front of the queue: whole jobs while there is room, a smaller one
     /// only when nothing is out (so that the queue's last states are not held back).
-    fn hand_out(&mut self, g: &Grounded, store: &Store, shared: &Shared) {
+    fn hand_out(&mut self, g: &Grounded, s: &Search<'_, '_>, shared: &Shared) {
+        let store = &s.store;
         loop {
             let left = self.queue.len() - self.submitted.min(self.queue.len());
             let room = DEPTH.saturating_sub(self.submitted);
@@ -339,7 +348,7 @@ impl Owner {
                     store.prefetch_state(ahead);
                 }
                 if let Some(&id) = self.queue.get(pos) {
-                    items.push(self.item(g, store, first + j as u64, id));
+                    items.push(self.item(g, s, first + j as u64, id));
                 }
             }
             self.submitted += len;
@@ -447,7 +456,7 @@ fn owner(
     };
     let mut succ = Vec::new();
     loop {
-        o.hand_out(g, &s.store, shared);
+        o.hand_out(g, s, shared);
         let Some(id) = o.queue.pop_front() else {
             return Err(None);
         };
@@ -476,7 +485,8 @@ fn owner(
                 // batch is made here.
                 None if shared.helpers.load(Ordering::Acquire) == 0 => {
                     let batch = o.batches.pop().unwrap_or_default();
-                    let gen = generate_now(&mut s.space, &s.store, id, batch);
+                    let after = s.prune_for(id);
+                    let gen = generate_now(&mut s.space, &s.store, (id, after), batch);
                     o.place(o.want, Ready::Here(gen));
                 }
                 None => std::hint::spin_loop(),
@@ -498,9 +508,18 @@ fn owner(
         let ready = match w.ready {
             Ready::Here(gen) if gen.of == id => Ready::Here(gen),
             Ready::Helper(item) if item.id == id => Ready::Helper(item),
-            Ready::Here(gen) => Ready::Here(generate_now(&mut s.space, &s.store, id, gen.batch)),
+            Ready::Here(gen) => {
+                let after = s.prune_for(id);
+                Ready::Here(generate_now(&mut s.space, &s.store, (id, after), gen.batch))
+            }
             Ready::Helper(_) => {
-                Ready::Here(generate_now(&mut s.space, &s.store, id, Batch::default()))
+                let after = s.prune_for(id);
+                Ready::Here(generate_now(
+                    &mut s.space,
+                    &s.store,
+                    (id, after),
+                    Batch::default(),
+                ))
             }
         };
         let expanded = match ready {

@@ -14,7 +14,7 @@
 //! table), checked before each insertion.
 
 use super::heuristic::Heuristic;
-use super::space::{Batch, Space, Store, Successors, WAIT};
+use super::space::{Batch, Quiet, Space, Store, Successor, Successors, QUIET_WORDS, WAIT};
 use super::{make_plan, Happening, Limit, Outcome, PlanError, PlanOptions, SearchResult, Stats};
 use crate::pddl::ground::{Grounded, State};
 use std::cmp::Ordering;
@@ -58,11 +58,47 @@ impl SearchKind {
     }
 }
 
+/// A stored state's node: its parent, the happening that made it, its depth. `action` is
+/// [`WAIT`], or an action index with [`QUIET`] set when the action's cascade fired nothing
+/// (what commutation pruning needs to know, kept in a bit so nodes stay 12 bytes).
 #[derive(Debug, Clone, Copy)]
 struct Node {
     parent: u32,
     action: u32,
     g: u32,
+}
+
+/// The bit of [`Node::action`] marking a quiet action (action indices are below it:
+/// [`run`] prunes nothing in models with more actions).
+const QUIET: u32 = 1 << 31;
+
+impl Node {
+    fn new(parent: u32, succ: Successor, g: u32) -> Node {
+        let quiet = succ.quiet && succ.action != WAIT && succ.action < QUIET;
+        Node {
+            parent,
+            action: if quiet {
+                succ.action | QUIET
+            } else {
+                succ.action
+            },
+            g,
+        }
+    }
+
+    /// The action index, or [`WAIT`].
+    fn action(&self) -> u32 {
+        if self.action == WAIT {
+            WAIT
+        } else {
+            self.action & !QUIET
+        }
+    }
+
+    /// Whether the node's action was quiet.
+    fn quiet(&self) -> bool {
+        self.action != WAIT && self.action & QUIET != 0
+    }
 }
 
 /// Open-list entry of the best-first searches: smallest (f, h, seq) first.
@@ -109,12 +145,47 @@ pub(super) struct Search<'a, 'g> {
     batch: Batch,
     /// A state buffer for insertion ([`Successors::state`]).
     tmp: State,
+    /// Words of a quiet set kept per expanded state when expansions prune commuting
+    /// actions ([`PlanOptions::prune_commuting`], BFS); 0 when they do not.
+    quiet_words: usize,
+    /// The quiet sets of expanded states, `quiet_words` per state id.
+    quiet: Vec<u64>,
 }
 
 impl Search<'_, '_> {
+    /// What [`Space::expand`] needs to prune commuting actions in the expansion of `id`,
+    /// when pruning is on and `id` was made by a quiet action: that action and its parent's
+    /// quiet set.
+    pub(super) fn prune_for(&self, id: u32) -> Option<(u32, Quiet)> {
+        if self.quiet_words == 0 {
+            return None;
+        }
+        let n = self.nodes.get(id as usize).filter(|n| n.quiet())?;
+        let w = self.quiet_words;
+        let at = n.parent as usize * w;
+        let mut q = [0; QUIET_WORDS];
+        q.get_mut(..w)?.copy_from_slice(self.quiet.get(at..at + w)?);
+        Some((n.action(), q))
+    }
+
+    /// Keep the quiet set of expanded state `id` for its successors' expansions.
+    fn keep_quiet(&mut self, id: u32, q: &Quiet) {
+        let w = self.quiet_words;
+        let at = id as usize * w;
+        if self.quiet.len() < at + w {
+            self.quiet.resize(at + w, 0);
+        }
+        if let (Some(to), Some(from)) = (self.quiet.get_mut(at..at + w), q.get(..w)) {
+            to.copy_from_slice(from);
+        }
+    }
+
     /// Estimated bytes in use; `open_cap` is the open list's capacity.
     fn memory(&self, open_cap: usize) -> usize {
-        self.store.bytes() + NODE_BYTES * self.nodes.capacity() + ENTRY_BYTES * open_cap
+        self.store.bytes()
+            + NODE_BYTES * self.nodes.capacity()
+            + ENTRY_BYTES * open_cap
+            + 8 * self.quiet.capacity()
     }
 
     /// Whether one more state fits in the memory limit, given the open list's length and
@@ -160,11 +231,11 @@ impl Search<'_, '_> {
             }
             let parent_k = self.store.k(n.parent);
             let time = parent_k as f64 * delta;
-            out.push(if n.action == WAIT {
+            out.push(if n.action() == WAIT {
                 Happening::Wait { time }
             } else {
                 Happening::Action {
-                    action: n.action as usize,
+                    action: n.action() as usize,
                     time,
                 }
             });
@@ -194,7 +265,12 @@ pub fn run(
         per_state,
         batch: Batch::default(),
         tmp: g.init.clone(),
+        quiet_words: 0,
+        quiet: Vec::new(),
     };
+    if opts.prune_commuting && opts.search == SearchKind::Bfs && s.space.find_commuting() {
+        s.quiet_words = g.actions.len().div_ceil(64);
+    }
     let outcome = match s.space.initial() {
         None => Outcome::Unsolvable,
         Some(init) => {
@@ -253,9 +329,14 @@ pub(super) struct Generated {
 /// [`insert_batch`] are always inlined so that [`expand_into`] compiles to one loop as
 /// before they were split: ≈ 1–2 % on small BFS searches.)
 #[inline(always)]
-fn generate(space: &mut Space<'_>, store: &Store, id: u32, batch: &mut Batch) -> u64 {
+fn generate(
+    space: &mut Space<'_>,
+    store: &Store,
+    (id, prune): (u32, Option<(u32, Quiet)>),
+    batch: &mut Batch,
+) -> u64 {
     store.load(id, &mut space.cur);
-    let failed = expand_hashed(space, store, store.k(id), store.sum(id), batch);
+    let failed = expand_hashed(space, store, (store.k(id), store.sum(id), prune), batch);
     prefetch_slots(store, batch);
     failed
 }
@@ -267,12 +348,11 @@ fn generate(space: &mut Space<'_>, store: &Store, id: u32, batch: &mut Batch) ->
 pub(super) fn expand_hashed(
     space: &mut Space<'_>,
     store: &Store,
-    k: u64,
-    parent_sum: u64,
+    (k, parent_sum, prune): (u64, u64, Option<(u32, Quiet)>),
     batch: &mut Batch,
 ) -> u64 {
     batch.clear();
-    let failed = space.expand(k, batch);
+    let failed = space.expand(k, prune.as_ref().map(|(a, q)| (*a, q)), batch);
     hash_batch(space, store, parent_sum, batch);
     failed
 }
@@ -322,10 +402,10 @@ pub(super) fn prefetch_rows<B: Successors>(store: &Store, batch: &B) {
 pub(super) fn generate_now(
     space: &mut Space<'_>,
     store: &Store,
-    id: u32,
+    (id, prune): (u32, Option<(u32, Quiet)>),
     mut batch: Batch,
 ) -> Generated {
-    let failed = generate(space, store, id, &mut batch);
+    let failed = generate(space, store, (id, prune), &mut batch);
     prefetch_rows(store, &batch);
     Generated {
         of: id,
@@ -344,7 +424,13 @@ fn expand_into(
     out: &mut Vec<u32>,
     open_len: usize,
 ) -> Result<Option<u32>, Limit> {
-    let gen = generate_now(&mut s.space, &s.store, id, std::mem::take(&mut s.batch));
+    let after = s.prune_for(id);
+    let gen = generate_now(
+        &mut s.space,
+        &s.store,
+        (id, after),
+        std::mem::take(&mut s.batch),
+    );
     let result = insert_batch(
         s,
         g,
@@ -373,6 +459,11 @@ pub(super) fn insert_batch<B: Successors>(
 ) -> Result<Option<u32>, Limit> {
     let depth = s.nodes.get(id as usize).map_or(0, |n| n.g);
     s.stats.expanded += 1;
+    if s.quiet_words > 0 {
+        let (q, pruned) = batch.quiet();
+        s.keep_quiet(id, q);
+        s.stats.pruned += pruned;
+    }
     let mut goal = None;
     let mut out_of_memory = false;
     let Search {
@@ -380,8 +471,10 @@ pub(super) fn insert_batch<B: Successors>(
         nodes,
         stats,
         tmp,
+        quiet,
         ..
     } = s;
+    let quiet_bytes = 8 * quiet.capacity();
     let limit = s.opts.memory_limit;
     let n = batch.count();
     stats.generated += n as u64;
@@ -392,7 +485,8 @@ pub(super) fn insert_batch<B: Successors>(
             .growth_bound(n)
             .filter(|_| n <= nodes.capacity())
             .map(|b| b + n * NODE_BYTES + NODE_BYTES * nodes.capacity().max(4) + ENTRY_BYTES);
-        let used = store.bytes() + NODE_BYTES * nodes.capacity() + ENTRY_BYTES * open_len;
+        let used =
+            store.bytes() + NODE_BYTES * nodes.capacity() + ENTRY_BYTES * open_len + quiet_bytes;
         bound.is_none_or(|b| used + b > limit)
     });
     for i in 0..n {
@@ -405,7 +499,10 @@ pub(super) fn insert_batch<B: Successors>(
             break;
         }
         if let Some(limit) = limit {
-            let used = store.bytes() + NODE_BYTES * nodes.capacity() + ENTRY_BYTES * open_len;
+            let used = store.bytes()
+                + NODE_BYTES * nodes.capacity()
+                + ENTRY_BYTES * open_len
+                + quiet_bytes;
             let grow = store.next_insert_bytes()
                 + if nodes.len() == nodes.capacity() {
                     NODE_BYTES * nodes.capacity().max(4)
@@ -422,11 +519,7 @@ pub(super) fn insert_batch<B: Successors>(
             stats.duplicates += 1;
             continue;
         }
-        nodes.push(Node {
-            parent: id,
-            action: succ.action,
-            g: depth + 1,
-        });
+        nodes.push(Node::new(id, succ, depth + 1));
         if goal_on_generation && g.goal_holds(st) {
             goal = Some(nid);
             break;
@@ -497,12 +590,14 @@ fn blind(s: &mut Search<'_, '_>, g: &Grounded, init: u32, dfs: bool) -> Result<u
                 stale => {
                     spare.extend(stale.into_iter().chain(ahead.drain(..)).map(|a| a.batch));
                     let batch = spare.pop().unwrap_or_default();
-                    generate_now(&mut s.space, &s.store, id, batch)
+                    let after = s.prune_for(id);
+                    generate_now(&mut s.space, &s.store, (id, after), batch)
                 }
             };
             while let Some(&front) = queue.get(ahead.len()).filter(|_| ahead.len() < LOOKAHEAD) {
                 let mut batch = spare.pop().unwrap_or_default();
-                let failed = generate(&mut s.space, &s.store, front, &mut batch);
+                let after = s.prune_for(front);
+                let failed = generate(&mut s.space, &s.store, (front, after), &mut batch);
                 ahead.push_back(Generated {
                     of: front,
                     failed,

@@ -45,6 +45,28 @@ pub struct Space<'g> {
     pub next: State,
     /// The actions applicable in `cur`.
     applicable: Vec<u32>,
+    /// Whether [`Space::expand`] prunes commuting actions when asked to.
+    pruning: bool,
+}
+
+/// Words of a [`Quiet`] set.
+pub const QUIET_WORDS: usize = 4;
+
+/// A set of actions (bit `i % 64` of word `i / 64` for action `i`).
+pub type Quiet = [u64; QUIET_WORDS];
+
+/// Whether action `i` is in `q`.
+#[inline]
+pub fn quiet_has(q: &Quiet, i: u32) -> bool {
+    q.get(i as usize / 64)
+        .is_some_and(|w| w & (1 << (i % 64)) != 0)
+}
+
+#[inline]
+fn quiet_set(q: &mut Quiet, i: u32) {
+    if let Some(w) = q.get_mut(i as usize / 64) {
+        *w |= 1 << (i % 64);
+    }
 }
 
 /// What produced a successor.
@@ -54,6 +76,9 @@ pub struct Successor {
     pub action: u32,
     /// Time step of the successor.
     pub k: u64,
+    /// Whether the happening's event cascade fired nothing (an action successor that
+    /// differs from its parent only where the action writes).
+    pub quiet: bool,
 }
 
 impl<'g> Space<'g> {
@@ -72,7 +97,16 @@ impl<'g> Space<'g> {
             cur: g.init.clone(),
             next: g.init.clone(),
             applicable: Vec::new(),
+            pruning: false,
         }
+    }
+
+    /// Work out which actions commute, so that [`Space::expand`] can prune them (in models
+    /// with at most `64 ·` [`QUIET_WORDS`] actions). Returns whether it will.
+    pub fn find_commuting(&mut self) -> bool {
+        self.pruning =
+            self.engine.action_count() <= 64 * QUIET_WORDS && self.engine.find_commuting();
+        self.pruning
     }
 
     /// The atom words and fluents action `i`'s effects can write.
@@ -105,11 +139,28 @@ impl<'g> Space<'g> {
     /// one), which lets the cascades check only the events a happening can wake
     /// ([`Engine::fire_events_after`]). Successors are built in the batch's own buffers, so
     /// none is copied.
-    pub fn expand(&mut self, k: u64, batch: &mut Batch) -> u64 {
+    ///
+    /// `prune`: when the caller wants commuting actions pruned ([`Space::find_commuting`])
+    /// and `self.cur` was made by a quiet action `a` from a state `X` at the same time step,
+    /// `a` and the quiet set of `X` (the actions applicable in `X` whose successors were
+    /// quiet, [`Batch::quiet`]). An action in that set that comes before `a` and commutes
+    /// with it is then left out: its successor is, bit for bit, `X` with the two applied the
+    /// other way round (see docs/planner.md, "Commuting actions", for why breadth-first
+    /// search loses nothing by it). The batch's quiet set is filled when pruning is on.
+    pub fn expand(&mut self, k: u64, prune: Option<(u32, &Quiet)>, batch: &mut Batch) -> u64 {
         let mut failed = 0;
         let mut applicable = std::mem::take(&mut self.applicable);
         self.engine.applicable(&self.cur, &mut applicable);
+        let prune = prune.filter(|&(a, _)| a != WAIT && self.pruning);
         for &i in &applicable {
+            if let Some((a, q)) = prune {
+                if quiet_has(q, i) && self.engine.commutes_before(a as usize, i as usize) {
+                    // Applicable and quiet here too (see [`Commute`](super::engine)).
+                    quiet_set(&mut batch.quiet, i);
+                    batch.pruned += 1;
+                    continue;
+                }
+            }
             let i = i as usize;
             let next = batch.slot(&self.cur);
             if self.engine.apply_action(i, &self.cur, next).is_err()
@@ -122,14 +173,15 @@ impl<'g> Space<'g> {
                 continue;
             }
             // Without events, only the action's effects changed anything.
-            let local = !self.engine.cascade_fired();
-            batch.commit(
-                Successor {
-                    action: i as u32,
-                    k,
-                },
-                local,
-            );
+            let quiet = !self.engine.cascade_fired();
+            if quiet && self.pruning {
+                quiet_set(&mut batch.quiet, i as u32);
+            }
+            batch.commit(Successor {
+                action: i as u32,
+                k,
+                quiet,
+            });
         }
         self.applicable = applicable;
         if self.max_k.is_none_or(|m| k < m) {
@@ -143,13 +195,11 @@ impl<'g> Space<'g> {
             {
                 failed += 1;
             } else {
-                batch.commit(
-                    Successor {
-                        action: WAIT,
-                        k: k + 1,
-                    },
-                    false,
-                );
+                batch.commit(Successor {
+                    action: WAIT,
+                    k: k + 1,
+                    quiet: false,
+                });
             }
         }
         failed
@@ -162,18 +212,23 @@ impl<'g> Space<'g> {
 #[derive(Default)]
 pub struct Batch {
     succ: Vec<Successor>,
-    local: Vec<bool>,
     states: Vec<State>,
     /// Key sums ([`Store::key_sum`]), filled by the caller.
     pub hashes: Vec<u64>,
+    /// The actions applicable in the parent whose successors are quiet (pruned ones
+    /// included), when pruning is on ([`Space::expand`]).
+    pub quiet: Quiet,
+    /// Successors pruned as commuting.
+    pub pruned: u64,
 }
 
 impl Batch {
     /// Forget the successors (keeping the buffers).
     pub fn clear(&mut self) {
         self.succ.clear();
-        self.local.clear();
         self.hashes.clear();
+        self.quiet = [0; QUIET_WORDS];
+        self.pruned = 0;
     }
 
     /// The buffer of the next successor (shaped like `like`, contents unspecified until
@@ -190,17 +245,16 @@ impl Batch {
         }
     }
 
-    /// Keep the state written into [`Batch::slot`] as successor `succ`; `local` says that
-    /// it differs from its parent only where the action's effects write
-    /// ([`Space::writes`]).
-    pub fn commit(&mut self, succ: Successor, local: bool) {
+    /// Keep the state written into [`Batch::slot`] as successor `succ` (if `succ.quiet`,
+    /// it differs from its parent only where the action's effects write,
+    /// [`Space::writes`]).
+    pub fn commit(&mut self, succ: Successor) {
         self.succ.push(succ);
-        self.local.push(local);
     }
 
     /// Whether successor `i` differs from its parent only where its action writes.
     pub fn is_local(&self, i: usize) -> bool {
-        self.local.get(i).copied().unwrap_or(false)
+        self.succ.get(i).is_some_and(|s| s.quiet)
     }
 
     /// Number of successors.
@@ -230,6 +284,9 @@ pub struct Diffs {
     /// One past each successor's last entry of `words`.
     ends: Vec<u32>,
     words: Vec<(u32, u64)>,
+    /// [`Batch::quiet`] and [`Batch::pruned`].
+    quiet: Quiet,
+    pruned: u64,
 }
 
 impl Diffs {
@@ -256,6 +313,8 @@ impl Batch {
     ) {
         out.succ.clone_from(&self.succ);
         out.hashes.clone_from(&self.hashes);
+        out.quiet = self.quiet;
+        out.pruned = self.pruned;
         out.ends.clear();
         out.words.clear();
         let base = parent.atoms.len();
@@ -321,6 +380,8 @@ pub trait Successors {
     fn key(&self, i: usize) -> Option<(Successor, u64)>;
     /// The state of successor `i`, in `self` or built in `tmp` (shaped like the parent).
     fn state<'a>(&'a self, i: usize, tmp: &'a mut State) -> Option<&'a State>;
+    /// The parent's quiet set and the number of successors pruned ([`Batch::quiet`]).
+    fn quiet(&self) -> (&Quiet, u64);
 }
 
 impl Successors for Batch {
@@ -335,15 +396,39 @@ impl Successors for Batch {
     fn state<'a>(&'a self, i: usize, _: &'a mut State) -> Option<&'a State> {
         self.states.get(i).filter(|_| i < self.succ.len())
     }
+
+    fn quiet(&self) -> (&Quiet, u64) {
+        (&self.quiet, self.pruned)
+    }
 }
 
 /// A [`Diffs`] with its parent: each successor's state is the parent with the differences
 /// written over it, bit for bit the state it was made from.
+///
+/// [`Successors::state`] builds successor `i` in `tmp` from the one built there before (it
+/// puts the parent's bits back where that one differed, then writes `i`'s differences), so
+/// a successor costs its few differences rather than a copy of the whole state. That
+/// relies on `tmp` being left as the last call made it: whoever calls must not change it
+/// between calls on one `Rebuild` (the first call copies the parent).
 pub struct Rebuild<'a> {
     /// The differences.
     pub diffs: &'a Diffs,
     /// The parent they were taken from.
     pub parent: &'a State,
+    /// The successor `tmp` holds (as built by the last call).
+    pub held: std::cell::Cell<Option<usize>>,
+}
+
+impl Rebuild<'_> {
+    /// Entries `start..end` of the differences of successor `i`.
+    fn range(&self, i: usize) -> Option<std::ops::Range<usize>> {
+        let end = *self.diffs.ends.get(i)? as usize;
+        let start = match i {
+            0 => 0,
+            _ => *self.diffs.ends.get(i - 1)? as usize,
+        };
+        Some(start..end)
+    }
 }
 
 impl Successors for Rebuild<'_> {
@@ -355,15 +440,35 @@ impl Successors for Rebuild<'_> {
         Some((*self.diffs.succ.get(i)?, *self.diffs.hashes.get(i)?))
     }
 
+    fn quiet(&self) -> (&Quiet, u64) {
+        (&self.diffs.quiet, self.diffs.pruned)
+    }
+
     fn state<'a>(&'a self, i: usize, tmp: &'a mut State) -> Option<&'a State> {
-        let end = *self.diffs.ends.get(i)? as usize;
-        let start = match i {
-            0 => 0,
-            _ => *self.diffs.ends.get(i - 1)? as usize,
-        };
-        copy_state(tmp, self.parent);
+        let range = self.range(i)?;
         let base = self.parent.atoms.len();
-        for &(w, bits) in self.diffs.words.get(start..end)? {
+        let same_shape = tmp.atoms.len() == base && tmp.fluents.len() == self.parent.fluents.len();
+        match self.held.get().and_then(|j| self.range(j)) {
+            Some(held) if same_shape => {
+                for &(w, _) in self.diffs.words.get(held).unwrap_or(&[]) {
+                    let w = w as usize;
+                    if w < base {
+                        if let (Some(a), Some(&p)) =
+                            (tmp.atoms.get_mut(w), self.parent.atoms.get(w))
+                        {
+                            *a = p;
+                        }
+                    } else if let (Some(f), Some(&p)) = (
+                        tmp.fluents.get_mut(w - base),
+                        self.parent.fluents.get(w - base),
+                    ) {
+                        *f = p;
+                    }
+                }
+            }
+            _ => copy_state(tmp, self.parent),
+        }
+        for &(w, bits) in self.diffs.words.get(range)? {
             let w = w as usize;
             if w < base {
                 if let Some(a) = tmp.atoms.get_mut(w) {
@@ -373,6 +478,7 @@ impl Successors for Rebuild<'_> {
                 *f = f64::from_bits(bits);
             }
         }
+        self.held.set(Some(i));
         Some(tmp)
     }
 }

@@ -520,6 +520,7 @@ fn parallel_bfs_is_sequential_bfs() {
                     s.generated,
                     s.duplicates,
                     s.failed_successors,
+                    s.pruned,
                     s.stored,
                     s.memory_bytes,
                 )
@@ -577,6 +578,78 @@ fn parallel_bfs_is_sequential_bfs() {
     let r = same(&pl, &o, "military reference");
     assert_eq!(r.outcome, Outcome::LimitReached(Limit::Nodes));
     assert_eq!(r.stats.expanded, 300_000);
+}
+
+/// Commuting actions (docs/planner.md, "Commuting actions"): BFS that prunes them stores
+/// the same states in the same order and finds the same plan as BFS that generates them;
+/// every pruned successor is one duplicate fewer. Checked where pruning bites (the tiny
+/// `commute` domain, whose token event makes some orders matter, and the military grid)
+/// and on benchmark rows with events and processes (under a node limit: under a memory
+/// limit the quiet sets pruning keeps count too, so it may be reached sooner).
+#[test]
+fn commuting_actions_are_pruned_without_changing_bfs() {
+    let same = |pl: &Planner, o: &PlanOptions, what: &str| {
+        let mut keep = o.clone();
+        keep.prune_commuting = false;
+        let all = pl.plan(&keep).unwrap_or_else(|e| panic!("{what}: {e}"));
+        let mut prune = o.clone();
+        prune.prune_commuting = true;
+        let r = pl.plan(&prune).unwrap_or_else(|e| panic!("{what}: {e}"));
+        assert_eq!(r.outcome, all.outcome, "{what}");
+        let (a, b) = (&all.stats, &r.stats);
+        assert_eq!(a.pruned, 0, "{what}");
+        assert_eq!(
+            (a.expanded, a.stored, a.failed_successors),
+            (b.expanded, b.stored, b.failed_successors),
+            "{what}"
+        );
+        assert_eq!(a.generated, b.generated + b.pruned, "{what}");
+        assert_eq!(a.duplicates, b.duplicates + b.pruned, "{what}");
+        r
+    };
+    let (d, p, pl) = tiny("commute-domain", "commute-problem");
+    let o = opts(1.0, SearchKind::Bfs, HeuristicKind::Blind);
+    let r = same(&pl, &o, "commute");
+    assert!(r.stats.pruned > 0, "{:?}", r.stats);
+    let text = assert_valid(&d, &p, &r, 1.0, "commute");
+    // c must be prepared before b (the token goes to whoever is first).
+    let (c, b) = (text.find("(prepare c)"), text.find("(prepare b)"));
+    assert!(c.is_some() && c < b, "{text}");
+    // Other searches never prune.
+    let mut g = opts(1.0, SearchKind::Gbfs, HeuristicKind::Hadd);
+    g.prune_commuting = true;
+    let r = pl.plan(&g).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(r.stats.pruned, 0);
+    for problem in [
+        "car/p03",
+        "convoys/p02",
+        "descent/p02",
+        "baxter/p01",
+        "linear-generator-processes/p01",
+        "solar-rover/p01",
+    ] {
+        let (dom, prob) = problem.split_once('/').unwrap_or_default();
+        let dir = benchmarks_dir().join(dom);
+        let (d, p) = load(&dir.join("domain.pddl"), &dir.join(format!("{prob}.pddl")));
+        let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+        let row = nyx_rows()
+            .into_iter()
+            .find(|r| r.problem == problem)
+            .unwrap_or_else(|| panic!("{problem} is not in NYX_TIMES.md"));
+        let mut o = opts(row.delta, SearchKind::Bfs, HeuristicKind::Blind);
+        o.node_limit = Some(200_000);
+        same(&pl, &o, problem);
+    }
+    let root = repo_root();
+    let (d, p) = load(
+        &root.join("domains/military/domain.pddl"),
+        &root.join("tests/data/military/reference.pddl"),
+    );
+    let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+    let mut o = opts(1.0, SearchKind::Bfs, HeuristicKind::Blind);
+    o.node_limit = Some(300_000);
+    let r = same(&pl, &o, "military reference");
+    assert!(r.stats.pruned > 100_000, "{:?}", r.stats);
 }
 
 /// `hydra-exp plan --threads`: 0 is refused (exit 2, nothing printed on stdout); 2 prints

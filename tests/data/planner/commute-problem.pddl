@@ -1,0 +1,5 @@
+(define (problem commute-1)
+  (:domain commute)
+  (:objects a b c - worker)
+  (:init (= (tokens) 1) (= (done a) 0) (= (done b) 0) (= (done c) 0))
+  (:goal (and (has c) (>= (done a) 2) (>= (done b) 1) (ready b))))
