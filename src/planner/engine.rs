@@ -607,7 +607,7 @@ impl Wakes {
 /// building it stays below [`COMMUTE_MAX_WORK`] and when some pair is independent;
 /// otherwise no pair counts as independent.
 pub(super) struct Commute {
-    /// Row `a` (`words` words): bit `b` set when `b < a` and `a`, `b` are independent.
+    /// Row `a` (`words` words): bit `b` set when `a` and `b` (≠ `a`) are independent.
     bits: Vec<u64>,
     words: usize,
 }
@@ -690,12 +690,17 @@ impl Commute {
                 return None;
             }
             let row = bits.get_mut(a * words..(a + 1) * words)?;
-            for b in 0..a {
-                if dep.get(b / 64).is_some_and(|d| d & (1 << (b % 64)) == 0) {
-                    if let Some(r) = row.get_mut(b / 64) {
-                        *r |= 1 << (b % 64);
-                    }
+            for (r, d) in row.iter_mut().zip(&dep) {
+                *r = !d;
+            }
+            // Only actions `0..n` (the last word's high bits stay clear), `a` not with itself.
+            if let Some(last) = row.last_mut() {
+                if n % 64 != 0 {
+                    *last &= (1u64 << (n % 64)) - 1;
                 }
+            }
+            if let Some(r) = row.get_mut(a / 64) {
+                *r &= !(1u64 << (a % 64));
             }
         }
         // Without a single independent pair there is nothing to prune.
@@ -704,9 +709,9 @@ impl Commute {
             .then_some(Commute { bits, words })
     }
 
-    /// Whether `b < a` and the two are independent.
+    /// Whether `a` and `b` are independent.
     #[inline]
-    fn before(&self, a: usize, b: usize) -> bool {
+    fn independent(&self, a: usize, b: usize) -> bool {
         self.bits
             .get(a * self.words + b / 64)
             .is_some_and(|w| w & (1 << (b % 64)) != 0)
@@ -1126,7 +1131,7 @@ impl<'g> Engine<'g> {
     /// pair until [`Engine::find_commuting`] has run, and for models too large for it).
     #[inline]
     pub fn commutes_before(&self, a: usize, b: usize) -> bool {
-        self.commute.as_ref().is_some_and(|c| c.before(a, b))
+        b < a && self.commute.as_ref().is_some_and(|c| c.independent(a, b))
     }
 
     /// Whether the last event cascade changed the state.
@@ -1137,11 +1142,29 @@ impl<'g> Engine<'g> {
     /// The actions whose precondition holds in `s`, in index order, into `out`: the same
     /// as [`Engine::action_holds`] on each, but a numeric part is not recomputed for
     /// inputs whose value is remembered (see [`Applicability`]).
-    pub fn applicable(&mut self, s: &State, out: &mut Vec<u32>) {
+    ///
+    /// `inherit`: `(a, known)` when `s` is `X·a` for a quiet action `a` (its cascade fired
+    /// nothing) and `known` is the set of actions applicable in `X` (bit `i % 64` of word
+    /// `i / 64`). An action independent of `a` ([`Commute`]) reads nothing `a` wrote, so it is
+    /// applicable in `s` exactly when in `X`: it is taken from `known`, not tested.
+    pub fn applicable(&mut self, s: &State, out: &mut Vec<u32>, inherit: Option<(usize, &[u64])>) {
         out.clear();
         self.memo.stamp += 1;
         let mut actions = std::mem::take(&mut self.actions);
+        let inherit = inherit.and_then(|(a, known)| {
+            let c = self.commute.as_ref()?;
+            Some((c.bits.get(a * c.words..(a + 1) * c.words)?, known))
+        });
         for (i, (op, guard)) in actions.iter_mut().zip(&self.guards).enumerate() {
+            if let Some((row, known)) = inherit {
+                let bit = |w: &[u64]| w.get(i / 64).is_some_and(|w| w & (1 << (i % 64)) != 0);
+                if bit(row) {
+                    if bit(known) {
+                        out.push(i as u32);
+                    }
+                    continue;
+                }
+            }
             if !guard.atoms_hold(op, s) {
                 continue;
             }
@@ -1383,12 +1406,75 @@ impl<'g> Engine<'g> {
     }
 }
 
+/// The claims of [`Commute`] in event fixed point `s` (whose applicable actions are
+/// `applicable`): for each quiet successor `s·a`, the applicability taken over from `s` is the
+/// library's, and every action `b` that commutes with `a` is quiet in `s·a` exactly when in
+/// `s`, with `s·a·b` and `s·b·a` the same state.
+fn check_commuting(
+    engine: &mut Engine<'_>,
+    g: &Grounded,
+    s: &State,
+    applicable: &[u32],
+    rounds: usize,
+) -> Result<(), String> {
+    let name = |i: u32| {
+        g.actions
+            .get(i as usize)
+            .map_or_else(String::new, |o| o.display_name())
+    };
+    let mut known = vec![0u64; g.actions.len().div_ceil(64)];
+    for &i in applicable {
+        if let Some(w) = known.get_mut(i as usize / 64) {
+            *w |= 1 << (i % 64);
+        }
+    }
+    let after = |engine: &mut Engine<'_>, from: &State, i: u32| {
+        let mut out = from.clone();
+        let ok = engine.apply_action(i as usize, from, &mut out).is_ok()
+            && engine
+                .fire_events_after(&mut out, rounds, Cause::Action(i as usize))
+                .is_ok();
+        (ok && !engine.cascade_fired()).then_some(out)
+    };
+    let mut list = Vec::new();
+    for &a in applicable {
+        let Some(sa) = after(engine, s, a) else {
+            continue;
+        };
+        engine.applicable(&sa, &mut list, Some((a as usize, &known)));
+        let lib: Vec<u32> = g.applicable(&sa).map(|i| i as u32).collect();
+        if list != lib {
+            return Err(format!(
+                "applicability after {} taken over wrongly",
+                name(a)
+            ));
+        }
+        for &b in applicable {
+            if !engine.commutes_before(a as usize, b as usize) {
+                continue;
+            }
+            let sab = after(engine, &sa, b);
+            let sba = after(engine, s, b).and_then(|sb| after(engine, &sb, a));
+            let same = match (&sab, &sba) {
+                (Some(x), Some(y)) => x.same_as(y),
+                (None, None) => true,
+                _ => false,
+            };
+            if !same {
+                return Err(format!("{} and {} do not commute", name(a), name(b)));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Run the library's successor functions and the engine's side by side over the first
 /// `max_states` states of a breadth-first exploration (time step `delta`) and compare every
 /// successor bit for bit. Returns the number of successors compared, or a description of
-/// the first difference.
+/// the first difference. It also checks the claims of [`Commute`] in every state.
 pub fn cross_check(g: &Grounded, delta: f64, max_states: usize) -> Result<usize, String> {
     let mut engine = Engine::new(g);
+    engine.find_commuting();
     let mut scratch = g.scratch();
     let rounds = 1000;
     let mut init_lib = g.init.clone();
@@ -1411,7 +1497,7 @@ pub fn cross_check(g: &Grounded, delta: f64, max_states: usize) -> Result<usize,
         }
         // Only the initial state, when its own cascade failed, is not an event fixed point.
         let fixed = lib0 || visited > 1;
-        engine.applicable(&s, &mut applicable);
+        engine.applicable(&s, &mut applicable, None);
         let lib_applicable: Vec<u32> = g.applicable(&s).map(|i| i as u32).collect();
         if applicable != lib_applicable {
             return Err("remembered applicability differs from the library's".to_string());
@@ -1451,6 +1537,9 @@ pub fn cross_check(g: &Grounded, delta: f64, max_states: usize) -> Result<usize,
             {
                 queue.push_back(a.clone());
             }
+        }
+        if fixed {
+            check_commuting(&mut engine, g, &s, &applicable, rounds)?;
         }
         a.clone_from(&s);
         b.clone_from(&s);

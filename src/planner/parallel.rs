@@ -26,7 +26,7 @@
 use super::search::{
     expand_hashed, generate_now, insert_batch, prefetch_rows, prefetch_slots, Generated, Search,
 };
-use super::space::{Batch, Diffs, Quiet, Rebuild, Space, Store};
+use super::space::{Batch, Diffs, Inherit, Rebuild, Space, Store};
 use super::{Limit, PlanOptions};
 use crate::pddl::ground::{Grounded, State};
 use std::collections::VecDeque;
@@ -54,7 +54,7 @@ struct Item {
     seq: u64,
     id: u32,
     /// [`Search::prune_for`] of the state.
-    after: Option<(u32, Quiet)>,
+    after: Option<Inherit>,
     k: u64,
     sum: u64,
     parent: State,

@@ -14,7 +14,7 @@
 //! table), checked before each insertion.
 
 use super::heuristic::Heuristic;
-use super::space::{Batch, Quiet, Space, Store, Successor, Successors, QUIET_WORDS, WAIT};
+use super::space::{Batch, Inherit, Quiet, Space, Store, Successor, Successors, QUIET_WORDS, WAIT};
 use super::{make_plan, Happening, Limit, Outcome, PlanError, PlanOptions, SearchResult, Stats};
 use crate::pddl::ground::{Grounded, State};
 use std::cmp::Ordering;
@@ -148,35 +148,51 @@ pub(super) struct Search<'a, 'g> {
     /// Words of a quiet set kept per expanded state when expansions prune commuting
     /// actions ([`PlanOptions::prune_commuting`], BFS); 0 when they do not.
     quiet_words: usize,
-    /// The quiet sets of expanded states, `quiet_words` per state id.
+    /// The applicable and quiet sets of expanded states, `2 * quiet_words` per state id.
     quiet: Vec<u64>,
 }
 
 impl Search<'_, '_> {
     /// What [`Space::expand`] needs to prune commuting actions in the expansion of `id`,
     /// when pruning is on and `id` was made by a quiet action: that action and its parent's
-    /// quiet set.
-    pub(super) fn prune_for(&self, id: u32) -> Option<(u32, Quiet)> {
+    /// applicable and quiet sets.
+    pub(super) fn prune_for(&self, id: u32) -> Option<Inherit> {
         if self.quiet_words == 0 {
             return None;
         }
         let n = self.nodes.get(id as usize).filter(|n| n.quiet())?;
         let w = self.quiet_words;
-        let at = n.parent as usize * w;
-        let mut q = [0; QUIET_WORDS];
-        q.get_mut(..w)?.copy_from_slice(self.quiet.get(at..at + w)?);
-        Some((n.action(), q))
+        let at = n.parent as usize * 2 * w;
+        let mut h = Inherit {
+            after: n.action(),
+            applicable: [0; QUIET_WORDS],
+            quiet: [0; QUIET_WORDS],
+        };
+        h.applicable
+            .get_mut(..w)?
+            .copy_from_slice(self.quiet.get(at..at + w)?);
+        h.quiet
+            .get_mut(..w)?
+            .copy_from_slice(self.quiet.get(at + w..at + 2 * w)?);
+        Some(h)
     }
 
-    /// Keep the quiet set of expanded state `id` for its successors' expansions.
-    fn keep_quiet(&mut self, id: u32, q: &Quiet) {
+    /// Keep the applicable and quiet sets of expanded state `id` for its successors'
+    /// expansions.
+    fn keep_quiet(&mut self, id: u32, applicable: &Quiet, quiet: &Quiet) {
         let w = self.quiet_words;
-        let at = id as usize * w;
-        if self.quiet.len() < at + w {
-            self.quiet.resize(at + w, 0);
+        let at = id as usize * 2 * w;
+        if self.quiet.len() < at + 2 * w {
+            self.quiet.resize(at + 2 * w, 0);
         }
-        if let (Some(to), Some(from)) = (self.quiet.get_mut(at..at + w), q.get(..w)) {
-            to.copy_from_slice(from);
+        if let (Some(to), Some(a), Some(q)) = (
+            self.quiet.get_mut(at..at + 2 * w),
+            applicable.get(..w),
+            quiet.get(..w),
+        ) {
+            let (ta, tq) = to.split_at_mut(w);
+            ta.copy_from_slice(a);
+            tq.copy_from_slice(q);
         }
     }
 
@@ -332,7 +348,7 @@ pub(super) struct Generated {
 fn generate(
     space: &mut Space<'_>,
     store: &Store,
-    (id, prune): (u32, Option<(u32, Quiet)>),
+    (id, prune): (u32, Option<Inherit>),
     batch: &mut Batch,
 ) -> u64 {
     store.load(id, &mut space.cur);
@@ -348,11 +364,11 @@ fn generate(
 pub(super) fn expand_hashed(
     space: &mut Space<'_>,
     store: &Store,
-    (k, parent_sum, prune): (u64, u64, Option<(u32, Quiet)>),
+    (k, parent_sum, prune): (u64, u64, Option<Inherit>),
     batch: &mut Batch,
 ) -> u64 {
     batch.clear();
-    let failed = space.expand(k, prune.as_ref().map(|(a, q)| (*a, q)), batch);
+    let failed = space.expand(k, prune.as_ref(), batch);
     hash_batch(space, store, parent_sum, batch);
     failed
 }
@@ -402,7 +418,7 @@ pub(super) fn prefetch_rows<B: Successors>(store: &Store, batch: &B) {
 pub(super) fn generate_now(
     space: &mut Space<'_>,
     store: &Store,
-    (id, prune): (u32, Option<(u32, Quiet)>),
+    (id, prune): (u32, Option<Inherit>),
     mut batch: Batch,
 ) -> Generated {
     let failed = generate(space, store, (id, prune), &mut batch);
@@ -460,8 +476,8 @@ pub(super) fn insert_batch<B: Successors>(
     let depth = s.nodes.get(id as usize).map_or(0, |n| n.g);
     s.stats.expanded += 1;
     if s.quiet_words > 0 {
-        let (q, pruned) = batch.quiet();
-        s.keep_quiet(id, q);
+        let (a, q, pruned) = batch.quiet();
+        s.keep_quiet(id, a, q);
         s.stats.pruned += pruned;
     }
     let mut goal = None;

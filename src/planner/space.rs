@@ -49,6 +49,18 @@ pub struct Space<'g> {
     pruning: bool,
 }
 
+/// What the expansion of a state `X·a`, for a quiet action `a`, takes over from the
+/// expansion of `X` ([`Space::expand`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Inherit {
+    /// The action `a`.
+    pub after: u32,
+    /// The actions applicable in `X` ([`Batch::applicable`]).
+    pub applicable: Quiet,
+    /// Those of them whose successors were quiet ([`Batch::quiet`]).
+    pub quiet: Quiet,
+}
+
 /// Words of a [`Quiet`] set.
 pub const QUIET_WORDS: usize = 4;
 
@@ -140,21 +152,33 @@ impl<'g> Space<'g> {
     /// ([`Engine::fire_events_after`]). Successors are built in the batch's own buffers, so
     /// none is copied.
     ///
-    /// `prune`: when the caller wants commuting actions pruned ([`Space::find_commuting`])
-    /// and `self.cur` was made by a quiet action `a` from a state `X` at the same time step,
-    /// `a` and the quiet set of `X` (the actions applicable in `X` whose successors were
-    /// quiet, [`Batch::quiet`]). An action in that set that comes before `a` and commutes
-    /// with it is then left out: its successor is, bit for bit, `X` with the two applied the
-    /// other way round (see docs/planner.md, "Commuting actions", for why breadth-first
-    /// search loses nothing by it). The batch's quiet set is filled when pruning is on.
-    pub fn expand(&mut self, k: u64, prune: Option<(u32, &Quiet)>, batch: &mut Batch) -> u64 {
+    /// `inherit`: when the caller wants commuting actions pruned ([`Space::find_commuting`])
+    /// and `self.cur` was made by a quiet action from a state `X` at the same time step,
+    /// what `X`'s expansion found ([`Inherit`]). An action independent of that action is
+    /// applicable here exactly when in `X`, so it is not tested again; one that comes
+    /// before it and was quiet in `X` is left out: its successor is, bit for bit, `X` with
+    /// the two applied the other way round (see docs/planner.md, "Commuting actions", for
+    /// why breadth-first search loses nothing by it). The batch's sets are filled when
+    /// pruning is on.
+    pub fn expand(&mut self, k: u64, inherit: Option<&Inherit>, batch: &mut Batch) -> u64 {
         let mut failed = 0;
         let mut applicable = std::mem::take(&mut self.applicable);
-        self.engine.applicable(&self.cur, &mut applicable);
-        let prune = prune.filter(|&(a, _)| a != WAIT && self.pruning);
+        let inherit = inherit.filter(|h| h.after != WAIT && self.pruning);
+        self.engine.applicable(
+            &self.cur,
+            &mut applicable,
+            inherit.map(|h| (h.after as usize, &h.applicable[..])),
+        );
+        if self.pruning {
+            for &i in &applicable {
+                quiet_set(&mut batch.applicable, i);
+            }
+        }
         for &i in &applicable {
-            if let Some((a, q)) = prune {
-                if quiet_has(q, i) && self.engine.commutes_before(a as usize, i as usize) {
+            if let Some(h) = inherit {
+                if quiet_has(&h.quiet, i)
+                    && self.engine.commutes_before(h.after as usize, i as usize)
+                {
                     // Applicable and quiet here too (see [`Commute`](super::engine)).
                     quiet_set(&mut batch.quiet, i);
                     batch.pruned += 1;
@@ -215,8 +239,9 @@ pub struct Batch {
     states: Vec<State>,
     /// Key sums ([`Store::key_sum`]), filled by the caller.
     pub hashes: Vec<u64>,
-    /// The actions applicable in the parent whose successors are quiet (pruned ones
-    /// included), when pruning is on ([`Space::expand`]).
+    /// The actions applicable in the parent, when pruning is on ([`Space::expand`]).
+    pub applicable: Quiet,
+    /// Those whose successors are quiet (pruned ones included), when pruning is on.
     pub quiet: Quiet,
     /// Successors pruned as commuting.
     pub pruned: u64,
@@ -227,6 +252,7 @@ impl Batch {
     pub fn clear(&mut self) {
         self.succ.clear();
         self.hashes.clear();
+        self.applicable = [0; QUIET_WORDS];
         self.quiet = [0; QUIET_WORDS];
         self.pruned = 0;
     }
@@ -284,7 +310,8 @@ pub struct Diffs {
     /// One past each successor's last entry of `words`.
     ends: Vec<u32>,
     words: Vec<(u32, u64)>,
-    /// [`Batch::quiet`] and [`Batch::pruned`].
+    /// [`Batch::applicable`], [`Batch::quiet`] and [`Batch::pruned`].
+    applicable: Quiet,
     quiet: Quiet,
     pruned: u64,
 }
@@ -313,6 +340,7 @@ impl Batch {
     ) {
         out.succ.clone_from(&self.succ);
         out.hashes.clone_from(&self.hashes);
+        out.applicable = self.applicable;
         out.quiet = self.quiet;
         out.pruned = self.pruned;
         out.ends.clear();
@@ -380,8 +408,9 @@ pub trait Successors {
     fn key(&self, i: usize) -> Option<(Successor, u64)>;
     /// The state of successor `i`, in `self` or built in `tmp` (shaped like the parent).
     fn state<'a>(&'a self, i: usize, tmp: &'a mut State) -> Option<&'a State>;
-    /// The parent's quiet set and the number of successors pruned ([`Batch::quiet`]).
-    fn quiet(&self) -> (&Quiet, u64);
+    /// The parent's applicable and quiet sets and the number of successors pruned
+    /// ([`Batch::quiet`]).
+    fn quiet(&self) -> (&Quiet, &Quiet, u64);
 }
 
 impl Successors for Batch {
@@ -397,8 +426,8 @@ impl Successors for Batch {
         self.states.get(i).filter(|_| i < self.succ.len())
     }
 
-    fn quiet(&self) -> (&Quiet, u64) {
-        (&self.quiet, self.pruned)
+    fn quiet(&self) -> (&Quiet, &Quiet, u64) {
+        (&self.applicable, &self.quiet, self.pruned)
     }
 }
 
@@ -440,8 +469,8 @@ impl Successors for Rebuild<'_> {
         Some((*self.diffs.succ.get(i)?, *self.diffs.hashes.get(i)?))
     }
 
-    fn quiet(&self) -> (&Quiet, u64) {
-        (&self.diffs.quiet, self.diffs.pruned)
+    fn quiet(&self) -> (&Quiet, &Quiet, u64) {
+        (&self.diffs.applicable, &self.diffs.quiet, self.diffs.pruned)
     }
 
     fn state<'a>(&'a self, i: usize, tmp: &'a mut State) -> Option<&'a State> {

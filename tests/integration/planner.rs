@@ -269,11 +269,21 @@ fn compiled_engine_matches_the_library() {
         ("tank-domain", "tank-problem"),
         ("orchard-domain", "orchard-problem"),
         ("unreachable-domain", "unreachable-infinite"),
+        ("commute-domain", "commute-problem"),
     ] {
         let (_, _, pl) = tiny(d, p);
         if let Err(e) = cross_check(pl.grounded(), 0.5, 400) {
             panic!("{d}: {e}");
         }
+    }
+    let root = repo_root();
+    let (d, p) = load(
+        &root.join("domains/military/domain.pddl"),
+        &root.join("tests/data/military/reference.pddl"),
+    );
+    let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+    if let Err(e) = cross_check(pl.grounded(), 1.0, 400) {
+        panic!("military reference: {e}");
     }
 }
 
