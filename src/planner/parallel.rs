@@ -75,7 +75,8 @@ impl Item {
 /// Consecutive states of the queue, numbered in the order they were handed out.
 struct Job {
     number: u64,
-    items: Vec<Item>,
+    /// Boxed, so that filing and inserting them moves pointers, not the items.
+    items: Vec<Box<Item>>,
 }
 
 /// Where a helper leaves a generated job (number modulo [`DEPTH`]: jobs in flight have
@@ -251,7 +252,7 @@ pub(super) fn bfs(
 /// A batch waiting for insertion: generated here, or by a helper (as differences).
 enum Ready {
     Here(Generated),
-    Helper(Item),
+    Helper(Box<Item>),
 }
 
 /// A batch waiting for insertion, and how far its memory is prefetched: 0 its own data
@@ -304,29 +305,37 @@ struct Owner {
     /// `waiting[j]` holds the batch of seq `want + j` once the owner has it.
     waiting: VecDeque<Option<Waiting>>,
     batches: Vec<Batch>,
-    states: Vec<State>,
-    diffs: Vec<Diffs>,
-    item_lists: Vec<Vec<Item>>,
+    /// Items to reuse (their state and difference buffers with them).
+    spare: Vec<Box<Item>>,
+    item_lists: Vec<Vec<Box<Item>>>,
     /// Jobs made by one [`Owner::hand_out`], before they are published.
     made: Vec<Job>,
 }
 
 impl Owner {
     /// An item for stored state `id` at queue position `seq`.
-    fn item(&mut self, g: &Grounded, s: &Search<'_, '_>, seq: u64, id: u32) -> Item {
+    fn item(&mut self, g: &Grounded, s: &Search<'_, '_>, seq: u64, id: u32) -> Box<Item> {
         let store = &s.store;
-        let mut parent = self.states.pop().unwrap_or_else(|| g.init.clone());
-        store.load(id, &mut parent);
-        Item {
-            seq,
-            id,
-            after: s.prune_for(id),
-            k: store.k(id),
-            sum: store.sum(id),
-            parent,
-            diffs: self.diffs.pop().unwrap_or_default(),
-            failed: 0,
-        }
+        let mut item = self.spare.pop().unwrap_or_else(|| {
+            Box::new(Item {
+                seq,
+                id,
+                after: None,
+                k: 0,
+                sum: 0,
+                parent: g.init.clone(),
+                diffs: Diffs::default(),
+                failed: 0,
+            })
+        });
+        store.load(id, &mut item.parent);
+        item.seq = seq;
+        item.id = id;
+        item.after = s.prune_for(id);
+        item.k = store.k(id);
+        item.sum = store.sum(id);
+        item.failed = 0;
+        item
     }
 
     /// Hand out the front of the queue: whole jobs while there is room, a smaller one
@@ -380,7 +389,7 @@ impl Owner {
     }
 
     /// Job `number` is back from a helper: keep its batches, forget it as out.
-    fn file(&mut self, number: u64, mut items: Vec<Item>) {
+    fn file(&mut self, number: u64, mut items: Vec<Box<Item>>) {
         self.out.retain(|o| o.number != number);
         for item in items.drain(..) {
             self.place(item.seq, Ready::Helper(item));
@@ -400,8 +409,7 @@ impl Owner {
                 batch,
             };
             self.place(item.seq, Ready::Here(gen));
-            self.states.push(item.parent);
-            self.diffs.push(item.diffs);
+            self.spare.push(item);
         }
         self.item_lists.push(job.items);
     }
@@ -449,8 +457,7 @@ fn owner(
         out: VecDeque::new(),
         waiting: VecDeque::new(),
         batches: Vec::new(),
-        states: Vec::new(),
-        diffs: Vec::new(),
+        spare: Vec::new(),
         item_lists: Vec::new(),
         made: Vec::new(),
     };
@@ -546,8 +553,7 @@ fn owner(
                     &mut succ,
                     open_len,
                 );
-                o.states.push(item.parent);
-                o.diffs.push(item.diffs);
+                o.spare.push(item);
                 r
             }
         };
