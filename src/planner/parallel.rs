@@ -72,11 +72,15 @@ impl Item {
     }
 }
 
+/// Items boxed, so that filing and inserting them (several moves each) moves pointers, not
+/// 300-byte items.
+#[allow(clippy::vec_box)]
+type Items = Vec<Box<Item>>;
+
 /// Consecutive states of the queue, numbered in the order they were handed out.
 struct Job {
     number: u64,
-    /// Boxed, so that filing and inserting them moves pointers, not the items.
-    items: Vec<Box<Item>>,
+    items: Items,
 }
 
 /// Where a helper leaves a generated job (number modulo [`DEPTH`]: jobs in flight have
@@ -306,8 +310,8 @@ struct Owner {
     waiting: VecDeque<Option<Waiting>>,
     batches: Vec<Batch>,
     /// Items to reuse (their state and difference buffers with them).
-    spare: Vec<Box<Item>>,
-    item_lists: Vec<Vec<Box<Item>>>,
+    spare: Items,
+    item_lists: Vec<Items>,
     /// Jobs made by one [`Owner::hand_out`], before they are published.
     made: Vec<Job>,
 }
@@ -389,7 +393,7 @@ impl Owner {
     }
 
     /// Job `number` is back from a helper: keep its batches, forget it as out.
-    fn file(&mut self, number: u64, mut items: Vec<Box<Item>>) {
+    fn file(&mut self, number: u64, mut items: Items) {
         self.out.retain(|o| o.number != number);
         for item in items.drain(..) {
             self.place(item.seq, Ready::Helper(item));
