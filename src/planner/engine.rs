@@ -1127,6 +1127,13 @@ impl<'g> Engine<'g> {
         self.commute.is_some()
     }
 
+    /// The actions independent of action `a` ([`Commute`]; bit `b % 64` of word `b / 64`),
+    /// once [`Engine::find_commuting`] has built the table.
+    pub fn independent_of(&self, a: usize) -> Option<&[u64]> {
+        let c = self.commute.as_ref()?;
+        c.bits.get(a * c.words..(a + 1) * c.words)
+    }
+
     /// Whether `b < a` and actions `a` and `b` commute (see [`Commute`]; false for every
     /// pair until [`Engine::find_commuting`] has run, and for models too large for it).
     #[inline]

@@ -148,8 +148,9 @@ pub(super) struct Search<'a, 'g> {
     /// Words of a quiet set kept per expanded state when expansions prune commuting
     /// actions ([`PlanOptions::prune_commuting`], BFS); 0 when they do not.
     quiet_words: usize,
-    /// The applicable and quiet sets of expanded states, `2 * quiet_words` per state id.
-    quiet: Vec<u64>,
+    /// The applicable and quiet sets of expanded states whose successors may still ask for
+    /// them: per state its id, then `2 * quiet_words` words ([`Search::keep_quiet`]).
+    quiet: VecDeque<u64>,
 }
 
 impl Search<'_, '_> {
@@ -162,37 +163,57 @@ impl Search<'_, '_> {
         }
         let n = self.nodes.get(id as usize).filter(|n| n.quiet())?;
         let w = self.quiet_words;
-        let at = n.parent as usize * 2 * w;
-        let mut h = Inherit {
-            after: n.action(),
-            applicable: [0; QUIET_WORDS],
-            quiet: [0; QUIET_WORDS],
-        };
-        h.applicable
-            .get_mut(..w)?
-            .copy_from_slice(self.quiet.get(at..at + w)?);
-        h.quiet
-            .get_mut(..w)?
-            .copy_from_slice(self.quiet.get(at + w..at + 2 * w)?);
-        Some(h)
+        let stride = 1 + 2 * w;
+        // Entries are in increasing parent order: binary search.
+        let (mut lo, mut hi) = (0, self.quiet.len() / stride);
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            match self
+                .quiet
+                .get(mid * stride)
+                .copied()?
+                .cmp(&u64::from(n.parent))
+            {
+                Ordering::Less => lo = mid + 1,
+                Ordering::Greater => hi = mid,
+                Ordering::Equal => {
+                    let mut h = Inherit {
+                        after: n.action(),
+                        applicable: [0; QUIET_WORDS],
+                        quiet: [0; QUIET_WORDS],
+                    };
+                    let at = mid * stride + 1;
+                    for j in 0..w {
+                        *h.applicable.get_mut(j)? = *self.quiet.get(at + j)?;
+                        *h.quiet.get_mut(j)? = *self.quiet.get(at + w + j)?;
+                    }
+                    return Some(h);
+                }
+            }
+        }
+        None
     }
 
     /// Keep the applicable and quiet sets of expanded state `id` for its successors'
-    /// expansions.
-    fn keep_quiet(&mut self, id: u32, applicable: &Quiet, quiet: &Quiet) {
+    /// expansions (only if they can serve one: [`Batch::useful`]), and forget the
+    /// sets no later expansion asks for. BFS expands in id order, and its queue holds the
+    /// successors of consecutive states in that order, so every state still to be expanded
+    /// (or handed out) after `id` has a parent at least `id`'s parent.
+    fn keep_quiet(&mut self, id: u32, sets: Option<(&Quiet, &Quiet)>) {
         let w = self.quiet_words;
-        let at = id as usize * 2 * w;
-        if self.quiet.len() < at + 2 * w {
-            self.quiet.resize(at + 2 * w, 0);
+        let stride = 1 + 2 * w;
+        let oldest = self.nodes.get(id as usize).map_or(0, |n| n.parent);
+        while self
+            .quiet
+            .front()
+            .is_some_and(|&p| p < u64::from(oldest) && oldest != u32::MAX)
+        {
+            self.quiet.drain(..stride.min(self.quiet.len()));
         }
-        if let (Some(to), Some(a), Some(q)) = (
-            self.quiet.get_mut(at..at + 2 * w),
-            applicable.get(..w),
-            quiet.get(..w),
-        ) {
-            let (ta, tq) = to.split_at_mut(w);
-            ta.copy_from_slice(a);
-            tq.copy_from_slice(q);
+        if let Some((applicable, quiet)) = sets {
+            self.quiet.push_back(u64::from(id));
+            self.quiet.extend(applicable.iter().take(w));
+            self.quiet.extend(quiet.iter().take(w));
         }
     }
 
@@ -282,7 +303,7 @@ pub fn run(
         batch: Batch::default(),
         tmp: g.init.clone(),
         quiet_words: 0,
-        quiet: Vec::new(),
+        quiet: VecDeque::new(),
     };
     if opts.prune_commuting && opts.search == SearchKind::Bfs && s.space.find_commuting() {
         s.quiet_words = g.actions.len().div_ceil(64);
@@ -476,8 +497,8 @@ pub(super) fn insert_batch<B: Successors>(
     let depth = s.nodes.get(id as usize).map_or(0, |n| n.g);
     s.stats.expanded += 1;
     if s.quiet_words > 0 {
-        let (a, q, pruned) = batch.quiet();
-        s.keep_quiet(id, a, q);
+        let (sets, pruned) = batch.quiet();
+        s.keep_quiet(id, sets);
         s.stats.pruned += pruned;
     }
     let mut goal = None;

@@ -200,6 +200,12 @@ impl<'g> Space<'g> {
             let quiet = !self.engine.cascade_fired();
             if quiet && self.pruning {
                 quiet_set(&mut batch.quiet, i as u32);
+                // The sets serve `cur·i`'s expansion only if some action applicable here
+                // is independent of `i`.
+                batch.useful |= self
+                    .engine
+                    .independent_of(i)
+                    .is_some_and(|row| row.iter().zip(&batch.applicable).any(|(r, a)| r & a != 0));
             }
             batch.commit(Successor {
                 action: i as u32,
@@ -243,6 +249,9 @@ pub struct Batch {
     pub applicable: Quiet,
     /// Those whose successors are quiet (pruned ones included), when pruning is on.
     pub quiet: Quiet,
+    /// Whether the sets can serve a successor's expansion (a quiet successor by an action
+    /// independent of another applicable one).
+    pub useful: bool,
     /// Successors pruned as commuting.
     pub pruned: u64,
 }
@@ -254,6 +263,7 @@ impl Batch {
         self.hashes.clear();
         self.applicable = [0; QUIET_WORDS];
         self.quiet = [0; QUIET_WORDS];
+        self.useful = false;
         self.pruned = 0;
     }
 
@@ -310,9 +320,10 @@ pub struct Diffs {
     /// One past each successor's last entry of `words`.
     ends: Vec<u32>,
     words: Vec<(u32, u64)>,
-    /// [`Batch::applicable`], [`Batch::quiet`] and [`Batch::pruned`].
+    /// [`Batch::applicable`], [`Batch::quiet`], [`Batch::useful`] and [`Batch::pruned`].
     applicable: Quiet,
     quiet: Quiet,
+    useful: bool,
     pruned: u64,
 }
 
@@ -342,6 +353,7 @@ impl Batch {
         out.hashes.clone_from(&self.hashes);
         out.applicable = self.applicable;
         out.quiet = self.quiet;
+        out.useful = self.useful;
         out.pruned = self.pruned;
         out.ends.clear();
         out.words.clear();
@@ -408,9 +420,9 @@ pub trait Successors {
     fn key(&self, i: usize) -> Option<(Successor, u64)>;
     /// The state of successor `i`, in `self` or built in `tmp` (shaped like the parent).
     fn state<'a>(&'a self, i: usize, tmp: &'a mut State) -> Option<&'a State>;
-    /// The parent's applicable and quiet sets and the number of successors pruned
-    /// ([`Batch::quiet`]).
-    fn quiet(&self) -> (&Quiet, &Quiet, u64);
+    /// The parent's applicable and quiet sets if they are useful, and the number of
+    /// successors pruned ([`Batch::quiet`]).
+    fn quiet(&self) -> (Option<(&Quiet, &Quiet)>, u64);
 }
 
 impl Successors for Batch {
@@ -426,8 +438,9 @@ impl Successors for Batch {
         self.states.get(i).filter(|_| i < self.succ.len())
     }
 
-    fn quiet(&self) -> (&Quiet, &Quiet, u64) {
-        (&self.applicable, &self.quiet, self.pruned)
+    fn quiet(&self) -> (Option<(&Quiet, &Quiet)>, u64) {
+        let sets = self.useful.then_some((&self.applicable, &self.quiet));
+        (sets, self.pruned)
     }
 }
 
@@ -469,8 +482,9 @@ impl Successors for Rebuild<'_> {
         Some((*self.diffs.succ.get(i)?, *self.diffs.hashes.get(i)?))
     }
 
-    fn quiet(&self) -> (&Quiet, &Quiet, u64) {
-        (&self.diffs.applicable, &self.diffs.quiet, self.diffs.pruned)
+    fn quiet(&self) -> (Option<(&Quiet, &Quiet)>, u64) {
+        let d = self.diffs;
+        (d.useful.then_some((&d.applicable, &d.quiet)), d.pruned)
     }
 
     fn state<'a>(&'a self, i: usize, tmp: &'a mut State) -> Option<&'a State> {
