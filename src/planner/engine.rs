@@ -990,8 +990,10 @@ pub struct Engine<'g> {
     writes: Vec<(Vec<u32>, Vec<u32>)>,
     /// Whether the last cascade changed the state (some event fired and changed it).
     fired: bool,
-    /// Which actions commute, once [`Engine::find_commuting`] has run.
+    /// Which actions commute, once [`Engine::find_commuting`] has run (`None` after it
+    /// too if the model is too large or has no independent pair).
     commute: Option<Commute>,
+    commute_built: bool,
 }
 
 impl<'g> Engine<'g> {
@@ -1026,6 +1028,7 @@ impl<'g> Engine<'g> {
             writes,
             fired: false,
             commute: None,
+            commute_built: false,
             dirty: vec![0; events.len().div_ceil(64)],
             wakes,
             actions,
@@ -1121,7 +1124,8 @@ impl<'g> Engine<'g> {
     /// Work out which actions commute ([`Commute`]), for [`Engine::commutes_before`].
     /// Returns false if the model is too large for it.
     pub fn find_commuting(&mut self) -> bool {
-        if self.commute.is_none() {
+        if !self.commute_built {
+            self.commute_built = true;
             self.commute = Commute::new(self.g, &self.actions, &self.events, &self.wakes);
         }
         self.commute.is_some()

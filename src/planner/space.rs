@@ -113,11 +113,11 @@ impl<'g> Space<'g> {
         }
     }
 
-    /// Work out which actions commute, so that [`Space::expand`] can prune them (in models
-    /// with at most `64 ·` [`QUIET_WORDS`] actions). Returns whether it will.
+    /// Prune commuting actions in [`Space::expand`] (in models with at most `64 ·`
+    /// [`QUIET_WORDS`] actions). Returns whether it will. Which actions commute is worked out
+    /// at the first quiet successor (a search that never meets one does not pay for it).
     pub fn find_commuting(&mut self) -> bool {
-        self.pruning =
-            self.engine.action_count() <= 64 * QUIET_WORDS && self.engine.find_commuting();
+        self.pruning = self.engine.action_count() <= 64 * QUIET_WORDS;
         self.pruning
     }
 
@@ -163,7 +163,10 @@ impl<'g> Space<'g> {
     pub fn expand(&mut self, k: u64, inherit: Option<&Inherit>, batch: &mut Batch) -> u64 {
         let mut failed = 0;
         let mut applicable = std::mem::take(&mut self.applicable);
-        let inherit = inherit.filter(|h| h.after != WAIT && self.pruning);
+        // (An inherited set means some engine found commuting pairs: this one works them
+        // out too, so that every thread prunes alike.)
+        let inherit =
+            inherit.filter(|h| h.after != WAIT && self.pruning && self.engine.find_commuting());
         self.engine.applicable(
             &self.cur,
             &mut applicable,
@@ -198,7 +201,7 @@ impl<'g> Space<'g> {
             }
             // Without events, only the action's effects changed anything.
             let quiet = !self.engine.cascade_fired();
-            if quiet && self.pruning {
+            if quiet && self.pruning && self.engine.find_commuting() {
                 quiet_set(&mut batch.quiet, i as u32);
                 // The sets serve `cur·i`'s expansion only if some action applicable here
                 // is independent of `i`.
