@@ -151,6 +151,8 @@ pub(super) struct Search<'a, 'g> {
     /// The applicable and quiet sets of expanded states whose successors may still ask for
     /// them: per state its id, then `2 * quiet_words` words ([`Search::keep_quiet`]).
     quiet: VecDeque<u64>,
+    /// The entry of `quiet` the last [`Search::prune_for`] found (a hint only).
+    quiet_hint: std::cell::Cell<usize>,
 }
 
 impl Search<'_, '_> {
@@ -164,34 +166,48 @@ impl Search<'_, '_> {
         let n = self.nodes.get(id as usize).filter(|n| n.quiet())?;
         let w = self.quiet_words;
         let stride = 1 + 2 * w;
-        // Entries are in increasing parent order: binary search.
-        let (mut lo, mut hi) = (0, self.quiet.len() / stride);
-        while lo < hi {
-            let mid = (lo + hi) / 2;
-            match self
-                .quiet
-                .get(mid * stride)
-                .copied()?
-                .cmp(&u64::from(n.parent))
-            {
-                Ordering::Less => lo = mid + 1,
-                Ordering::Greater => hi = mid,
-                Ordering::Equal => {
-                    let mut h = Inherit {
-                        after: n.action(),
-                        applicable: [0; QUIET_WORDS],
-                        quiet: [0; QUIET_WORDS],
-                    };
-                    let at = mid * stride + 1;
-                    for j in 0..w {
-                        *h.applicable.get_mut(j)? = *self.quiet.get(at + j)?;
-                        *h.quiet.get_mut(j)? = *self.quiet.get(at + w + j)?;
-                    }
-                    return Some(h);
+        // Entries are in increasing parent order, and successive calls mostly ask for the
+        // same parent or the next ones: look from where the last call found its entry,
+        // else search.
+        let entries = self.quiet.len() / stride;
+        let parent = u64::from(n.parent);
+        let at = |e: usize| self.quiet.get(e * stride).copied();
+        let mut e = self.quiet_hint.get().min(entries);
+        if at(e).is_none_or(|p| p > parent) {
+            e = 0;
+        }
+        let mut steps = 0;
+        while at(e).is_some_and(|p| p < parent) && steps < 8 {
+            e += 1;
+            steps += 1;
+        }
+        if at(e).is_some_and(|p| p < parent) {
+            let (mut lo, mut hi) = (e, entries);
+            while lo < hi {
+                let mid = (lo + hi) / 2;
+                if at(mid)? < parent {
+                    lo = mid + 1;
+                } else {
+                    hi = mid;
                 }
             }
+            e = lo;
         }
-        None
+        if at(e)? != parent {
+            return None;
+        }
+        self.quiet_hint.set(e);
+        let mut h = Inherit {
+            after: n.action(),
+            applicable: [0; QUIET_WORDS],
+            quiet: [0; QUIET_WORDS],
+        };
+        let base = e * stride + 1;
+        for j in 0..w {
+            *h.applicable.get_mut(j)? = *self.quiet.get(base + j)?;
+            *h.quiet.get_mut(j)? = *self.quiet.get(base + w + j)?;
+        }
+        Some(h)
     }
 
     /// Keep the applicable and quiet sets of expanded state `id` for its successors'
@@ -209,6 +225,7 @@ impl Search<'_, '_> {
             .is_some_and(|&p| p < u64::from(oldest) && oldest != u32::MAX)
         {
             self.quiet.drain(..stride.min(self.quiet.len()));
+            self.quiet_hint.set(self.quiet_hint.get().saturating_sub(1));
         }
         if let Some((applicable, quiet)) = sets {
             self.quiet.push_back(u64::from(id));
@@ -304,6 +321,7 @@ pub fn run(
         tmp: g.init.clone(),
         quiet_words: 0,
         quiet: VecDeque::new(),
+        quiet_hint: std::cell::Cell::new(0),
     };
     if opts.prune_commuting && opts.search == SearchKind::Bfs && s.space.find_commuting() {
         s.quiet_words = g.actions.len().div_ceil(64);
