@@ -35,11 +35,13 @@ use std::sync::{Mutex, PoisonError};
 
 /// Most queued states handed out at once: enough that a helper rarely runs out of work
 /// while the owner inserts, few enough that the batches stay in cache.
-const DEPTH: usize = 128;
+const DEPTH: usize = 256;
 
 /// States per job: taking and returning a job costs a few cache lines moved between
-/// cores, shared by this many expansions.
-const CHUNK: usize = 8;
+/// cores, shared by this many expansions. (Measured on the military reference with
+/// commutation pruning: 8 → 0.95, 16 → 0.99, 32 → 1.01–1.02 M expansions/s, with
+/// `DEPTH` 128, 128, 256; 48 and 64 no better.)
+const CHUNK: usize = 32;
 
 /// Queued states whose rows are prefetched before they are handed out.
 const ROW_AHEAD: usize = 4;
