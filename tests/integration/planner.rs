@@ -56,6 +56,16 @@ fn tiny(domain: &str, problem: &str) -> (Domain, Problem, Planner) {
     (d, p, planner)
 }
 
+/// The planner over the military domain and its reference problem (the grid-like case).
+fn military_reference() -> Planner {
+    let root = repo_root();
+    let (d, p) = load(
+        &root.join("domains/military/domain.pddl"),
+        &root.join("tests/data/military/reference.pddl"),
+    );
+    Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"))
+}
+
 fn opts(delta: f64, search: SearchKind, heuristic: HeuristicKind) -> PlanOptions {
     PlanOptions {
         delta,
@@ -276,12 +286,7 @@ fn compiled_engine_matches_the_library() {
             panic!("{d}: {e}");
         }
     }
-    let root = repo_root();
-    let (d, p) = load(
-        &root.join("domains/military/domain.pddl"),
-        &root.join("tests/data/military/reference.pddl"),
-    );
-    let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+    let pl = military_reference();
     if let Err(e) = cross_check(pl.grounded(), 1.0, 400) {
         panic!("military reference: {e}");
     }
@@ -577,12 +582,7 @@ fn parallel_bfs_is_sequential_bfs() {
         "unreachable-finite",
     );
     assert_eq!(r.outcome, Outcome::Unsolvable);
-    let root = repo_root();
-    let (d, p) = load(
-        &root.join("domains/military/domain.pddl"),
-        &root.join("tests/data/military/reference.pddl"),
-    );
-    let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+    let pl = military_reference();
     let mut o = opts(1.0, SearchKind::Bfs, HeuristicKind::Blind);
     o.node_limit = Some(300_000);
     let r = same(&pl, &o, "military reference");
@@ -650,12 +650,7 @@ fn commuting_actions_are_pruned_without_changing_bfs() {
         o.node_limit = Some(200_000);
         same(&pl, &o, problem);
     }
-    let root = repo_root();
-    let (d, p) = load(
-        &root.join("domains/military/domain.pddl"),
-        &root.join("tests/data/military/reference.pddl"),
-    );
-    let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+    let pl = military_reference();
     let mut o = opts(1.0, SearchKind::Bfs, HeuristicKind::Blind);
     o.node_limit = Some(300_000);
     let r = same(&pl, &o, "military reference");
