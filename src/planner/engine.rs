@@ -591,6 +591,20 @@ impl Wakes {
     }
 }
 
+/// Whether bit `i` is set in the bit set `set` (bit `i % 64` of word `i / 64`).
+#[inline]
+pub fn has_bit(set: &[u64], i: usize) -> bool {
+    set.get(i / 64).is_some_and(|w| w & (1 << (i % 64)) != 0)
+}
+
+/// Set bit `i` of the bit set `set` (no effect beyond its words).
+#[inline]
+pub fn set_bit(set: &mut [u64], i: usize) {
+    if let Some(w) = set.get_mut(i / 64) {
+        *w |= 1 << (i % 64);
+    }
+}
+
 /// Which actions commute when their happenings are *quiet* (their cascades fire nothing):
 /// `a` and `b` are *independent* when neither writes anything the other, or an event the
 /// other can wake ([`Wakes`]), reads or writes.
@@ -638,7 +652,7 @@ impl Commute {
             let reach = woken.iter().filter_map(|&e| event_fps.get(e as usize));
             let mut w: Vec<u32> = own.writes_atoms.clone();
             w.extend(own.writes_fluents.iter().map(|&f| atoms + f));
-            let mut t = w.clone();
+            let mut t = Vec::new();
             for fp in std::iter::once(&own).chain(reach) {
                 t.extend(fp.reads_atoms.iter().chain(&fp.writes_atoms).copied());
                 t.extend(
@@ -681,9 +695,7 @@ impl Commute {
             for list in lists {
                 work += list.len();
                 for &b in list {
-                    if let Some(d) = dep.get_mut(b as usize / 64) {
-                        *d |= 1 << (b % 64);
-                    }
+                    set_bit(&mut dep, b as usize);
                 }
             }
             if work > COMMUTE_MAX_WORK {
@@ -709,12 +721,10 @@ impl Commute {
             .then_some(Commute { bits, words })
     }
 
-    /// Whether `a` and `b` are independent.
+    /// The actions independent of `a` (a bit set).
     #[inline]
-    fn independent(&self, a: usize, b: usize) -> bool {
-        self.bits
-            .get(a * self.words + b / 64)
-            .is_some_and(|w| w & (1 << (b % 64)) != 0)
+    fn row(&self, a: usize) -> Option<&[u64]> {
+        self.bits.get(a * self.words..(a + 1) * self.words)
     }
 }
 
@@ -796,8 +806,8 @@ impl Group {
         }
         for (j, &a) in self.atoms.iter().enumerate() {
             if s.atom(a) {
-                if let Some(k) = self.key.get_mut(nf + j / 64) {
-                    *k |= 1 << (j % 64);
+                if let Some(k) = self.key.get_mut(nf..) {
+                    set_bit(k, j);
                 }
             }
         }
@@ -990,10 +1000,9 @@ pub struct Engine<'g> {
     writes: Vec<(Vec<u32>, Vec<u32>)>,
     /// Whether the last cascade changed the state (some event fired and changed it).
     fired: bool,
-    /// Which actions commute, once [`Engine::find_commuting`] has run (`None` after it
-    /// too if the model is too large or has no independent pair).
-    commute: Option<Commute>,
-    commute_built: bool,
+    /// Which actions commute, once [`Engine::find_commuting`] has run (`None` then if the
+    /// model is too large or has no independent pair).
+    commute: std::cell::OnceCell<Option<Commute>>,
 }
 
 impl<'g> Engine<'g> {
@@ -1027,8 +1036,7 @@ impl<'g> Engine<'g> {
             guards,
             writes,
             fired: false,
-            commute: None,
-            commute_built: false,
+            commute: std::cell::OnceCell::new(),
             dirty: vec![0; events.len().div_ceil(64)],
             wakes,
             actions,
@@ -1123,26 +1131,23 @@ impl<'g> Engine<'g> {
 
     /// Work out which actions commute ([`Commute`]), for [`Engine::commutes_before`].
     /// Returns false if the model is too large for it.
-    pub fn find_commuting(&mut self) -> bool {
-        if !self.commute_built {
-            self.commute_built = true;
-            self.commute = Commute::new(self.g, &self.actions, &self.events, &self.wakes);
-        }
-        self.commute.is_some()
+    pub fn find_commuting(&self) -> bool {
+        self.commute
+            .get_or_init(|| Commute::new(self.g, &self.actions, &self.events, &self.wakes))
+            .is_some()
     }
 
-    /// The actions independent of action `a` ([`Commute`]; bit `b % 64` of word `b / 64`),
-    /// once [`Engine::find_commuting`] has built the table.
+    /// The actions independent of action `a` ([`Commute`]; a bit set), once
+    /// [`Engine::find_commuting`] has built the table.
     pub fn independent_of(&self, a: usize) -> Option<&[u64]> {
-        let c = self.commute.as_ref()?;
-        c.bits.get(a * c.words..(a + 1) * c.words)
+        self.commute.get()?.as_ref()?.row(a)
     }
 
     /// Whether `b < a` and actions `a` and `b` commute (see [`Commute`]; false for every
     /// pair until [`Engine::find_commuting`] has run, and for models too large for it).
     #[inline]
     pub fn commutes_before(&self, a: usize, b: usize) -> bool {
-        b < a && self.commute.as_ref().is_some_and(|c| c.independent(a, b))
+        b < a && self.independent_of(a).is_some_and(|row| has_bit(row, b))
     }
 
     /// Whether the last event cascade changed the state.
@@ -1162,15 +1167,13 @@ impl<'g> Engine<'g> {
         out.clear();
         self.memo.stamp += 1;
         let mut actions = std::mem::take(&mut self.actions);
-        let inherit = inherit.and_then(|(a, known)| {
-            let c = self.commute.as_ref()?;
-            Some((c.bits.get(a * c.words..(a + 1) * c.words)?, known))
-        });
+        // (The field, not `independent_of`: `self.memo` is borrowed mutably in the loop.)
+        let inherit =
+            inherit.and_then(|(a, known)| Some((self.commute.get()?.as_ref()?.row(a)?, known)));
         for (i, (op, guard)) in actions.iter_mut().zip(&self.guards).enumerate() {
             if let Some((row, known)) = inherit {
-                let bit = |w: &[u64]| w.get(i / 64).is_some_and(|w| w & (1 << (i % 64)) != 0);
-                if bit(row) {
-                    if bit(known) {
+                if has_bit(row, i) {
+                    if has_bit(known, i) {
                         out.push(i as u32);
                     }
                     continue;
@@ -1282,9 +1285,7 @@ impl<'g> Engine<'g> {
             Cause::Wait => Some(&self.wakes.wait),
         };
         for &j in woken.into_iter().flatten() {
-            if let Some(w) = self.dirty.get_mut(j as usize / 64) {
-                *w |= 1 << (j % 64);
-            }
+            set_bit(&mut self.dirty, j as usize);
         }
         self.cascade(state, max_rounds)
     }
@@ -1325,9 +1326,7 @@ impl<'g> Engine<'g> {
                                 changed = true;
                                 self.fired = true;
                                 for &j in self.wakes.events.get(i).into_iter().flatten() {
-                                    if let Some(d) = dirty.get_mut(j as usize / 64) {
-                                        *d |= 1 << (j % 64);
-                                    }
+                                    set_bit(&mut dirty, j as usize);
                                 }
                             }
                         }
@@ -1435,9 +1434,7 @@ fn check_commuting(
     };
     let mut known = vec![0u64; g.actions.len().div_ceil(64)];
     for &i in applicable {
-        if let Some(w) = known.get_mut(i as usize / 64) {
-            *w |= 1 << (i % 64);
-        }
+        set_bit(&mut known, i as usize);
     }
     let after = |engine: &mut Engine<'_>, from: &State, i: u32| {
         let mut out = from.clone();

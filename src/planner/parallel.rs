@@ -200,7 +200,7 @@ fn helper(g: &Grounded, opts: &PlanOptions, keys: &Store, shared: &Shared) {
     let _running = Running(&shared.helpers);
     let mut space = Space::new(g, opts.delta, opts.max_cascade_rounds, opts.horizon);
     if opts.prune_commuting {
-        space.find_commuting();
+        space.prune_commuting();
     }
     let mut batch = Batch::default();
     let mut idle = 0u32;

@@ -323,7 +323,7 @@ pub fn run(
         quiet: VecDeque::new(),
         quiet_hint: std::cell::Cell::new(0),
     };
-    if opts.prune_commuting && opts.search == SearchKind::Bfs && s.space.find_commuting() {
+    if opts.prune_commuting && opts.search == SearchKind::Bfs && s.space.prune_commuting() {
         s.quiet_words = g.actions.len().div_ceil(64);
     }
     let outcome = match s.space.initial() {

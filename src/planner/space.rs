@@ -23,7 +23,7 @@
 //! function (a sum of mixed per-word terms, updated incrementally from the parent's), so
 //! lookups are deterministic; hash values never order anything.
 
-use super::engine::{copy_state, Cause, Engine};
+use super::engine::{copy_state, has_bit, set_bit, Cause, Engine};
 use crate::pddl::ground::{Grounded, Scratch, State};
 
 /// Marks a wait successor in [`Successor::action`].
@@ -67,20 +67,6 @@ pub const QUIET_WORDS: usize = 4;
 /// A set of actions (bit `i % 64` of word `i / 64` for action `i`).
 pub type Quiet = [u64; QUIET_WORDS];
 
-/// Whether action `i` is in `q`.
-#[inline]
-pub fn quiet_has(q: &Quiet, i: u32) -> bool {
-    q.get(i as usize / 64)
-        .is_some_and(|w| w & (1 << (i % 64)) != 0)
-}
-
-#[inline]
-fn quiet_set(q: &mut Quiet, i: u32) {
-    if let Some(w) = q.get_mut(i as usize / 64) {
-        *w |= 1 << (i % 64);
-    }
-}
-
 /// What produced a successor.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Successor {
@@ -116,7 +102,7 @@ impl<'g> Space<'g> {
     /// Prune commuting actions in [`Space::expand`] (in models with at most `64 ·`
     /// [`QUIET_WORDS`] actions). Returns whether it will. Which actions commute is worked out
     /// at the first quiet successor (a search that never meets one does not pay for it).
-    pub fn find_commuting(&mut self) -> bool {
+    pub fn prune_commuting(&mut self) -> bool {
         self.pruning = self.engine.action_count() <= 64 * QUIET_WORDS;
         self.pruning
     }
@@ -152,7 +138,7 @@ impl<'g> Space<'g> {
     /// ([`Engine::fire_events_after`]). Successors are built in the batch's own buffers, so
     /// none is copied.
     ///
-    /// `inherit`: when the caller wants commuting actions pruned ([`Space::find_commuting`])
+    /// `inherit`: when the caller wants commuting actions pruned ([`Space::prune_commuting`])
     /// and `self.cur` was made by a quiet action from a state `X` at the same time step,
     /// what `X`'s expansion found ([`Inherit`]). An action independent of that action is
     /// applicable here exactly when in `X`, so it is not tested again; one that comes
@@ -174,16 +160,16 @@ impl<'g> Space<'g> {
         );
         if self.pruning {
             for &i in &applicable {
-                quiet_set(&mut batch.applicable, i);
+                set_bit(&mut batch.applicable, i as usize);
             }
         }
         for &i in &applicable {
             if let Some(h) = inherit {
-                if quiet_has(&h.quiet, i)
+                if has_bit(&h.quiet, i as usize)
                     && self.engine.commutes_before(h.after as usize, i as usize)
                 {
                     // Applicable and quiet here too (see [`Commute`](super::engine)).
-                    quiet_set(&mut batch.quiet, i);
+                    set_bit(&mut batch.quiet, i as usize);
                     batch.pruned += 1;
                     continue;
                 }
@@ -202,7 +188,7 @@ impl<'g> Space<'g> {
             // Without events, only the action's effects changed anything.
             let quiet = !self.engine.cascade_fired();
             if quiet && self.pruning && self.engine.find_commuting() {
-                quiet_set(&mut batch.quiet, i as u32);
+                set_bit(&mut batch.quiet, i);
                 // The sets serve `cur·i`'s expansion only if some action applicable here
                 // is independent of `i`.
                 batch.useful |= self
@@ -413,6 +399,30 @@ fn push_fluents(
     }
 }
 
+/// Word `w` of `s` numbered as in a stored row (atom words, then fluents' bits).
+fn row_word(s: &State, w: usize) -> Option<u64> {
+    match w.checked_sub(s.atoms.len()) {
+        None => s.atoms.get(w).copied(),
+        Some(f) => s.fluents.get(f).map(|v| v.to_bits()),
+    }
+}
+
+/// Write word `w` of `s` (numbered as in [`row_word`]).
+fn set_row_word(s: &mut State, w: usize, bits: u64) {
+    match w.checked_sub(s.atoms.len()) {
+        None => {
+            if let Some(a) = s.atoms.get_mut(w) {
+                *a = bits;
+            }
+        }
+        Some(f) => {
+            if let Some(v) = s.fluents.get_mut(f) {
+                *v = f64::from_bits(bits);
+            }
+        }
+    }
+}
+
 /// The successors of one expansion as insertion reads them: in generation order, each with
 /// its key sum, and its state (which a source that does not keep whole states builds in a
 /// buffer of the caller's).
@@ -497,32 +507,15 @@ impl Successors for Rebuild<'_> {
         match self.held.get().and_then(|j| self.range(j)) {
             Some(held) if same_shape => {
                 for &(w, _) in self.diffs.words.get(held).unwrap_or(&[]) {
-                    let w = w as usize;
-                    if w < base {
-                        if let (Some(a), Some(&p)) =
-                            (tmp.atoms.get_mut(w), self.parent.atoms.get(w))
-                        {
-                            *a = p;
-                        }
-                    } else if let (Some(f), Some(&p)) = (
-                        tmp.fluents.get_mut(w - base),
-                        self.parent.fluents.get(w - base),
-                    ) {
-                        *f = p;
+                    if let Some(bits) = row_word(self.parent, w as usize) {
+                        set_row_word(tmp, w as usize, bits);
                     }
                 }
             }
             _ => copy_state(tmp, self.parent),
         }
         for &(w, bits) in self.diffs.words.get(range)? {
-            let w = w as usize;
-            if w < base {
-                if let Some(a) = tmp.atoms.get_mut(w) {
-                    *a = bits;
-                }
-            } else if let Some(f) = tmp.fluents.get_mut(w - base) {
-                *f = f64::from_bits(bits);
-            }
+            set_row_word(tmp, w as usize, bits);
         }
         self.held.set(Some(i));
         Some(tmp)
