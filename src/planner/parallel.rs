@@ -51,12 +51,13 @@ const ROW_AHEAD: usize = 4;
 const COLLECT_AHEAD: usize = 4;
 
 /// One state of a job: its place in the queue order (`seq`), store id, what pruning needs
-/// ([`Search::prune_for`]), time step, key sum and a copy of it; after generation, its batch as differences and the failed count.
+/// ([`Search::inherit_for`]), time step, key sum and a copy of it; after generation, its
+/// batch as differences and the failed count.
 struct Item {
     seq: u64,
     id: u32,
-    /// [`Search::prune_for`] of the state.
-    after: Option<Inherit>,
+    /// [`Search::inherit_for`] of the state.
+    inherit: Option<Inherit>,
     k: u64,
     sum: u64,
     parent: State,
@@ -181,7 +182,7 @@ impl Shared {
 /// returns how many successors failed.
 fn generate_item(space: &mut Space<'_>, keys: &Store, item: &mut Item, batch: &mut Batch) -> u64 {
     std::mem::swap(&mut space.cur, &mut item.parent);
-    let failed = expand_hashed(space, keys, (item.k, item.sum, item.after), batch);
+    let failed = expand_hashed(space, keys, (item.k, item.sum, item.inherit), batch);
     std::mem::swap(&mut space.cur, &mut item.parent);
     failed
 }
@@ -326,7 +327,7 @@ impl Owner {
             Box::new(Item {
                 seq,
                 id,
-                after: None,
+                inherit: None,
                 k: 0,
                 sum: 0,
                 parent: g.init.clone(),
@@ -337,7 +338,7 @@ impl Owner {
         store.load(id, &mut item.parent);
         item.seq = seq;
         item.id = id;
-        item.after = s.prune_for(id);
+        item.inherit = s.inherit_for(id);
         item.k = store.k(id);
         item.sum = store.sum(id);
         item.failed = 0;
@@ -498,8 +499,7 @@ fn owner(
                 // batch is made here.
                 None if shared.helpers.load(Ordering::Acquire) == 0 => {
                     let batch = o.batches.pop().unwrap_or_default();
-                    let after = s.prune_for(id);
-                    let gen = generate_now(&mut s.space, &s.store, (id, after), batch);
+                    let gen = generate_now(s, id, batch);
                     o.place(o.want, Ready::Here(gen));
                 }
                 None => std::hint::spin_loop(),
@@ -521,18 +521,13 @@ fn owner(
         let ready = match w.ready {
             Ready::Here(gen) if gen.of == id => Ready::Here(gen),
             Ready::Helper(item) if item.id == id => Ready::Helper(item),
-            Ready::Here(gen) => {
-                let after = s.prune_for(id);
-                Ready::Here(generate_now(&mut s.space, &s.store, (id, after), gen.batch))
-            }
-            Ready::Helper(_) => {
-                let after = s.prune_for(id);
-                Ready::Here(generate_now(
-                    &mut s.space,
-                    &s.store,
-                    (id, after),
-                    Batch::default(),
-                ))
+            // (A helper's batch of another state is dropped; its item is not reused.)
+            other => {
+                let batch = match other {
+                    Ready::Here(gen) => gen.batch,
+                    Ready::Helper(_) => Batch::default(),
+                };
+                Ready::Here(generate_now(s, id, batch))
             }
         };
         let expanded = match ready {

@@ -74,7 +74,8 @@ const QUIET: u32 = 1 << 31;
 
 impl Node {
     fn new(parent: u32, succ: Successor, g: u32) -> Node {
-        let quiet = succ.quiet && succ.action != WAIT && succ.action < QUIET;
+        // (`WAIT` is above `QUIET`, so it is never marked.)
+        let quiet = succ.quiet && succ.action < QUIET;
         Node {
             parent,
             action: if quiet {
@@ -131,6 +132,12 @@ impl Ord for Entry {
 }
 
 const NODE_BYTES: usize = std::mem::size_of::<Node>();
+
+/// The memory estimate: the store, the node array, an open list of capacity `open_cap`
+/// and the kept quiet sets, by capacity.
+fn bytes_in_use(store: &Store, nodes: &Vec<Node>, open_cap: usize, quiet: &VecDeque<u64>) -> usize {
+    store.bytes() + NODE_BYTES * nodes.capacity() + ENTRY_BYTES * open_cap + 8 * quiet.capacity()
+}
 const ENTRY_BYTES: usize = std::mem::size_of::<Entry>();
 
 pub(super) struct Search<'a, 'g> {
@@ -151,7 +158,7 @@ pub(super) struct Search<'a, 'g> {
     /// The applicable and quiet sets of expanded states whose successors may still ask for
     /// them: per state its id, then `2 * quiet_words` words ([`Search::keep_quiet`]).
     quiet: VecDeque<u64>,
-    /// The entry of `quiet` the last [`Search::prune_for`] found (a hint only).
+    /// The entry of `quiet` the last [`Search::inherit_for`] found (a hint only).
     quiet_hint: std::cell::Cell<usize>,
 }
 
@@ -159,7 +166,7 @@ impl Search<'_, '_> {
     /// What [`Space::expand`] needs to prune commuting actions in the expansion of `id`,
     /// when pruning is on and `id` was made by a quiet action: that action and its parent's
     /// applicable and quiet sets.
-    pub(super) fn prune_for(&self, id: u32) -> Option<Inherit> {
+    pub(super) fn inherit_for(&self, id: u32) -> Option<Inherit> {
         if self.quiet_words == 0 {
             return None;
         }
@@ -218,12 +225,9 @@ impl Search<'_, '_> {
     fn keep_quiet(&mut self, id: u32, sets: Option<(&Quiet, &Quiet)>) {
         let w = self.quiet_words;
         let stride = 1 + 2 * w;
-        let oldest = self.nodes.get(id as usize).map_or(0, |n| n.parent);
-        while self
-            .quiet
-            .front()
-            .is_some_and(|&p| p < u64::from(oldest) && oldest != u32::MAX)
-        {
+        // (The root's parent is `u32::MAX`: nothing is forgotten then.)
+        let oldest = self.nodes.get(id as usize).map_or(0, |n| n.parent).min(id);
+        while self.quiet.front().is_some_and(|&p| p < u64::from(oldest)) {
             self.quiet.drain(..stride.min(self.quiet.len()));
             self.quiet_hint.set(self.quiet_hint.get().saturating_sub(1));
         }
@@ -236,10 +240,7 @@ impl Search<'_, '_> {
 
     /// Estimated bytes in use; `open_cap` is the open list's capacity.
     fn memory(&self, open_cap: usize) -> usize {
-        self.store.bytes()
-            + NODE_BYTES * self.nodes.capacity()
-            + ENTRY_BYTES * open_cap
-            + 8 * self.quiet.capacity()
+        bytes_in_use(&self.store, &self.nodes, open_cap, &self.quiet)
     }
 
     /// Whether one more state fits in the memory limit, given the open list's length and
@@ -382,16 +383,14 @@ pub(super) struct Generated {
 /// ended first) leaves no trace. Expanding states in the same order is all the engine's
 /// memo needs ([`Space::expand`]), however the insertions are interleaved. (This and
 /// [`insert_batch`] are always inlined so that [`expand_into`] compiles to one loop as
-/// before they were split: ≈ 1–2 % on small BFS searches.)
+/// before they were split: ≈ 1–2 % on small BFS searches.) What commutation pruning
+/// takes over from `id`'s parent is looked up here ([`Search::inherit_for`]).
 #[inline(always)]
-fn generate(
-    space: &mut Space<'_>,
-    store: &Store,
-    (id, prune): (u32, Option<Inherit>),
-    batch: &mut Batch,
-) -> u64 {
+fn generate(s: &mut Search<'_, '_>, id: u32, batch: &mut Batch) -> u64 {
+    let inherit = s.inherit_for(id);
+    let (space, store) = (&mut s.space, &s.store);
     store.load(id, &mut space.cur);
-    let failed = expand_hashed(space, store, (store.k(id), store.sum(id), prune), batch);
+    let failed = expand_hashed(space, store, (store.k(id), store.sum(id), inherit), batch);
     prefetch_slots(store, batch);
     failed
 }
@@ -403,11 +402,11 @@ fn generate(
 pub(super) fn expand_hashed(
     space: &mut Space<'_>,
     store: &Store,
-    (k, parent_sum, prune): (u64, u64, Option<Inherit>),
+    (k, parent_sum, inherit): (u64, u64, Option<Inherit>),
     batch: &mut Batch,
 ) -> u64 {
     batch.clear();
-    let failed = space.expand(k, prune.as_ref(), batch);
+    let failed = space.expand(k, inherit.as_ref(), batch);
     hash_batch(space, store, parent_sum, batch);
     failed
 }
@@ -454,14 +453,9 @@ pub(super) fn prefetch_rows<B: Successors>(store: &Store, batch: &B) {
 /// The successors of `id` generated into `batch` for insertion right away: slots and rows
 /// prefetched back to back (nothing was generated ahead to hide them behind).
 #[inline(always)]
-pub(super) fn generate_now(
-    space: &mut Space<'_>,
-    store: &Store,
-    (id, prune): (u32, Option<Inherit>),
-    mut batch: Batch,
-) -> Generated {
-    let failed = generate(space, store, (id, prune), &mut batch);
-    prefetch_rows(store, &batch);
+pub(super) fn generate_now(s: &mut Search<'_, '_>, id: u32, mut batch: Batch) -> Generated {
+    let failed = generate(s, id, &mut batch);
+    prefetch_rows(&s.store, &batch);
     Generated {
         of: id,
         failed,
@@ -479,13 +473,8 @@ fn expand_into(
     out: &mut Vec<u32>,
     open_len: usize,
 ) -> Result<Option<u32>, Limit> {
-    let after = s.prune_for(id);
-    let gen = generate_now(
-        &mut s.space,
-        &s.store,
-        (id, after),
-        std::mem::take(&mut s.batch),
-    );
+    let batch = std::mem::take(&mut s.batch);
+    let gen = generate_now(s, id, batch);
     let result = insert_batch(
         s,
         g,
@@ -529,7 +518,6 @@ pub(super) fn insert_batch<B: Successors>(
         quiet,
         ..
     } = s;
-    let quiet_bytes = 8 * quiet.capacity();
     let limit = s.opts.memory_limit;
     let n = batch.count();
     stats.generated += n as u64;
@@ -540,8 +528,7 @@ pub(super) fn insert_batch<B: Successors>(
             .growth_bound(n)
             .filter(|_| n <= nodes.capacity())
             .map(|b| b + n * NODE_BYTES + NODE_BYTES * nodes.capacity().max(4) + ENTRY_BYTES);
-        let used =
-            store.bytes() + NODE_BYTES * nodes.capacity() + ENTRY_BYTES * open_len + quiet_bytes;
+        let used = bytes_in_use(store, nodes, open_len, quiet);
         bound.is_none_or(|b| used + b > limit)
     });
     for i in 0..n {
@@ -554,10 +541,7 @@ pub(super) fn insert_batch<B: Successors>(
             break;
         }
         if let Some(limit) = limit {
-            let used = store.bytes()
-                + NODE_BYTES * nodes.capacity()
-                + ENTRY_BYTES * open_len
-                + quiet_bytes;
+            let used = bytes_in_use(store, nodes, open_len, quiet);
             let grow = store.next_insert_bytes()
                 + if nodes.len() == nodes.capacity() {
                     NODE_BYTES * nodes.capacity().max(4)
@@ -645,14 +629,12 @@ fn blind(s: &mut Search<'_, '_>, g: &Grounded, init: u32, dfs: bool) -> Result<u
                 stale => {
                     spare.extend(stale.into_iter().chain(ahead.drain(..)).map(|a| a.batch));
                     let batch = spare.pop().unwrap_or_default();
-                    let after = s.prune_for(id);
-                    generate_now(&mut s.space, &s.store, (id, after), batch)
+                    generate_now(s, id, batch)
                 }
             };
             while let Some(&front) = queue.get(ahead.len()).filter(|_| ahead.len() < LOOKAHEAD) {
                 let mut batch = spare.pop().unwrap_or_default();
-                let after = s.prune_for(front);
-                let failed = generate(&mut s.space, &s.store, (front, after), &mut batch);
+                let failed = generate(s, front, &mut batch);
                 ahead.push_back(Generated {
                     of: front,
                     failed,
