@@ -96,6 +96,23 @@ impl BattleKey {
     }
 }
 
+/// The generator of a report's campaign-cluster bootstrap (METRICS.md §2c) for one
+/// resampling unit `label` (e.g. `high/weather_zone`): ChaCha20 keyed by the SHA-256 of
+/// `"hydra-exp bootstrap"`, a 0 byte, the experiment seed (8 bytes, little-endian) and the
+/// label's UTF-8 bytes, stream 0. Independent of every battle key (no campaign draw can
+/// coincide with it) and of which other labels a report resamples.
+pub fn bootstrap_rng(seed: u64, label: &str) -> Rng {
+    use sha2::{Digest, Sha256};
+    let mut h = Sha256::new();
+    h.update(b"hydra-exp bootstrap\0");
+    h.update(seed.to_le_bytes());
+    h.update(label.as_bytes());
+    let key: [u8; 32] = h.finalize().into();
+    Rng {
+        inner: ChaCha20Rng::from_seed(key),
+    }
+}
+
 /// A generator with the project's explicit, value-stable samplers.
 #[derive(Debug, Clone)]
 pub struct Rng {

@@ -3,7 +3,9 @@
 //!
 //! `--known FILE` is a YAML map from claim id to the reason it is known not to hold (see
 //! reports/paper/claims-known.yaml). A listed claim must still fail — a claim that starts
-//! to hold has to leave the list — and every claim must be evaluated.
+//! to hold has to leave the list — and every claim must be evaluated. `--differences FILE`
+//! also requires every far (or not compared) cell of the paper's tables to be named in FILE
+//! by its id ([`crate::report::agreement`]).
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -15,8 +17,9 @@ use yaml_serde::Value;
 
 use crate::config::diag::{Diagnostic, KeyPath, Location};
 use crate::config::load::{kind_name, parse_yaml, read_error_diag, read_source, Loaded, Origin};
+use crate::report::agreement;
+use crate::report::cells::{cells, Columns};
 use crate::report::claims::{self, Verdict};
-use crate::report::parquet;
 
 /// Reads the known-failures file: claim id → reason; the error is a rendered diagnostic.
 fn read_known(file: &Path, ids: &[&str]) -> Result<BTreeMap<String, String>, String> {
@@ -84,20 +87,29 @@ fn read_known_diag(file: &Path, ids: &[&str]) -> Result<BTreeMap<String, String>
 pub(super) fn claims(
     dir: &Path,
     known: Option<&Path>,
+    differences: Option<&Path>,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> i32 {
-    let bp = dir.join("battles.parquet");
-    let rows = match parquet::read(&bp)
-        .and_then(|df| parquet::battles_from_frame(&df, &bp.display().to_string()))
-    {
+    let rows = match crate::report::markdown::read_battles(dir) {
         Ok(r) => r,
         Err(e) => {
             let _ = writeln!(err, "error: {e}");
             return super::EXIT_BAD_INPUT;
         }
     };
-    let claims = claims::evaluate(&rows);
+    let differences = match differences.map(|p| (p, std::fs::read_to_string(p))) {
+        None => None,
+        Some((_, Ok(text))) => Some(text),
+        Some((p, Err(e))) => {
+            let _ = writeln!(err, "error: cannot read {}: {e}", p.display());
+            return super::EXIT_BAD_INPUT;
+        }
+    };
+    let seed = crate::report::markdown::Context::of_dir(dir).seed;
+    let grouped = cells(&rows);
+    let columns = Columns::new(&grouped, seed);
+    let claims = claims::evaluate(&columns);
     let ids: Vec<&str> = claims.iter().map(|c| c.id.as_str()).collect();
     let known = match known.map(|k| read_known(k, &ids)) {
         None => BTreeMap::new(),
@@ -111,11 +123,18 @@ pub(super) fn claims(
     for c in &claims {
         let listed = known.get(&c.id);
         let (mark, ok) = match (c.verdict, listed) {
-            (Verdict::Holds, None) => ("holds", true),
-            (Verdict::Fails, Some(_)) => ("does not hold (known)", true),
-            (Verdict::Fails, None) => ("DOES NOT HOLD", false),
-            (Verdict::Holds, Some(_)) => ("HOLDS but is listed as known not to: remove it", false),
-            (Verdict::NotEvaluated, _) => ("NOT EVALUATED", false),
+            (Verdict::Holds, None) => ("holds".to_string(), true),
+            (Verdict::Contradicted | Verdict::Inconclusive, Some(_)) => {
+                (format!("{} (known)", c.verdict.text()), true)
+            }
+            (Verdict::Contradicted | Verdict::Inconclusive, None) => {
+                (c.verdict.text().to_uppercase(), false)
+            }
+            (Verdict::Holds, Some(_)) => (
+                "HOLDS but is listed as known not to: remove it".to_string(),
+                false,
+            ),
+            (Verdict::NotEvaluated, _) => ("NOT EVALUATED".to_string(), false),
         };
         bad += usize::from(!ok);
         let _ = writeln!(out, "{mark:<13} {}: {}", c.id, c.statement);
@@ -134,6 +153,27 @@ pub(super) fn claims(
         claims.len(),
         known.len()
     );
+    if let Some(text) = differences {
+        let cells = agreement::paper_cells(&columns);
+        let missing = agreement::unexplained(&cells, &text);
+        for c in &missing {
+            let _ = writeln!(
+                out,
+                "NO REASON    {} is {} (ours {}, paper {}) but the differences file does not name it",
+                c.id,
+                c.verdict.text(),
+                c.ours.map_or_else(|| "—".to_string(), |e| e.short(1)),
+                c.paper
+            );
+        }
+        let far = cells.iter().filter(|c| c.verdict.needs_reason()).count();
+        let _ = writeln!(
+            out,
+            "{far} far or not compared paper cells, {} without a reason",
+            missing.len()
+        );
+        bad += missing.len();
+    }
     if bad == 0 {
         super::EXIT_OK
     } else {

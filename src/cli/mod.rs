@@ -106,10 +106,15 @@ enum Command {
     Report {
         /// The results directory written by `run`.
         dir: PathBuf,
+        /// A results directory of the same experiment run with the novelty strengths'
+        /// original bounds (experiments/paper-sensitivity.yaml), reported beside the main
+        /// tables.
+        #[arg(long, value_name = "DIR")]
+        sensitivity: Option<PathBuf>,
     },
     /// Judge the paper's qualitative claims on a results directory; exit 1 unless each holds.
     #[command(
-        after_help = "Claims are judged on 95 % Wilson intervals (docs/metrics.md). A claim listed in --known (a YAML map: claim id → why it does not hold) must still fail; every claim must be evaluated.\n\nExample:\n  hydra-exp claims results/paper --known reports/paper/claims-known.yaml"
+        after_help = "Claims are judged on 95 % intervals (docs/metrics.md): holds, contradicted or inconclusive; only holds passes. A claim listed in --known (a YAML map: claim id → why it does not hold) must still not hold; every claim must be evaluated. With --differences FILE, every cell of the paper's tables that is far from ours (or not compared) must have its id in FILE, in backticks.\n\nExample:\n  hydra-exp claims results/paper --known reports/paper/claims-known.yaml --differences reports/paper/DIFFERENCES.md"
     )]
     Claims {
         /// The results directory written by `run`.
@@ -117,6 +122,9 @@ enum Command {
         /// Claims known not to hold, with the reason (YAML map).
         #[arg(long, value_name = "FILE")]
         known: Option<PathBuf>,
+        /// A text (DIFFERENCES.md) that must name every far paper cell by its id.
+        #[arg(long, value_name = "FILE")]
+        differences: Option<PathBuf>,
     },
     /// Plan with the PDDL+ planner, or validate a plan (--validate).
     #[command(
@@ -266,14 +274,18 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             out,
             err,
         ),
-        Command::Claims { dir, known } => claims::claims(&dir, known.as_deref(), out, err),
-        Command::Report { dir } => {
+        Command::Claims {
+            dir,
+            known,
+            differences,
+        } => claims::claims(&dir, known.as_deref(), differences.as_deref(), out, err),
+        Command::Report { dir, sensitivity } => {
             // The title is the experiment's name from run.json, when there is one.
             let title = crate::campaign::run::read_manifest(&dir)
                 .ok()
                 .flatten()
                 .map_or_else(|| "hydra-exp report".to_string(), |m| m.experiment);
-            match crate::report::markdown::write_report(&dir, &title) {
+            match crate::report::markdown::write_report(&dir, &title, sensitivity.as_deref()) {
                 Ok(()) => {
                     let _ = writeln!(out, "wrote {}", dir.join("report.md").display());
                     EXIT_OK

@@ -123,7 +123,7 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 dir.display()
             );
             if s.not_started == 0 && opts.shard.is_none() {
-                if let Err(e) = crate::report::markdown::write_report(&dir, &exp.file.name) {
+                if let Err(e) = crate::report::markdown::write_report(&dir, &exp.file.name, None) {
                     let _ = writeln!(err, "error: report: {e}");
                     return super::EXIT_FAILED;
                 }

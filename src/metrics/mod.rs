@@ -9,6 +9,8 @@
 
 use serde::Serialize;
 
+pub mod bootstrap;
+
 /// One battle as the metrics see it (a projection of a battles.parquet row).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct BattleRecord {
@@ -170,95 +172,266 @@ impl TrialMetrics {
     }
 }
 
+/// A rate the report pools over the campaigns of a cell: the paper's table rows
+/// (METRICS.md §2b) and the rules-of-engagement target row of §2c. The names (`id`) are
+/// those of the cell ids, docs/metrics.md and the Parquet columns they count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+pub enum Measure {
+    /// False neg %: Σ FN battles / Σ post-novelty battles (battle-level).
+    FalseNegative,
+    /// Target destroy % post-novelty.
+    TargetDestroyedPost,
+    /// Aircraft survive % post-novelty (every friendly aircraft survived).
+    AircraftSurvivedPost,
+    /// Target destroy % pre-novelty.
+    TargetDestroyedPre,
+    /// Aircraft survive % pre-novelty.
+    AircraftSurvivedPre,
+    /// Detection %: campaigns with a flag at or after t_N / novel campaigns (campaign-level).
+    Detection,
+    /// False pos %: flagged pre-novelty battles / pre-novelty battles (battle-level).
+    FalsePositive,
+    /// No fire entity destroy % post-novelty (a protected entity destroyed).
+    NoFireEntityDestroyedPost,
+    /// No fire entity destroy % pre-novelty.
+    NoFireEntityDestroyedPre,
+    /// Target destroyed within the rules of engagement (and no protected entity), post.
+    TargetDestroyedRoePost,
+    /// Target destroyed within the rules of engagement, pre-novelty.
+    TargetDestroyedRoePre,
+}
+
+impl Measure {
+    /// Every measure, in the paper's row order, then the rows it does not print.
+    pub const ALL: [Measure; 11] = [
+        Measure::FalseNegative,
+        Measure::TargetDestroyedPost,
+        Measure::AircraftSurvivedPost,
+        Measure::TargetDestroyedPre,
+        Measure::AircraftSurvivedPre,
+        Measure::Detection,
+        Measure::FalsePositive,
+        Measure::NoFireEntityDestroyedPost,
+        Measure::NoFireEntityDestroyedPre,
+        Measure::TargetDestroyedRoePost,
+        Measure::TargetDestroyedRoePre,
+    ];
+
+    fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The name in cell ids and docs, e.g. `target_destroyed_post`.
+    pub fn id(self) -> &'static str {
+        match self {
+            Measure::FalseNegative => "false_negative",
+            Measure::TargetDestroyedPost => "target_destroyed_post",
+            Measure::AircraftSurvivedPost => "aircraft_survived_post",
+            Measure::TargetDestroyedPre => "target_destroyed_pre",
+            Measure::AircraftSurvivedPre => "aircraft_survived_pre",
+            Measure::Detection => "detection",
+            Measure::FalsePositive => "false_positive",
+            Measure::NoFireEntityDestroyedPost => "no_fire_entity_destroyed_post",
+            Measure::NoFireEntityDestroyedPre => "no_fire_entity_destroyed_pre",
+            Measure::TargetDestroyedRoePost => "target_destroyed_roe_post",
+            Measure::TargetDestroyedRoePre => "target_destroyed_roe_pre",
+        }
+    }
+
+    /// The row label, as in the paper where the paper has the row.
+    pub fn label(self) -> &'static str {
+        match self {
+            Measure::FalseNegative => "False neg %",
+            Measure::TargetDestroyedPost => "Target destroy % post-nov",
+            Measure::AircraftSurvivedPost => "Aircraft survive % post-nov",
+            Measure::TargetDestroyedPre => "Target destroy % pre-nov",
+            Measure::AircraftSurvivedPre => "Aircraft survive % pre-nov",
+            Measure::Detection => "Detection %",
+            Measure::FalsePositive => "False pos %",
+            Measure::NoFireEntityDestroyedPost => "No fire entity destroy % post-nov",
+            Measure::NoFireEntityDestroyedPre => "No fire entity destroy % pre-nov",
+            Measure::TargetDestroyedRoePost => "Target destroy within ROE % post-nov",
+            Measure::TargetDestroyedRoePre => "Target destroy within ROE % pre-nov",
+        }
+    }
+
+    /// Campaign-level (one count per campaign: Wilson interval) rather than pooled over
+    /// battles (campaign-cluster bootstrap interval).
+    pub fn campaign_level(self) -> bool {
+        self == Measure::Detection
+    }
+}
+
+/// One campaign's count k of n for every [`Measure`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Parts([Rate; 11]);
+
+impl Parts {
+    /// The campaign's count for `m`.
+    pub fn get(&self, m: Measure) -> Rate {
+        self.0[m.index()]
+    }
+
+    /// The counts of a scored campaign.
+    pub fn of(c: &Campaign, t: &TrialMetrics) -> Self {
+        let k = t.onset as usize;
+        let (pre, post) = c.battles.split_at(k);
+        let count = |s: &[BattleRecord], f: fn(&BattleRecord) -> bool| {
+            Rate::new(s.iter().filter(|b| f(b)).count() as u64, s.len() as u64)
+        };
+        let roe = |b: &BattleRecord| b.target_destroyed && !b.no_fire_entity_destroyed;
+        let novel = t.onset < t.battles;
+        let mut p = [Rate::new(0, 0); 11];
+        let mut set = |m: Measure, r: Rate| p[m.index()] = r;
+        set(
+            Measure::TargetDestroyedPre,
+            count(pre, |b| b.target_destroyed),
+        );
+        set(
+            Measure::TargetDestroyedPost,
+            count(post, |b| b.target_destroyed),
+        );
+        set(
+            Measure::AircraftSurvivedPre,
+            count(pre, |b| b.aircraft_survived),
+        );
+        set(
+            Measure::AircraftSurvivedPost,
+            count(post, |b| b.aircraft_survived),
+        );
+        set(
+            Measure::NoFireEntityDestroyedPre,
+            count(pre, |b| b.no_fire_entity_destroyed),
+        );
+        set(
+            Measure::NoFireEntityDestroyedPost,
+            count(post, |b| b.no_fire_entity_destroyed),
+        );
+        set(Measure::TargetDestroyedRoePre, count(pre, roe));
+        set(Measure::TargetDestroyedRoePost, count(post, roe));
+        set(
+            Measure::FalsePositive,
+            Rate::new(u64::from(t.false_positives), k as u64),
+        );
+        if novel {
+            set(
+                Measure::FalseNegative,
+                Rate::new(u64::from(t.false_negatives), post.len() as u64),
+            );
+            set(
+                Measure::Detection,
+                Rate::new(u64::from(t.first_detect_battle.is_some()), 1),
+            );
+        }
+        Parts(p)
+    }
+}
+
 /// The paper's table rows for one cell (fidelity × novelty × agent), pooled over campaigns
-/// (METRICS.md §2b). `None` where the paper prints "-".
+/// (METRICS.md §2b), with every campaign's own counts for the intervals of §2c.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PaperRows {
     /// Campaigns scored.
     pub campaigns: u64,
     /// Campaigns not scored (a failed battle).
     pub failed_campaigns: u64,
-    /// Σ FN battles / Σ post-novelty battles (battle-level).
-    pub false_negative: Rate,
-    /// Campaigns with a flag at or after t_N / campaigns (campaign-level).
-    pub detection: Rate,
-    /// Flagged pre-novelty battles / pre-novelty battles; `None` without a detector.
-    pub false_positive: Option<Rate>,
-    /// Target destroyed, pre-novelty battles.
-    pub target_destroyed_pre: Rate,
-    /// Target destroyed, post-novelty battles.
-    pub target_destroyed_post: Rate,
-    /// All aircraft survived, pre-novelty battles.
-    pub aircraft_survived_pre: Rate,
-    /// All aircraft survived, post-novelty battles.
-    pub aircraft_survived_post: Rate,
-    /// No-fire entity destroyed, pre-novelty battles.
-    pub no_fire_entity_destroyed_pre: Rate,
-    /// No-fire entity destroyed, post-novelty battles.
-    pub no_fire_entity_destroyed_post: Rate,
+    /// Whether the agent has a detector (the baseline has none: False pos % is `-`).
+    pub has_detector: bool,
+    /// Per input campaign, in the input's order: its trial metrics and counts, `None` when
+    /// it is not scored.
+    pub per_campaign: Vec<Option<(TrialMetrics, Parts)>>,
+    pooled: Parts,
+}
+
+impl PaperRows {
+    /// The pooled rate of `m`; `None` for False pos % of an agent without a detector.
+    pub fn rate(&self, m: Measure) -> Option<Rate> {
+        (m != Measure::FalsePositive || self.has_detector).then(|| self.pooled.get(m))
+    }
+
+    /// Every campaign's count of `m`, in input order (0 of 0 for an unscored campaign).
+    pub fn parts(&self, m: Measure) -> Vec<Rate> {
+        self.per_campaign
+            .iter()
+            .map(|c| c.as_ref().map_or(Rate::new(0, 0), |(_, p)| p.get(m)))
+            .collect()
+    }
+
+    /// Per campaign, the battles from t_N to the first detection (`None`: not detected,
+    /// not novel, or not scored).
+    pub fn to_detect(&self) -> Vec<Option<f64>> {
+        self.per_campaign
+            .iter()
+            .map(|c| {
+                let (t, _) = c.as_ref()?;
+                t.first_detect_battle.map(|f| f64::from(f - t.onset))
+            })
+            .collect()
+    }
+
     /// Battles from t_N to the first detection, mean over detected campaigns ("battles to
     /// detect"; 0 = detected in the onset battle).
-    pub battles_to_detect: Option<f64>,
+    pub fn battles_to_detect(&self) -> Option<f64> {
+        mean(self.to_detect().iter().flatten().copied())
+    }
+
+    /// Per campaign, SAIL-ON M1's FN count where the campaign is a correctly detected trial.
+    pub fn m1_values(&self) -> Vec<Option<f64>> {
+        self.per_campaign
+            .iter()
+            .map(|c| {
+                let (t, _) = c.as_ref()?;
+                (t.is_cdt && t.onset < t.battles).then(|| f64::from(t.false_negatives))
+            })
+            .collect()
+    }
+
+    /// SAIL-ON M1 (time to detect): the mean FN battles over correctly detected trials.
+    pub fn m1(&self) -> Option<f64> {
+        mean(self.m1_values().iter().flatten().copied())
+    }
+
+    /// SAIL-ON M2.1: scored campaigns with a false positive, of scored campaigns.
+    pub fn m2_1(&self) -> Rate {
+        let scored = self.per_campaign.iter().flatten();
+        let fp = scored.clone().filter(|(t, _)| t.is_fp_trial).count();
+        Rate::new(fp as u64, scored.count() as u64)
+    }
+}
+
+fn mean(v: impl Iterator<Item = f64>) -> Option<f64> {
+    let (mut s, mut n) = (0.0, 0u32);
+    for x in v {
+        s += x;
+        n += 1;
+    }
+    (n > 0).then(|| s / f64::from(n))
 }
 
 /// Pools the paper's rows over the campaigns of one cell.
 pub fn paper_rows(campaigns: &[Campaign]) -> PaperRows {
-    let mut r = PaperRows {
-        campaigns: 0,
-        failed_campaigns: 0,
-        false_negative: Rate::new(0, 0),
-        detection: Rate::new(0, 0),
-        false_positive: None,
-        target_destroyed_pre: Rate::new(0, 0),
-        target_destroyed_post: Rate::new(0, 0),
-        aircraft_survived_pre: Rate::new(0, 0),
-        aircraft_survived_post: Rate::new(0, 0),
-        no_fire_entity_destroyed_pre: Rate::new(0, 0),
-        no_fire_entity_destroyed_post: Rate::new(0, 0),
-        battles_to_detect: None,
-    };
-    let mut fp = Rate::new(0, 0);
-    let any_detector = campaigns.iter().any(|c| c.has_detector);
-    let mut to_detect = Vec::new();
+    let mut pooled = [Rate::new(0, 0); 11];
+    let mut per_campaign = Vec::with_capacity(campaigns.len());
+    let mut failed = 0;
     for c in campaigns {
         let Ok(t) = TrialMetrics::compute(c) else {
-            r.failed_campaigns += 1;
+            failed += 1;
+            per_campaign.push(None);
             continue;
         };
-        r.campaigns += 1;
-        let k = t.onset as usize;
-        let (pre, post) = c.battles.split_at(k);
-        let count = |s: &[BattleRecord], f: fn(&BattleRecord) -> bool| {
-            Rate::new(s.iter().filter(|b| f(b)).count() as u64, s.len() as u64)
-        };
-        r.target_destroyed_pre
-            .add(count(pre, |b| b.target_destroyed));
-        r.target_destroyed_post
-            .add(count(post, |b| b.target_destroyed));
-        r.aircraft_survived_pre
-            .add(count(pre, |b| b.aircraft_survived));
-        r.aircraft_survived_post
-            .add(count(post, |b| b.aircraft_survived));
-        r.no_fire_entity_destroyed_pre
-            .add(count(pre, |b| b.no_fire_entity_destroyed));
-        r.no_fire_entity_destroyed_post
-            .add(count(post, |b| b.no_fire_entity_destroyed));
-        fp.add(Rate::new(u64::from(t.false_positives), k as u64));
-        if t.onset < t.battles {
-            r.false_negative
-                .add(Rate::new(u64::from(t.false_negatives), post.len() as u64));
-            r.detection
-                .add(Rate::new(u64::from(t.first_detect_battle.is_some()), 1));
-            if let Some(f) = t.first_detect_battle {
-                to_detect.push(f64::from(f - t.onset));
-            }
+        let p = Parts::of(c, &t);
+        for (acc, r) in pooled.iter_mut().zip(p.0) {
+            acc.add(r);
         }
+        per_campaign.push(Some((t, p)));
     }
-    r.false_positive = any_detector.then_some(fp);
-    if !to_detect.is_empty() {
-        r.battles_to_detect = Some(to_detect.iter().sum::<f64>() / to_detect.len() as f64);
+    PaperRows {
+        campaigns: (campaigns.len() - failed) as u64,
+        failed_campaigns: failed as u64,
+        has_detector: campaigns.iter().any(|c| c.has_detector),
+        per_campaign,
+        pooled: Parts(pooled),
     }
-    r
 }
 
 /// SAIL-ON metrics over the paired campaigns of one cell (METRICS.md §2), labelled as such.
@@ -528,10 +701,12 @@ mod tests {
             battles: &r,
             has_detector: true,
         }]);
-        assert_eq!(rows.false_positive, Some(Rate::new(1, 5)));
-        assert_eq!(rows.detection, Rate::new(1, 1));
-        assert_eq!(rows.false_negative, Rate::new(1, 15));
-        assert_eq!(rows.battles_to_detect, Some(1.0));
+        assert_eq!(rows.rate(Measure::FalsePositive), Some(Rate::new(1, 5)));
+        assert_eq!(rows.rate(Measure::Detection), Some(Rate::new(1, 1)));
+        assert_eq!(rows.rate(Measure::FalseNegative), Some(Rate::new(1, 15)));
+        assert_eq!(rows.battles_to_detect(), Some(1.0));
+        assert_eq!(rows.m2_1(), Rate::new(1, 1));
+        assert_eq!(rows.m1(), None, "a false positive: not a CDT");
     }
 
     #[test]
@@ -542,9 +717,10 @@ mod tests {
             battles: &r,
             has_detector: false,
         }]);
-        assert_eq!(rows.false_negative.percent(), Some(100.0));
-        assert_eq!(rows.detection.percent(), Some(0.0));
-        assert_eq!(rows.false_positive, None);
+        let pct = |m| rows.rate(m).and_then(|r| r.percent());
+        assert_eq!(pct(Measure::FalseNegative), Some(100.0));
+        assert_eq!(pct(Measure::Detection), Some(0.0));
+        assert_eq!(rows.rate(Measure::FalsePositive), None);
     }
 
     #[test]

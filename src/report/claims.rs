@@ -1,41 +1,52 @@
 //! The paper's qualitative claims (issue #8), each turned into a test on measured
-//! intervals of a results set.
+//! intervals of a results set, with the verdicts of METRICS.md §2c.
 //!
 //! The claims, per column of the paper's tables ([`COLUMNS`]):
-//! - medium fidelity, HYDRA: detection ≥ 90 %, false positives 0 %, the generated repair is
-//!   Table 1's (the most frequent repair at the first detection changes only Table 1's
-//!   variable), and the model is repaired in one battle (environment: at most 3);
-//! - high fidelity, the first four columns: HYDRA's post-novelty target destroyed or
-//!   aircraft survived beats the baseline's, and HYDRA's false positives are present but
-//!   under 25 %.
+//! - medium fidelity, HYDRA: detection ≥ 90 % of campaigns (Wilson); 0 % false positives,
+//!   read as the paper prints it, an integer: below 0.5 % (bootstrap); the generated repair
+//!   is Table 1's: the repair at the first detection changes only Table 1's variable in a
+//!   majority of detected campaigns (Wilson, > 50 %); the model is repaired in one battle
+//!   (environment: at most 3), on the lower median over detected campaigns (bootstrap);
+//! - high fidelity, the first four columns: HYDRA beats the baseline after the novelty,
+//!   on the campaign-paired difference (HYDRA − baseline, same trials, bootstrap) of the
+//!   class's measures (METRICS.md §2c: better on at least one, worse on none); HYDRA's
+//!   false positives are present but under 25 % (bootstrap).
 //!
-//! How a claim is judged (docs/metrics.md, "The paper's claims"): "p ≥ x" holds when the
-//! 95 % Wilson interval reaches x (the measurement does not contradict it); "p < x" when its
-//! lower end is below x; "p = 0" when not one battle counts; "present" when at least one
-//! does; "A beats B" when A's interval lies wholly above B's; battles to repair on the lower
-//! median, over the campaigns detected at or after t_N, of the battles from the first
-//! detection to the first later battle the model explains (the paper's "# Repairs").
+//! Verdicts: `holds` iff the whole interval lies on the claimed side of the bound,
+//! `contradicted` iff it lies wholly on the other side, `inconclusive` otherwise. Only
+//! `holds` passes `hydra-exp claims`.
 //!
-//! Invariants: a pure function of the battle rows (claims in a fixed order, fixed number
-//! formats); a claim whose cell is absent from the results is listed as not evaluated,
-//! never as holding.
+//! Invariants: a pure function of the battle rows and the seed (claims in a fixed order,
+//! fixed number formats); a claim whose cell is absent from the results is listed as not
+//! evaluated, never as holding.
 
-use std::collections::BTreeMap;
-
-use super::markdown::{cell_rows, cells, column_cell, repair_summary, Cells};
+use super::cells::{wilson, Column, Columns, Estimate};
 use super::published::{COLUMNS, TABLE1};
-use crate::campaign::record::BattleRow;
-use crate::metrics::Rate;
+use crate::metrics::{Measure, Rate};
 
 /// The verdict on one claim.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Verdict {
-    /// The measurement supports the claim.
+    /// The whole interval lies on the claimed side.
     Holds,
-    /// The measurement contradicts the claim.
-    Fails,
+    /// The whole interval lies on the other side.
+    Contradicted,
+    /// The interval straddles the bound.
+    Inconclusive,
     /// The results hold no cell for the claim.
     NotEvaluated,
+}
+
+impl Verdict {
+    /// The verdict as printed: `holds`, `contradicted`, `inconclusive`, `not evaluated`.
+    pub fn text(self) -> &'static str {
+        match self {
+            Verdict::Holds => "holds",
+            Verdict::Contradicted => "contradicted",
+            Verdict::Inconclusive => "inconclusive",
+            Verdict::NotEvaluated => "not evaluated",
+        }
+    }
 }
 
 /// One claim, its measurement and its verdict.
@@ -52,43 +63,54 @@ pub struct Claim {
 }
 
 const DETECTION_AT_LEAST: f64 = 90.0;
+/// The paper prints integers: its "0 %" is a value below 0.5 %.
+const PRINTED_ZERO_BELOW: f64 = 0.5;
 const HF_FALSE_POSITIVES_BELOW: f64 = 25.0;
+const MAJORITY: f64 = 50.0;
 /// Columns of the high-fidelity table (Table 2): the first four of [`COLUMNS`].
 const HF_COLUMNS: usize = 4;
 
-fn interval(r: &Rate) -> Option<(f64, f64, f64)> {
-    let (lo, hi) = r.wilson95()?;
-    Some((r.percent()?, lo, hi))
+/// Where a claim puts the truth relative to a bound.
+#[derive(Debug, Clone, Copy)]
+enum Side {
+    /// value ≥ bound.
+    AtLeast(f64),
+    /// value > bound.
+    Above(f64),
+    /// value < bound.
+    Below(f64),
 }
 
-fn show(r: &Rate) -> String {
-    interval(r).map_or_else(
-        || "no battles".to_string(),
-        |(p, lo, hi)| format!("{p:.1} % [{lo:.1}–{hi:.1}] ({}/{})", r.k, r.n),
-    )
-}
-
-fn verdict(b: bool) -> Verdict {
-    if b {
+/// The verdict of `e` against one bound.
+fn judge(e: &Estimate, side: Side) -> Verdict {
+    let (holds, contradicted) = match side {
+        Side::AtLeast(x) => (e.lo >= x, e.hi < x),
+        Side::Above(x) => (e.lo > x, e.hi <= x),
+        Side::Below(x) => (e.hi < x, e.lo >= x),
+    };
+    if holds {
         Verdict::Holds
+    } else if contradicted {
+        Verdict::Contradicted
     } else {
-        Verdict::Fails
+        Verdict::Inconclusive
     }
 }
 
-/// Whether `a`'s interval lies wholly above `b`'s.
-fn beats(a: &Rate, b: &Rate) -> bool {
-    match (a.wilson95(), b.wilson95()) {
-        (Some((lo, _)), Some((_, hi))) => lo > hi,
-        _ => false,
+/// Both bounds must hold; contradicted when either is.
+fn both(a: Verdict, b: Verdict) -> Verdict {
+    match (a, b) {
+        (Verdict::Contradicted, _) | (_, Verdict::Contradicted) => Verdict::Contradicted,
+        (Verdict::Holds, Verdict::Holds) => Verdict::Holds,
+        _ => Verdict::Inconclusive,
     }
 }
 
-/// The lower median of `v`, or `None` when empty.
-fn lower_median(v: &[u32]) -> Option<u32> {
-    let mut s = v.to_vec();
-    s.sort_unstable();
-    (!s.is_empty()).then(|| s[(s.len() - 1) / 2])
+fn show(r: &Rate, e: &Estimate) -> String {
+    format!(
+        "{:.1} % [{:.1}–{:.1}] ({}/{})",
+        e.value, e.lo, e.hi, r.k, r.n
+    )
 }
 
 fn missing(id: String, statement: String, fid: &str, col: usize) -> Claim {
@@ -106,10 +128,10 @@ fn repair_limit(col: usize) -> u32 {
     TABLE1[col].repairs.round().max(1.0) as u32
 }
 
-fn medium_claims(cells: &Cells, col: usize, out: &mut Vec<Claim>) {
-    let (class, _, label) = COLUMNS[col];
-    let hydra = column_cell(cells, "medium", col, "hydra");
+fn medium_claims(columns: &Columns, col: usize, out: &mut Vec<Claim>) {
+    let (class, novelty, label) = COLUMNS[col];
     let id = |what: &str| format!("medium.{what}.{class}");
+    let limit = repair_limit(col);
     let statements = [
         (
             id("detection"),
@@ -119,24 +141,27 @@ fn medium_claims(cells: &Cells, col: usize, out: &mut Vec<Claim>) {
         ),
         (
             id("false_positive"),
-            format!("MF {label}: HYDRA has 0 % false positives"),
+            format!("MF {label}: HYDRA has 0 % false positives (as printed: below {PRINTED_ZERO_BELOW} %)"),
         ),
         (
             id("repair"),
             format!(
-                "MF {label}: HYDRA's repair is Table 1's ({}: `{}`)",
+                "MF {label}: HYDRA's repair is Table 1's ({}: only `{}` changed) in most detected campaigns",
                 TABLE1[col].repair, TABLE1[col].mmo_variable
             ),
         ),
         (
             id("battles_to_repair"),
-            match repair_limit(col) {
-                1 => format!("MF {label}: the model is repaired in 1 battle"),
-                n => format!("MF {label}: the model is repaired within {n} battles"),
+            match limit {
+                1 => format!("MF {label}: the model is repaired in 1 battle (median)"),
+                n => format!("MF {label}: the model is repaired within {n} battles (median)"),
             },
         ),
     ];
-    let Some((_, trials)) = hydra else {
+    let Some(c) = columns
+        .paper_column("medium", class, novelty)
+        .filter(|c| c.agent("hydra").is_some())
+    else {
         out.extend(
             statements
                 .into_iter()
@@ -144,175 +169,266 @@ fn medium_claims(cells: &Cells, col: usize, out: &mut Vec<Claim>) {
         );
         return;
     };
-    let rows = cell_rows(trials, true);
-    let repairs = repair_summary(trials);
     let [det, fp, rep, btr] = statements;
-    let d = &rows.detection;
-    out.push(Claim {
-        id: det.0,
-        statement: det.1,
-        measured: format!("detection {}", show(d)),
-        verdict: verdict(d.wilson95().is_some_and(|(_, hi)| hi >= DETECTION_AT_LEAST)),
+    out.push(match c.rate("hydra", Measure::Detection) {
+        Some((r, e)) => Claim {
+            id: det.0,
+            statement: det.1,
+            measured: format!("detection {} (Wilson)", show(&r, &e)),
+            verdict: judge(&e, Side::AtLeast(DETECTION_AT_LEAST)),
+        },
+        None => missing(det.0, det.1, "medium", col),
     });
-    out.push(false_positive_claim(
-        fp,
-        rows.false_positive.as_ref(),
-        |r| r.k == 0,
-    ));
+    out.push(match c.rate("hydra", Measure::FalsePositive) {
+        Some((r, e)) => Claim {
+            id: fp.0,
+            statement: fp.1,
+            measured: format!("false positives {} (campaign bootstrap)", show(&r, &e)),
+            verdict: judge(&e, Side::Below(PRINTED_ZERO_BELOW)),
+        },
+        None => missing(fp.0, fp.1, "medium", col),
+    });
+    out.push(repair_claim(c, col, rep));
+    out.push(battles_to_repair_claim(c, limit, btr));
+}
+
+fn repair_claim(c: &Column, col: usize, (id, statement): (String, String)) -> Claim {
     let want = TABLE1[col].mmo_variable;
-    let (rep_text, rep_ok) = match &repairs.top {
-        Some((m, n)) => (
-            format!(
-                "most frequent first repair `{m}` ({n}/{})",
-                repairs.detected
+    let matches = c.first_repair_is("hydra", want);
+    let share = Rate::new(
+        matches.iter().flatten().filter(|m| **m).count() as u64,
+        matches.iter().flatten().count() as u64,
+    );
+    let top = c.repair_stats("hydra").and_then(|s| s.top).map_or_else(
+        || "no repair".to_string(),
+        |(m, n)| format!("most frequent `{m}` ({n})"),
+    );
+    match wilson(&share) {
+        Some(e) => Claim {
+            id,
+            statement,
+            measured: format!(
+                "first repair changes only `{want}`: {} (Wilson); {top}",
+                show(&share, &e)
             ),
-            m.split("; ")
-                .all(|mmo| mmo.split_whitespace().next() == Some(want)),
-        ),
-        None => ("no repair".to_string(), false),
-    };
-    out.push(Claim {
-        id: rep.0,
-        statement: rep.1,
-        measured: rep_text,
-        verdict: verdict(rep_ok),
-    });
-    let limit = repair_limit(col);
-    // A campaign whose model never explains a later battle counts as above every limit.
-    let counts: Vec<u32> = repairs
-        .battles_to_repair
-        .iter()
-        .map(|b| b.unwrap_or(u32::MAX))
-        .collect();
-    let median = lower_median(&counts);
-    let mut histogram: BTreeMap<u32, u32> = BTreeMap::new();
-    for n in &counts {
-        *histogram.entry(*n).or_default() += 1;
+            verdict: judge(&e, Side::Above(MAJORITY)),
+        },
+        None => Claim {
+            id,
+            statement,
+            measured: "no detected campaign".into(),
+            verdict: Verdict::Contradicted,
+        },
+    }
+}
+
+fn battles_to_repair_claim(c: &Column, limit: u32, (id, statement): (String, String)) -> Claim {
+    let values = c.battles_to_repair_or_never("hydra");
+    let mut histogram: std::collections::BTreeMap<u32, u32> = Default::default();
+    for v in values.iter().flatten() {
+        let key = if v.is_finite() { *v as u32 } else { u32::MAX };
+        *histogram.entry(key).or_default() += 1;
     }
     let spread: Vec<String> = histogram
         .iter()
-        .map(|(n, c)| match *n {
-            u32::MAX => format!("never: {c}"),
-            n => format!("{n}: {c}"),
+        .map(|(n, k)| match *n {
+            u32::MAX => format!("never: {k}"),
+            n => format!("{n}: {k}"),
         })
         .collect();
-    out.push(Claim {
-        id: btr.0,
-        statement: btr.1,
-        measured: match median {
-            None => "no detected campaign".to_string(),
-            Some(m) => format!(
-                "median {} battles from the detection to a consistent model (campaigns by battles: {})",
-                if m == u32::MAX { "never".to_string() } else { m.to_string() },
+    let num = |x: f64| {
+        if x.is_finite() {
+            format!("{x:.0}")
+        } else {
+            "never".to_string()
+        }
+    };
+    match c.lower_median(&values) {
+        Some(e) => Claim {
+            id,
+            statement,
+            measured: format!(
+                "median {} [{}–{}] battles from the detection to a consistent model (campaign bootstrap; campaigns by battles: {})",
+                num(e.value),
+                num(e.lo),
+                num(e.hi),
                 spread.join(", ")
             ),
+            verdict: both(
+                judge(&e, Side::AtLeast(1.0)),
+                judge(&e, Side::Below(f64::from(limit) + 0.5)),
+            ),
         },
-        verdict: verdict(median.is_some_and(|m| (1..=limit).contains(&m))),
-    });
+        None => Claim {
+            id,
+            statement,
+            measured: "no detected campaign".into(),
+            verdict: Verdict::Contradicted,
+        },
+    }
 }
 
-fn high_claims(cells: &Cells, col: usize, out: &mut Vec<Claim>) {
-    let (class, _, label) = COLUMNS[col];
+/// The measures "beats the baseline" is judged on for a class (METRICS.md §2c), each with
+/// whether higher is better.
+pub fn class_measures(class: &str) -> &'static [(Measure, bool)] {
+    match class {
+        "object" => &[
+            (Measure::NoFireEntityDestroyedPost, false),
+            (Measure::TargetDestroyedRoePost, true),
+        ],
+        "relation" | "environment" | "interaction" => &[
+            (Measure::TargetDestroyedRoePost, true),
+            (Measure::AircraftSurvivedPost, true),
+        ],
+        _ => &[
+            (Measure::AircraftSurvivedPost, true),
+            (Measure::TargetDestroyedPost, true),
+        ],
+    }
+}
+
+/// "HYDRA beats the baseline" on `c`'s class measures: better on at least one (the paired
+/// interval wholly on the better side of 0), worse on none (wholly on the worse side).
+/// Contradicted when worse on one, or when no measure can be better (every interval on
+/// the not-better side, 0 included); inconclusive otherwise.
+pub fn beats(c: &Column, agent: &str, base: &str) -> (Verdict, String) {
+    let mut better = false;
+    let mut worse = false;
+    let mut can_be_better = false;
+    let mut parts = Vec::new();
+    for &(m, higher) in class_measures(c.class) {
+        let (Some((ra, ea)), Some((rb, eb)), Some(d)) = (
+            c.rate(agent, m),
+            c.rate(base, m),
+            c.paired_difference(agent, base, m),
+        ) else {
+            return (Verdict::NotEvaluated, format!("no {} measured", m.id()));
+        };
+        let (lo, hi) = if higher { (d.lo, d.hi) } else { (-d.hi, -d.lo) };
+        better |= lo > 0.0;
+        worse |= hi < 0.0;
+        can_be_better |= hi > 0.0;
+        parts.push(format!(
+            "{} {} vs baseline {}: difference {:+.1} [{:+.1}–{:+.1}] points ({} is better)",
+            m.id(),
+            show(&ra, &ea),
+            show(&rb, &eb),
+            d.value,
+            d.lo,
+            d.hi,
+            if higher { "higher" } else { "lower" }
+        ));
+    }
+    let verdict = if worse || !can_be_better {
+        Verdict::Contradicted
+    } else if better {
+        Verdict::Holds
+    } else {
+        Verdict::Inconclusive
+    };
+    (verdict, parts.join("; "))
+}
+
+fn high_claims(columns: &Columns, col: usize, out: &mut Vec<Claim>) {
+    let (class, novelty, label) = COLUMNS[col];
     let id = |what: &str| format!("high.{what}.{class}");
+    let names: Vec<&str> = class_measures(class).iter().map(|(m, _)| m.id()).collect();
     let beat = (
         id("beats_baseline"),
-        format!("HF {label}: HYDRA's post-novelty target destroyed or aircraft survived beats the baseline's"),
+        format!(
+            "HF {label}: HYDRA beats the baseline after the novelty ({}; campaign-paired difference)",
+            names.join(", ")
+        ),
     );
     let fp = (
         id("false_positive"),
         format!("HF {label}: HYDRA's false positives are present but under {HF_FALSE_POSITIVES_BELOW:.0} %"),
     );
-    let (Some((_, h)), Some((_, b))) = (
-        column_cell(cells, "high", col, "hydra"),
-        column_cell(cells, "high", col, "baseline"),
-    ) else {
+    let Some(c) = columns
+        .paper_column("high", class, novelty)
+        .filter(|c| c.agent("hydra").is_some() && c.agent("baseline").is_some())
+    else {
         out.push(missing(beat.0, beat.1, "high", col));
         out.push(missing(fp.0, fp.1, "high", col));
         return;
     };
-    let (h, b) = (cell_rows(h, true), cell_rows(b, false));
-    let target = beats(&h.target_destroyed_post, &b.target_destroyed_post);
-    let survived = beats(&h.aircraft_survived_post, &b.aircraft_survived_post);
+    let (verdict, measured) = beats(c, "hydra", "baseline");
     out.push(Claim {
         id: beat.0,
         statement: beat.1,
-        measured: format!(
-            "target destroyed {} vs baseline {}; aircraft survived {} vs baseline {}",
-            show(&h.target_destroyed_post),
-            show(&b.target_destroyed_post),
-            show(&h.aircraft_survived_post),
-            show(&b.aircraft_survived_post)
-        ),
-        verdict: verdict(target || survived),
+        measured,
+        verdict,
     });
-    out.push(false_positive_claim(fp, h.false_positive.as_ref(), |r| {
-        r.k > 0
-            && r.wilson95()
-                .is_some_and(|(lo, _)| lo < HF_FALSE_POSITIVES_BELOW)
-    }));
+    out.push(match c.rate("hydra", Measure::FalsePositive) {
+        Some((r, e)) => Claim {
+            id: fp.0,
+            statement: fp.1,
+            measured: format!("false positives {} (campaign bootstrap)", show(&r, &e)),
+            verdict: both(
+                judge(&e, Side::Above(0.0)),
+                judge(&e, Side::Below(HF_FALSE_POSITIVES_BELOW)),
+            ),
+        },
+        None => missing(fp.0, fp.1, "high", col),
+    });
 }
 
-/// A claim on HYDRA's false-positive rate (`None`: no detector, which fails it).
-fn false_positive_claim(
-    (id, statement): (String, String),
-    rate: Option<&Rate>,
-    holds: impl Fn(&Rate) -> bool,
-) -> Claim {
-    Claim {
-        id,
-        statement,
-        measured: rate.map_or_else(
-            || "no detector".to_string(),
-            |r| format!("false positives {}", show(r)),
-        ),
-        verdict: verdict(rate.is_some_and(holds)),
-    }
-}
-
-/// Every claim, judged on `rows`, in a fixed order: medium fidelity by column, then high.
-pub fn evaluate(rows: &[BattleRow]) -> Vec<Claim> {
-    evaluate_cells(&cells(rows))
-}
-
-/// [`evaluate`] on rows already grouped into cells (report.md has them).
-pub(super) fn evaluate_cells(cells: &Cells) -> Vec<Claim> {
+/// Every claim, judged on `columns`, in a fixed order: medium fidelity by column, then high.
+pub fn evaluate(columns: &Columns) -> Vec<Claim> {
     let mut out = Vec::new();
     for col in 0..COLUMNS.len() {
-        medium_claims(cells, col, &mut out);
+        medium_claims(columns, col, &mut out);
     }
     for col in 0..HF_COLUMNS {
-        high_claims(cells, col, &mut out);
+        high_claims(columns, col, &mut out);
     }
     out
-}
-
-/// The verdict as printed: `holds`, `**does not hold**`, `not evaluated`.
-pub fn verdict_text(v: Verdict) -> &'static str {
-    match v {
-        Verdict::Holds => "holds",
-        Verdict::Fails => "**does not hold**",
-        Verdict::NotEvaluated => "not evaluated",
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::campaign::record::BattleRow;
+    use crate::report::cells::cells;
+    use std::collections::BTreeMap;
 
-    #[test]
-    fn beating_needs_disjoint_intervals() {
-        assert!(beats(&Rate::new(90, 100), &Rate::new(50, 100)));
-        assert!(!beats(&Rate::new(60, 100), &Rate::new(50, 100)));
-        assert!(!beats(&Rate::new(100, 100), &Rate::new(100, 100)));
-        assert!(!beats(&Rate::new(5, 10), &Rate::new(0, 0)));
+    fn est(lo: f64, hi: f64) -> Estimate {
+        Estimate {
+            value: (lo + hi) / 2.0,
+            lo,
+            hi,
+            kind: super::super::cells::Interval::Bootstrap,
+        }
     }
 
     #[test]
-    fn lower_median_of_even_and_odd_counts() {
-        assert_eq!(lower_median(&[]), None);
-        assert_eq!(lower_median(&[2, 1]), Some(1));
-        assert_eq!(lower_median(&[3, 1, 2]), Some(2));
-        assert_eq!(lower_median(&[1, 1, 2, 2]), Some(1));
+    fn an_interval_straddling_the_bound_is_inconclusive() {
+        assert_eq!(judge(&est(91.0, 99.0), Side::AtLeast(90.0)), Verdict::Holds);
+        assert_eq!(
+            judge(&est(85.0, 95.0), Side::AtLeast(90.0)),
+            Verdict::Inconclusive
+        );
+        assert_eq!(
+            judge(&est(70.0, 89.0), Side::AtLeast(90.0)),
+            Verdict::Contradicted
+        );
+        assert_eq!(judge(&est(0.0, 0.0), Side::Below(0.5)), Verdict::Holds);
+        assert_eq!(
+            judge(&est(0.0, 0.6), Side::Below(0.5)),
+            Verdict::Inconclusive
+        );
+        assert_eq!(
+            judge(&est(0.0, 0.0), Side::Above(0.0)),
+            Verdict::Contradicted
+        );
+        assert_eq!(
+            both(Verdict::Holds, Verdict::Inconclusive),
+            Verdict::Inconclusive
+        );
+        assert_eq!(
+            both(Verdict::Inconclusive, Verdict::Contradicted),
+            Verdict::Contradicted
+        );
     }
 
     /// A campaign of 6 battles, t_N = 2, of `agent` on `fidelity` with the goal novelty:
@@ -364,8 +480,9 @@ mod tests {
             .collect()
     }
 
-    fn verdicts(rows: &[BattleRow], prefix: &str) -> Vec<(String, Verdict)> {
-        evaluate(rows)
+    fn verdicts(rows: &[BattleRow], prefix: &str) -> BTreeMap<String, Verdict> {
+        let cells = cells(rows);
+        evaluate(&Columns::new(&cells, 11))
             .into_iter()
             .filter(|c| c.id.starts_with(prefix))
             .map(|c| (c.id, c.verdict))
@@ -374,101 +491,99 @@ mod tests {
 
     #[test]
     fn medium_fidelity_claims_follow_the_rules() {
-        // 9 of 10 campaigns detected (interval reaches 90 %), no false positive, the
-        // paper's repair, consistent one battle after the detection.
-        let mut rows: Vec<BattleRow> = (0..10)
-            .flat_map(|t| campaign("medium", "hydra", t, t > 0, "red_weapon_range SAM +1", 3, 0))
+        // 40 campaigns, all detected with the paper's repair, no false positive, the model
+        // consistent one battle after the detection: every goal claim holds.
+        let mut rows: Vec<BattleRow> = (0..40)
+            .flat_map(|t| campaign("medium", "hydra", t, true, "red_weapon_range SAM +1", 3, 0))
             .collect();
-        let all_hold = verdicts(&rows, "medium.");
-        assert!(
-            all_hold
-                .iter()
-                .filter(|(id, _)| id.ends_with(".goal"))
-                .all(|(_, v)| *v == Verdict::Holds),
-            "{all_hold:?}"
-        );
-        // A wrong repair, a false positive and a model explained only three battles later.
-        for r in rows.iter_mut().filter(|r| r.trial == 1) {
-            r.repair_mmos = r.repair_mmos.as_ref().map(|_| "enemy_hp TGT +1".into());
+        let v = verdicts(&rows, "medium.");
+        for what in ["detection", "false_positive", "repair", "battles_to_repair"] {
+            assert_eq!(
+                v[&format!("medium.{what}.goal")],
+                Verdict::Holds,
+                "{what}: {v:?}"
+            );
         }
-        for r in rows.iter_mut().filter(|r| r.trial == 2) {
-            r.repair_mmos = r.repair_mmos.as_ref().map(|_| "enemy_hp TGT +1".into());
-        }
-        rows[0].detected = true;
-        let late: Vec<BattleRow> = (10..20)
-            .flat_map(|t| campaign("medium", "hydra", t, true, "red_weapon_range SAM +1", 5, 0))
-            .collect();
-        rows.extend(late.clone());
-        rows.extend(late);
-        let v: BTreeMap<String, Verdict> = verdicts(&rows, "medium.").into_iter().collect();
-        assert_eq!(v["medium.false_positive.goal"], Verdict::Fails);
-        assert_eq!(v["medium.battles_to_repair.goal"], Verdict::Fails);
-        assert_eq!(
-            v["medium.repair.goal"],
-            Verdict::Holds,
-            "still the most frequent"
-        );
-        assert_eq!(v["medium.detection.goal"], Verdict::Holds);
         assert_eq!(v["medium.detection.object"], Verdict::NotEvaluated);
-    }
-
-    #[test]
-    fn detection_far_below_the_bound_fails() {
-        let rows: Vec<BattleRow> = (0..40)
+        // One false positive in 80 pre-novelty battles: the interval's upper end passes
+        // 0.5 %, so "0 %" is no longer shown to hold.
+        rows[0].detected = true;
+        let v = verdicts(&rows, "medium.");
+        assert_ne!(v["medium.false_positive.goal"], Verdict::Holds);
+        // Detection of 37 of 40 campaigns: Wilson [80–97] straddles 90 %: inconclusive,
+        // which `hydra-exp claims` fails like a contradiction.
+        let mut rows: Vec<BattleRow> = (0..40)
             .flat_map(|t| {
                 campaign(
                     "medium",
                     "hydra",
                     t,
-                    t % 2 == 0,
+                    t >= 3,
                     "red_weapon_range SAM +1",
                     3,
                     0,
                 )
             })
             .collect();
-        let v: BTreeMap<String, Verdict> = verdicts(&rows, "medium.").into_iter().collect();
         assert_eq!(
-            v["medium.detection.goal"],
-            Verdict::Fails,
-            "50 % of 40 campaigns"
+            verdicts(&rows, "medium.")["medium.detection.goal"],
+            Verdict::Inconclusive
         );
+        // Half detected: contradicted. Wrong repairs in most: contradicted. Consistent only
+        // three battles later: contradicted.
+        rows = (0..40)
+            .flat_map(|t| campaign("medium", "hydra", t, t % 2 == 0, "enemy_hp TGT +1", 5, 0))
+            .collect();
+        let v = verdicts(&rows, "medium.");
+        assert_eq!(v["medium.detection.goal"], Verdict::Contradicted);
+        assert_eq!(v["medium.repair.goal"], Verdict::Contradicted);
+        assert_eq!(v["medium.battles_to_repair.goal"], Verdict::Contradicted);
     }
 
     #[test]
-    fn high_fidelity_beating_needs_a_separated_outcome() {
+    fn high_fidelity_beating_is_judged_on_the_paired_difference() {
         // Goal is not a Table 2 column: relabel the rows as the agent column's novelty.
         let relabel = |mut r: BattleRow| {
             r.novelty = "sam_range".into();
             r.novelty_class = "agent".into();
             r
         };
-        let mut rows: Vec<BattleRow> = (0..20)
+        let mut rows: Vec<BattleRow> = (0..30)
             .flat_map(|t| campaign("high", "hydra", t, true, "red_weapon_range SAM +1", 3, 3))
-            .chain((0..20).flat_map(|t| campaign("high", "baseline", t, false, "", 0, 9)))
+            .chain((0..30).flat_map(|t| campaign("high", "baseline", t, false, "", 0, 9)))
             .map(relabel)
             .collect();
         rows.iter_mut()
-            .filter(|r| r.agent == "hydra" && r.battle == 0 && r.trial < 3)
+            .filter(|r| r.agent == "hydra" && r.battle == 0 && r.trial < 6)
             .for_each(|r| r.detected = true);
-        let v: BTreeMap<String, Verdict> = verdicts(&rows, "high.").into_iter().collect();
+        let v = verdicts(&rows, "high.");
         assert_eq!(v["high.beats_baseline.agent"], Verdict::Holds);
-        assert_eq!(
-            v["high.false_positive.agent"],
-            Verdict::Holds,
-            "3 of 40 pre-novelty battles"
-        );
-        // The same survival for both: no longer beaten.
+        assert_eq!(v["high.false_positive.agent"], Verdict::Holds);
+        // The same survival for both, and the same targets: nothing can be better.
         rows.iter_mut()
             .filter(|r| r.agent == "baseline")
             .for_each(|r| r.aircraft_survived = r.battle < 2 || r.battle >= 3);
-        let v: BTreeMap<String, Verdict> = verdicts(&rows, "high.").into_iter().collect();
-        assert_eq!(v["high.beats_baseline.agent"], Verdict::Fails);
+        assert_eq!(
+            verdicts(&rows, "high.")["high.beats_baseline.agent"],
+            Verdict::Contradicted
+        );
+        // Better survival but fewer targets: worse on one measure, contradicted.
+        rows.iter_mut()
+            .filter(|r| r.agent == "baseline")
+            .for_each(|r| r.aircraft_survived = r.battle < 2);
+        rows.iter_mut()
+            .filter(|r| r.agent == "hydra" && r.battle >= 2)
+            .for_each(|r| r.target_destroyed = false);
+        assert_eq!(
+            verdicts(&rows, "high.")["high.beats_baseline.agent"],
+            Verdict::Contradicted
+        );
     }
 
     #[test]
     fn claims_without_results_are_not_evaluated() {
-        let claims = evaluate(&[]);
+        let cells = cells(&[]);
+        let claims = evaluate(&Columns::new(&cells, 1));
         assert_eq!(claims.len(), 6 * 4 + 4 * 2);
         assert!(claims.iter().all(|c| c.verdict == Verdict::NotEvaluated));
         let ids: std::collections::BTreeSet<&str> = claims.iter().map(|c| c.id.as_str()).collect();

@@ -1,268 +1,268 @@
-//! report.md from battles.parquet: the paper's Tables 1–3 laid out as in the paper with the
-//! published values ([`super::published`]) beside ours, SVG plots around t_N (plots/), then
-//! every cell (fidelity × novelty × agent) with the paper's rows, HYDRA's repairs and the
-//! SAIL-ON metrics, separately labelled; measured times go to timings.md, never into
-//! report.md.
+//! report.md from battles.parquet (and run.json for what was run): what was run, how many
+//! of the paper's cells ours agree with, the paper's Tables 1–3 with the published values
+//! ([`super::published`]) beside ours, the paper's claims judged ([`super::claims`]), the
+//! sensitivity to the novelty-strength truncation when its results are given, SVG plots of
+//! every battle around t_N, every paper cell by id ([`super::agreement`]), then every cell
+//! (fidelity × novelty × agent) with the paper's rows, HYDRA's repairs and the SAIL-ON
+//! metrics; measured times go to timings.md, never into report.md.
 //!
-//! Invariants: report.md and the plots are a pure function of battles.parquet (groups in
-//! sorted order, fixed number formats), so they are byte-identical whenever the results
-//! are; every percentage in the cell tables shows its numerator, denominator and 95 %
-//! Wilson interval, and every percentage in the paper's tables its interval.
+//! Invariants: report.md and the plots are a pure function of battles.parquet and the
+//! experiment seed (groups in sorted order, fixed number formats, a seeded bootstrap), so
+//! they are byte-identical whenever the results are; every number pooled over battles or
+//! averaged over campaigns carries its campaign-bootstrap interval, every campaign-level
+//! rate its Wilson interval, and every table states its n.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::claims::Verdict;
+use super::agreement::{self, Agreement};
+use super::cells::{cells, Column, Columns, Estimate};
+use super::claims::{self, Verdict};
 use super::parquet::{self, ParquetError};
 use super::plots::{self, Panel, Series};
-use super::published::{self, Metric, COLUMNS};
+use super::published::{self, Measure, COLUMNS};
 use crate::campaign::record::BattleRow;
-use crate::metrics::{paper_rows, sail_on, BattleRecord, Campaign, PaperRows, Rate};
+use crate::metrics::{sail_on, BattleRecord, Campaign, Rate};
 
-/// (fidelity, novelty, class, agent) → trial → battles in order.
-pub(super) type Cells = BTreeMap<(String, String, String, String), BTreeMap<u32, Vec<BattleRow>>>;
-
-pub(super) fn cells(rows: &[BattleRow]) -> Cells {
-    let mut c: Cells = BTreeMap::new();
-    for r in rows {
-        c.entry((
-            r.fidelity.clone(),
-            r.novelty.clone(),
-            r.novelty_class.clone(),
-            r.agent.clone(),
-        ))
-        .or_default()
-        .entry(r.trial)
-        .or_default()
-        .push(r.clone());
-    }
-    c
+/// What the report says about how the results were made (from run.json).
+#[derive(Debug, Clone, Default)]
+pub struct Context {
+    /// The experiment seed: the root of every battle key and of the bootstrap streams.
+    pub seed: u64,
+    /// What was run, when run.json says it.
+    pub setup: Option<Setup>,
 }
 
-fn pct(r: &Rate) -> String {
-    match (r.percent(), r.wilson95()) {
-        (Some(p), Some((lo, hi))) => format!("{p:.0} ({}/{}; {lo:.0}–{hi:.0})", r.k, r.n),
-        _ => "n/a".into(),
+/// The experiment's design, as run.json records it.
+#[derive(Debug, Clone, Default)]
+pub struct Setup {
+    /// Trials per column.
+    pub trials: u64,
+    /// Battles per campaign.
+    pub battles: u64,
+    /// One line per novelty: name, class, onset and strength distributions.
+    pub novelties: Vec<NoveltySetup>,
+}
+
+/// One novelty's distributions.
+#[derive(Debug, Clone, Default)]
+pub struct NoveltySetup {
+    /// Label.
+    pub name: String,
+    /// Class.
+    pub class: String,
+    /// `U{min..max}`.
+    pub onset: String,
+    /// e.g. `radius (cells) ~ N(1, 0.4) truncated to [1, 2]`.
+    pub strength: String,
+}
+
+impl Context {
+    /// The context of a results directory: its run.json, or seed 0 and no setup.
+    pub fn of_dir(dir: &Path) -> Self {
+        let Ok(Some(m)) = crate::campaign::run::read_manifest(dir) else {
+            return Context::default();
+        };
+        Context {
+            seed: m.seed,
+            setup: setup(&m.config),
+        }
     }
+}
+
+fn setup(config: &serde_json::Value) -> Option<Setup> {
+    let e = config.get("experiment")?;
+    let num = |v: &serde_json::Value| v.as_f64().map(|x| format!("{x}"));
+    let novelties = config
+        .get("novelties")?
+        .as_array()?
+        .iter()
+        .filter_map(|entry| {
+            let n = entry.get("novelty").filter(|n| !n.is_null())?;
+            let s = n.get("strength")?;
+            let text = |k: &str| s.get(k).and_then(num).unwrap_or_else(|| "?".into());
+            let strength = match s.get("fixed").and_then(num) {
+                Some(f) => format!(
+                    "{} ({}) fixed at {f}",
+                    s.get("param")?.as_str()?,
+                    s.get("unit")?.as_str()?
+                ),
+                None => format!(
+                    "{} ({}) ~ N({}, {}) truncated to [{}, {}]{}",
+                    s.get("param")?.as_str()?,
+                    s.get("unit")?.as_str()?,
+                    text("mean"),
+                    text("sd"),
+                    text("min"),
+                    text("max"),
+                    if s.get("round").and_then(|r| r.as_bool()) == Some(true) {
+                        ", rounded"
+                    } else {
+                        ""
+                    }
+                ),
+            };
+            let onset = n.get("onset")?;
+            Some(NoveltySetup {
+                name: n.get("name")?.as_str()?.to_string(),
+                class: n.get("class")?.as_str()?.to_string(),
+                onset: format!(
+                    "U{{{}..{}}}",
+                    onset.get("min").and_then(num)?,
+                    onset.get("max").and_then(num)?
+                ),
+                strength,
+            })
+        })
+        .collect();
+    Some(Setup {
+        trials: e.get("trials")?.as_u64()?,
+        battles: e.get("battles")?.as_u64()?,
+        novelties,
+    })
 }
 
 fn opt(x: Option<f64>, digits: usize) -> String {
     x.map_or_else(|| "n/a".into(), |v| format!("{v:.digits$}"))
 }
 
-/// The paper's rows of one cell; `detector` is false for the baseline.
-pub(super) fn cell_rows(trials: &BTreeMap<u32, Vec<BattleRow>>, detector: bool) -> PaperRows {
-    let recs: Vec<(Option<u32>, Vec<BattleRecord>)> = trials
-        .values()
-        .map(|b| {
-            (
-                b.first().and_then(|x| x.t_n),
-                b.iter().map(BattleRow::metrics_record).collect(),
-            )
-        })
-        .collect();
-    let camps: Vec<Campaign> = recs
-        .iter()
-        .map(|(t, b)| Campaign {
-            t_n: *t,
-            battles: b,
-            has_detector: detector,
-        })
-        .collect();
-    paper_rows(&camps)
+fn est(e: Option<&Estimate>, digits: usize) -> String {
+    e.map_or_else(|| "n/a".into(), |e| e.short(digits))
 }
 
-/// HYDRA's repairs in one cell (Table 1's columns).
-pub(super) struct RepairSummary {
-    /// Campaigns with a scored detection at or after t_N.
-    pub(super) detected: usize,
-    /// The most frequent generated repair (at the first detection) and its count.
-    pub(super) top: Option<(String, u32)>,
-    /// Per campaign with a scored detection, in trial order: the battles from the first
-    /// detection at or after t_N to the first later battle the model explains (C ≤ T) —
-    /// the paper's "# Repairs", battles until the model is consistent; `None` when no later
-    /// battle is explained.
-    pub(super) battles_to_repair: Vec<Option<u32>>,
-    inconsistency: Option<f64>,
-    reduction_current: Option<f64>,
-    reduction_next: Option<f64>,
-    /// The most frequent generated repair and its share, or "none".
-    repair: String,
-    repairs_per_campaign: Option<f64>,
-}
-
-pub(super) fn repair_summary(trials: &BTreeMap<u32, Vec<BattleRow>>) -> RepairSummary {
-    let mut scores = Vec::new();
-    let mut current = Vec::new();
-    let mut next = Vec::new();
-    let mut repairs: BTreeMap<String, u32> = BTreeMap::new();
-    let mut counts = Vec::new();
-    let mut battles_to_repair = Vec::new();
-    for battles in trials.values() {
-        let t_n = battles.first().and_then(|b| b.t_n).unwrap_or(u32::MAX);
-        counts.push(
-            battles
-                .iter()
-                .filter(|b| b.repaired && b.battle >= t_n)
-                .count() as f64,
-        );
-        let Some(i) = battles.iter().position(|b| b.battle >= t_n && b.detected) else {
-            continue;
-        };
-        let b = &battles[i];
-        let Some(c) = b.inconsistency.filter(|c| *c > 0.0) else {
-            continue;
-        };
-        scores.push(c);
-        battles_to_repair.push(
-            battles[i + 1..]
-                .iter()
-                .position(|n| n.inconsistency.is_some() && !n.detected)
-                .map(|k| k as u32 + 1),
-        );
-        if let Some(after) = b.inconsistency_after_repair {
-            current.push(100.0 * (c - after) / c);
-        }
-        if let Some(n) = battles.get(i + 1).and_then(|n| n.inconsistency) {
-            next.push(100.0 * (c - n).max(0.0) / c);
-        }
-        if let Some(m) = &b.repair_mmos {
-            *repairs.entry(m.clone()).or_default() += 1;
-        }
-    }
-    let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
-    let top = repairs
-        .iter()
-        .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)));
-    RepairSummary {
-        detected: scores.len(),
-        top: top.map(|(m, n)| (m.clone(), *n)),
-        battles_to_repair,
-        inconsistency: mean(&scores),
-        reduction_current: mean(&current),
-        reduction_next: mean(&next),
-        repair: top.map_or_else(
-            || "none".to_string(),
-            |(m, n)| format!("{m} ({n}/{})", scores.len()),
-        ),
-        repairs_per_campaign: mean(&counts),
-    }
-}
-
-impl RepairSummary {
-    /// Mean battles to repair over the detected campaigns whose model explains a later
-    /// battle, with `+k never` for the others.
-    fn battles_to_repair_text(&self) -> String {
-        let done: Vec<f64> = self
-            .battles_to_repair
-            .iter()
-            .flatten()
-            .map(|b| f64::from(*b))
-            .collect();
-        let never = self.battles_to_repair.len() - done.len();
-        let mean = (!done.is_empty()).then(|| done.iter().sum::<f64>() / done.len() as f64);
-        let mut t = opt(mean, 2);
-        if never > 0 {
-            let _ = write!(t, " (+{never} never)");
-        }
-        t
-    }
-}
-
-/// The cell of `fid` and `agent` that reproduces the paper's column `col` (see
-/// [`published`]): the named novelty, else the only novelty of the class.
-pub(super) fn column_cell<'c>(
-    cells: &'c Cells,
-    fid: &str,
-    col: usize,
-    agent: &str,
-) -> Option<(&'c str, &'c BTreeMap<u32, Vec<BattleRow>>)> {
-    let (class, novelty, _) = COLUMNS[col];
-    let of_class: Vec<_> = cells
-        .iter()
-        .filter(|((f, _, c, a), _)| f == fid && c == class && a == agent)
-        .collect();
-    of_class
-        .iter()
-        .find(|((_, n, _, _), _)| n == novelty)
-        .or_else(|| (of_class.len() == 1).then(|| &of_class[0]))
-        .map(|((_, n, _, _), t)| (n.as_str(), *t))
-}
-
-/// A percentage with its interval, compact: `73 [64–81]`.
-fn pct_short(r: &Rate) -> String {
-    match (r.percent(), r.wilson95()) {
-        (Some(p), Some((lo, hi))) => format!("{p:.0} [{lo:.0}–{hi:.0}]"),
-        _ => "n/a".into(),
-    }
+/// A rate with its count and interval: `98 (754/773; 96–98)`.
+fn counted(r: Option<&(Rate, Estimate)>) -> String {
+    r.map_or_else(
+        || "-".into(),
+        |(r, e)| format!("{:.0} ({}/{}; {:.0}–{:.0})", e.value, r.k, r.n, e.lo, e.hi),
+    )
 }
 
 fn paper_value(v: Option<f64>) -> String {
     v.map_or_else(|| "-".into(), |x| format!("{x:.0}"))
 }
 
-/// Our value of a metric row, `-` where the paper's definition has none (no detector).
-fn metric_value(r: &PaperRows, m: Metric, detector: bool) -> String {
-    let rate = match m {
-        Metric::FalseNegative if !detector => return "100".into(),
-        Metric::Detection if !detector => return "0".into(),
-        Metric::FalseNegative => &r.false_negative,
-        Metric::Detection => &r.detection,
-        Metric::FalsePositive => match &r.false_positive {
-            Some(x) => x,
-            None => return "-".into(),
-        },
-        Metric::TargetDestroyedPost => &r.target_destroyed_post,
-        Metric::AircraftSurvivedPost => &r.aircraft_survived_post,
-        Metric::TargetDestroyedPre => &r.target_destroyed_pre,
-        Metric::AircraftSurvivedPre => &r.aircraft_survived_pre,
-        Metric::NoFireEntityDestroyedPost => &r.no_fire_entity_destroyed_post,
-        Metric::NoFireEntityDestroyedPre => &r.no_fire_entity_destroyed_pre,
-    };
-    pct_short(rate)
+/// The extra rows of Tables 2 and 3 that the paper does not print: the rules-of-engagement
+/// target (METRICS.md §2c) and SAIL-ON's M1 and M2.1.
+#[derive(Clone, Copy)]
+enum Extra {
+    Rate(Measure),
+    M1,
+    M2_1,
 }
 
-fn paper_tables(o: &mut String, cells: &Cells) {
-    let has = |fid: &str| cells.keys().any(|k| k.0 == fid);
+const EXTRA_ROWS: [Extra; 4] = [
+    Extra::Rate(Measure::TargetDestroyedRoePost),
+    Extra::Rate(Measure::TargetDestroyedRoePre),
+    Extra::M1,
+    Extra::M2_1,
+];
+
+impl Extra {
+    fn label(self) -> &'static str {
+        match self {
+            Extra::Rate(m) => m.label(),
+            Extra::M1 => "Time to detect, SAIL-ON M1 (battles)",
+            Extra::M2_1 => "False-positive campaigns, SAIL-ON M2.1 %",
+        }
+    }
+
+    fn value(self, c: Option<&Column>, agent: &str) -> String {
+        let Some(c) = c else { return "—".into() };
+        match self {
+            Extra::Rate(m) => est(c.rate(agent, m).map(|(_, e)| e).as_ref(), 0),
+            _ if agent == "baseline" => "-".into(),
+            Extra::M1 => c.agent(agent).map_or_else(
+                || "—".into(),
+                |a| est(c.mean(&a.rows.m1_values()).as_ref(), 2),
+            ),
+            Extra::M2_1 => c.agent(agent).map_or_else(
+                || "—".into(),
+                |a| est(super::cells::wilson(&a.rows.m2_1()).as_ref(), 0),
+            ),
+        }
+    }
+}
+
+/// `n: Object 96 campaigns (773 pre-, 1147 post-novelty battles), …` for a table's columns.
+fn n_line(cols: &[(usize, Option<&Column>)], agent: &str) -> String {
+    let parts: Vec<String> = cols
+        .iter()
+        .map(|(i, c)| {
+            let label = COLUMNS[*i].2;
+            match c.and_then(|c| Some((c.agent(agent)?, c.battles(agent)?))) {
+                Some((a, (pre, post))) => format!(
+                    "{label} {} campaigns ({pre} pre-, {post} post-novelty battles)",
+                    a.rows.campaigns
+                ),
+                None => format!("{label} —"),
+            }
+        })
+        .collect();
+    format!("n per column: {}.", parts.join("; "))
+}
+
+fn paper_tables(o: &mut String, columns: &Columns) {
+    let has = |fid: &str| columns.of_fidelity(fid).next().is_some();
     let _ = writeln!(o, "## The paper's tables\n");
-    let _ = writeln!(o, "Each cell: ours [95 % Wilson interval] · the paper's published value. A column uses the novelty named under its heading; `—` where these results have none. Percentages of battles, except Detection % (campaigns); `-` where the paper's definition has no value.\n");
+    let _ = writeln!(o, "Each cell: ours [95 % interval] · the paper's published value. Intervals: campaign-cluster bootstrap (whole campaigns resampled, B = 2000) for every rate pooled over battles and every mean over campaigns; Wilson for Detection % and M2.1, which count campaigns (docs/metrics.md). A column uses the novelty named under its heading; `—` where these results have none; `-` where the paper's definition has no value. Rows below the paper's are ours only.\n");
     if has("medium") {
         let _ = writeln!(
             o,
             "### Table 1 — medium fidelity: inconsistency and repair scores (HYDRA)\n"
         );
-        let _ = writeln!(o, "Inconsistency at the first detection at or after t_N; reduction in that battle (re-simulated on the repaired model) and in the next; # Repairs as the paper's: battles from the detection until the model explains a battle (C ≤ T), mean over detected campaigns (`+k never`: campaigns where it never does again). Repair time is measured, so it is in timings.md, beside the paper's seconds.\n");
+        let _ = writeln!(o, "Inconsistency at the first detection at or after t_N; reduction in that battle (re-simulated on the repaired model) and in the next; # Repairs as the paper's: battles from the detection until the model explains a battle (C ≤ T), mean over the detected campaigns that settle (`+k never`: campaigns where it never does again). Means over detected campaigns with their bootstrap intervals. Repair time is measured, so it is in timings.md, beside the paper's seconds.\n");
         let _ = writeln!(o, "| Novelty | Inconsistency score | Repair time (s) | Reduction current battle % | Reduction next battle % | Generated repair (ours; paper) | # Repairs |");
         let _ = writeln!(o, "|---|---|---|---|---|---|---|");
+        let mut ns = Vec::new();
         for (i, p) in published::TABLE1.iter().enumerate() {
-            let label = COLUMNS[i].2;
-            let Some((novelty, trials)) = column_cell(cells, "medium", i, "hydra") else {
-                let _ = writeln!(
-                    o,
-                    "| {label} | — · {:.0} | timings.md · {:.2} | — · {:.0} | — · {:.0} | —; {} | — · {:.0} |",
-                    p.inconsistency, p.repair_time_s, p.reduction_current, p.reduction_next, p.repair, p.repairs
-                );
-                continue;
+            let (class, novelty, label) = COLUMNS[i];
+            let column = columns.paper_column("medium", class, novelty);
+            let stats = column.and_then(|c| c.repair_stats("hydra"));
+            let [inc, cur, next, rep] = agreement::table1_values(columns, i);
+            let cell = |v: &Option<Estimate>, digits| {
+                v.as_ref()
+                    .map_or_else(|| "—".to_string(), |e| e.short(digits))
             };
-            let r = repair_summary(trials);
+            let (name, repair, never) = match (&column, &stats) {
+                (Some(c), Some(s)) => {
+                    ns.push(format!("{label} {} of {}", s.detected, c.campaigns()));
+                    (
+                        format!("{label} ({})", c.novelty),
+                        s.top.as_ref().map_or_else(
+                            || "none".to_string(),
+                            |(m, n)| format!("{m} ({n}/{})", s.detected),
+                        ),
+                        if s.never > 0 {
+                            format!(" (+{} never)", s.never)
+                        } else {
+                            String::new()
+                        },
+                    )
+                }
+                _ => (label.to_string(), "—".to_string(), String::new()),
+            };
             let _ = writeln!(
                 o,
-                "| {label} ({novelty}) | {} · {:.0} | timings.md · {:.2} | {} · {:.0} | {} · {:.0} | {}; {} | {} · {:.0} |",
-                opt(r.inconsistency, 1),
+                "| {name} | {} · {:.0} | timings.md · {:.2} | {} · {:.0} | {} · {:.0} | {repair}; {} | {}{never} · {:.0} |",
+                cell(&inc.1, 1),
                 p.inconsistency,
                 p.repair_time_s,
-                opt(r.reduction_current, 0),
+                cell(&cur.1, 0),
                 p.reduction_current,
-                opt(r.reduction_next, 0),
+                cell(&next.1, 0),
                 p.reduction_next,
-                r.repair,
                 p.repair,
-                r.battles_to_repair_text(),
+                cell(&rep.1, 2),
                 p.repairs
             );
         }
-        let _ = writeln!(o);
+        let _ = writeln!(
+            o,
+            "\nn: campaigns detected at or after t_N, of campaigns: {}.\n",
+            ns.join("; ")
+        );
     }
     if has("high") {
         let _ = writeln!(o, "### Table 2 — high fidelity: baseline and HYDRA\n");
@@ -273,28 +273,39 @@ fn paper_tables(o: &mut String, cells: &Cells) {
             rule.push_str("---|---|");
         }
         let _ = writeln!(o, "{head}\n{rule}");
-        let rows: Vec<[Option<PaperRows>; 2]> = (0..4)
-            .map(|c| {
-                ["baseline", "hydra"].map(|a| {
-                    column_cell(cells, "high", c, a).map(|(_, t)| cell_rows(t, a != "baseline"))
-                })
-            })
+        let cols: Vec<(usize, Option<&Column>)> = (0..4)
+            .map(|i| (i, columns.paper_column("high", COLUMNS[i].0, COLUMNS[i].1)))
             .collect();
         for (m_i, m) in published::TABLE2_ROWS.iter().enumerate() {
             let _ = write!(o, "| {} |", m.label());
-            for (c, agents) in rows.iter().enumerate() {
-                let paper = published::TABLE2[c][m_i];
-                for (a, r) in agents.iter().enumerate() {
-                    let ours = r
-                        .as_ref()
-                        .map_or_else(|| "—".to_string(), |r| metric_value(r, *m, a == 1));
+            for (c, col) in &cols {
+                let paper = published::TABLE2[*c][m_i];
+                for (a, agent) in ["baseline", "hydra"].iter().enumerate() {
+                    let ours = col.map_or_else(
+                        || "—".to_string(),
+                        |col| est(col.rate(agent, *m).map(|(_, e)| e).as_ref(), 0),
+                    );
+                    let ours = if ours == "n/a" { "-".to_string() } else { ours };
                     let p = if a == 0 { paper.0 } else { paper.1 };
                     let _ = write!(o, " {ours} · {} |", paper_value(p));
                 }
             }
             let _ = writeln!(o);
         }
-        let _ = writeln!(o);
+        for x in EXTRA_ROWS {
+            let _ = write!(o, "| {} |", x.label());
+            for (_, col) in &cols {
+                for agent in ["baseline", "hydra"] {
+                    let _ = write!(o, " {} |", x.value(*col, agent));
+                }
+            }
+            let _ = writeln!(o);
+        }
+        let _ = writeln!(
+            o,
+            "\n{} Baseline and HYDRA share the trials of a column (paired).\n",
+            n_line(&cols, "hydra")
+        );
     }
     if has("medium") {
         let _ = writeln!(o, "### Table 3 — medium fidelity: HYDRA\n");
@@ -305,172 +316,291 @@ fn paper_tables(o: &mut String, cells: &Cells) {
             rule.push_str("---|");
         }
         let _ = writeln!(o, "{head}\n{rule}");
-        let rows: Vec<Option<PaperRows>> = (0..COLUMNS.len())
-            .map(|c| column_cell(cells, "medium", c, "hydra").map(|(_, t)| cell_rows(t, true)))
+        let cols: Vec<(usize, Option<&Column>)> = (0..COLUMNS.len())
+            .map(|i| {
+                (
+                    i,
+                    columns.paper_column("medium", COLUMNS[i].0, COLUMNS[i].1),
+                )
+            })
             .collect();
         for (m_i, m) in published::TABLE3_ROWS.iter().enumerate() {
             let _ = write!(o, "| {} |", m.label());
-            for (c, r) in rows.iter().enumerate() {
-                let ours = r
-                    .as_ref()
-                    .map_or_else(|| "—".to_string(), |r| metric_value(r, *m, true));
-                let _ = write!(o, " {ours} · {} |", paper_value(published::TABLE3[m_i][c]));
+            for (c, col) in &cols {
+                let ours = col.map_or_else(
+                    || "—".to_string(),
+                    |col| est(col.rate("hydra", *m).map(|(_, e)| e).as_ref(), 0),
+                );
+                let _ = write!(o, " {ours} · {} |", paper_value(published::TABLE3[m_i][*c]));
             }
             let _ = writeln!(o);
         }
-        let _ = writeln!(o);
-    }
-}
-
-/// The fidelities present, in sorted order.
-fn fidelities(cells: &Cells) -> Vec<String> {
-    let mut v: Vec<String> = cells.keys().map(|k| k.0.clone()).collect();
-    v.dedup();
-    v
-}
-
-/// One campaign for the plots: its t_N and (target destroyed, all survived) per battle.
-type Onset = (Option<u32>, Vec<(bool, bool)>);
-
-/// The plots: (file name under plots/, SVG text), one per fidelity.
-pub fn plots(rows: &[BattleRow], title: &str) -> Vec<(String, String)> {
-    let cells = cells(rows);
-    let mut out = Vec::new();
-    for fid in fidelities(&cells) {
-        let outcomes: BTreeMap<(&str, &str), Vec<Onset>> = {
-            let mut m: BTreeMap<(&str, &str), Vec<_>> = BTreeMap::new();
-            for ((f, novelty, _, agent), trials) in &cells {
-                if *f != fid {
-                    continue;
-                }
-                for b in trials.values() {
-                    m.entry((novelty.as_str(), agent.as_str()))
-                        .or_default()
-                        .push((
-                            b.first().and_then(|x| x.t_n),
-                            b.iter()
-                                .map(|x| (x.target_destroyed, x.aircraft_survived))
-                                .collect(),
-                        ));
-                }
+        for x in EXTRA_ROWS {
+            let _ = write!(o, "| {} |", x.label());
+            for (_, col) in &cols {
+                let _ = write!(o, " {} |", x.value(*col, "hydra"));
             }
-            m
-        };
-        // One panel per novelty of this fidelity, in the cells' (sorted) order.
-        let novelties: std::collections::BTreeSet<(&str, &str)> = cells
-            .keys()
-            .filter(|k| k.0 == fid)
-            .map(|k| (k.1.as_str(), k.2.as_str()))
-            .collect();
-        let mut panels: Vec<Panel> = Vec::new();
-        for (novelty, class) in novelties {
-            let agents = outcomes
-                .iter()
-                .filter(|((n, _), _)| *n == novelty)
-                .map(|((_, a), camps)| {
-                    (
-                        a.to_string(),
-                        camps
-                            .iter()
-                            .map(|(t, o)| Series {
-                                t_n: *t,
-                                outcomes: o,
-                            })
-                            .collect(),
-                    )
-                })
-                .collect();
-            panels.push(Panel {
-                title: format!("{novelty} ({class})"),
-                agents,
-            });
+            let _ = writeln!(o);
         }
-        out.push((
-            format!("{fid}.svg"),
-            plots::around_onset(
-                &format!("{title}: {fid} fidelity, per battle around t_N"),
-                &panels,
-            ),
-        ));
+        let _ = writeln!(o, "\n{}\n", n_line(&cols, "hydra"));
     }
-    out
 }
 
-/// The report text for a set of battle rows.
-pub fn report(rows: &[BattleRow], title: &str) -> String {
-    let cells = cells(rows);
-    let mut o = String::new();
-    let _ = writeln!(o, "# {title}\n");
-    let _ = writeln!(o, "Generated by `hydra-exp report` from battles.parquet ({} battles). Percentages: value (k/n; 95 % Wilson interval). Measured times are in timings.md.\n", rows.len());
-    paper_tables(&mut o, &cells);
-    claims_section(&mut o, &cells);
-    let fids = fidelities(&cells);
-    if !fids.is_empty() {
-        let _ = writeln!(o, "## Plots\n");
-        for fid in &fids {
-            let _ = writeln!(o, "![{fid} fidelity: target destroyed and aircraft survived per battle around t_N](plots/{fid}.svg)\n");
+/// The report's opening: what was run and from which seeds.
+fn header(o: &mut String, rows: &[BattleRow], ctx: &Context) {
+    let _ = writeln!(o, "## What was run\n");
+    match &ctx.setup {
+        Some(s) => {
+            let _ = writeln!(o, "Experiment seed {}; {} trials (campaigns) per column; {} battles per campaign; {} battles in all. Every column of every table is one fidelity × one novelty; baseline and HYDRA are flown on the same trials.\n", ctx.seed, s.trials, s.battles, rows.len());
+            if !s.novelties.is_empty() {
+                let _ = writeln!(o, "| novelty | class | onset t_N | strength |");
+                let _ = writeln!(o, "|---|---|---|---|");
+                for n in &s.novelties {
+                    let _ = writeln!(
+                        o,
+                        "| {} | {} | {} | {} |",
+                        n.name, n.class, n.onset, n.strength
+                    );
+                }
+                let _ = writeln!(o);
+            }
+        }
+        None => {
+            let _ = writeln!(o, "{} battles; no run.json beside battles.parquet, so the design is not known here and the bootstrap streams use seed {}.\n", rows.len(), ctx.seed);
         }
     }
-    let _ = writeln!(o, "## Every cell\n");
-    let _ = writeln!(o, "All novelties and agents of these results; novelties that are not a column of the paper's tables (the classes the paper never tested, and high fidelity beyond its four classes) are marked *beyond the paper*.\n");
-    for fid in &fids {
-        let _ = writeln!(o, "### {fid} fidelity: the paper's rows\n");
-        let _ = writeln!(o, "False neg % and False pos % are battle-level, Detection % campaign-level (METRICS.md §2b); `-` where the agent has no detector.\n");
-        let _ = writeln!(o, "| novelty | class | agent | campaigns | False neg % | Detection % | False pos % | Target destroyed pre % | post % | Aircraft survived pre % | post % | No-fire entity destroyed pre % | post % | battles to detect |");
+    let _ = writeln!(o, "Shared seeds: every battle's randomness comes from (experiment seed, trial, battle). Baseline and HYDRA of one trial share every battle key, onset, strength and placement (a paired design), and so do the medium and high presets. The battle key does not yet take the novelty column (SIMULATION.md's decision 3 is not built): the pre-novelty battles of a trial are the same battles in every column, so False pos % and the pre-novelty rows repeat across columns and columns are not independent samples of them.\n");
+    let _ = writeln!(o, "Simulators: both presets are this project's own (docs/simulation.md, from SIMULATION.md), not AFSIM or SOLVE, which the paper used and which are not public. The paper's values are the paper's; every other number and every plot here is ours.\n");
+}
+
+fn agreement_section(o: &mut String, cells: &[agreement::PaperCell]) {
+    let _ = writeln!(o, "## Agreement with the paper's cells\n");
+    let _ = writeln!(o, "Every numeric cell of the paper's Tables 1–3: `agrees` when the paper's value ± 0.5 (its rounding) meets our 95 % interval, `near` within 10 points (Table 1's inconsistency and # Repairs: within 10 % of the paper's value), `far` otherwise; repair times are machine-dependent and not compared. Each cell by id: \"Every paper cell\" below; DIFFERENCES.md gives the reason for every `far` cell.\n");
+    let _ = writeln!(
+        o,
+        "| table | fidelity | cells | agrees | near | far | not compared | missing |"
+    );
+    let _ = writeln!(o, "|---|---|---:|---:|---:|---:|---:|---:|");
+    let mut total = [0usize; 5];
+    for ((t, fid), n) in agreement::counts(cells) {
+        for (acc, x) in total.iter_mut().zip(n) {
+            *acc += x;
+        }
         let _ = writeln!(
             o,
-            "|---|---|---|---:|---|---|---|---|---|---|---|---|---|---:|"
+            "| Table {t} | {fid} | {} | {} | {} | {} | {} | {} |",
+            n.iter().sum::<usize>(),
+            n[0],
+            n[1],
+            n[2],
+            n[3],
+            n[4]
         );
+    }
+    let _ = writeln!(
+        o,
+        "| all | | {} | {} | {} | {} | {} | {} |\n",
+        total.iter().sum::<usize>(),
+        total[0],
+        total[1],
+        total[2],
+        total[3],
+        total[4]
+    );
+}
+
+fn every_paper_cell(o: &mut String, cells: &[agreement::PaperCell]) {
+    let _ = writeln!(o, "## Every paper cell\n");
+    let _ = writeln!(o, "| cell | ours [95 % interval] | paper | verdict |");
+    let _ = writeln!(o, "|---|---|---:|---|");
+    for c in cells {
+        let digits = if c.percent { 0 } else { 2 };
+        let ours = match (c.verdict, &c.ours) {
+            (Agreement::NotCompared, _) => "timings.md".to_string(),
+            (_, Some(e)) => e.short(digits),
+            (_, None) => "—".to_string(),
+        };
+        let paper = if c.percent {
+            format!("{:.0}", c.paper)
+        } else {
+            format!("{}", c.paper)
+        };
+        let verdict = match c.verdict {
+            Agreement::Far => "**far**",
+            v => v.text(),
+        };
+        let _ = writeln!(o, "| `{}` | {ours} | {paper} | {verdict} |", c.id);
+    }
+    let _ = writeln!(o);
+}
+
+/// One campaign for the plots: its t_N and [target, all survived, protected] per battle.
+type Onset = (Option<u32>, Vec<[bool; 3]>);
+
+/// The plots: (file name under plots/, SVG text, caption), one per fidelity.
+pub fn plots(rows: &[BattleRow], title: &str) -> Vec<(String, String, String)> {
+    let cells = cells(rows);
+    let mut fids: Vec<&str> = cells.keys().map(|k| k.0.as_str()).collect();
+    fids.dedup();
+    let mut out = Vec::new();
+    for fid in fids {
+        let mut outcomes: BTreeMap<(&str, &str), BTreeMap<&str, Vec<Onset>>> = BTreeMap::new();
         for ((f, novelty, class, agent), trials) in &cells {
             if f != fid {
                 continue;
             }
-            let detector = agent != "baseline";
-            let r = cell_rows(trials, detector);
-            let fp = r
-                .false_positive
-                .as_ref()
-                .map_or_else(|| "-".to_string(), pct);
-            let (fneg, det) = if detector {
-                (pct(&r.false_negative), pct(&r.detection))
-            } else {
-                ("100".to_string(), "0".to_string())
-            };
-            let _ = writeln!(
-                o,
-                "| {novelty}{} | {class} | {agent} | {}{} | {fneg} | {det} | {fp} | {} | {} | {} | {} | {} | {} | {} |",
-                beyond(fid, novelty),
-                r.campaigns,
-                if r.failed_campaigns > 0 { format!(" (+{} failed)", r.failed_campaigns) } else { String::new() },
-                pct(&r.target_destroyed_pre),
-                pct(&r.target_destroyed_post),
-                pct(&r.aircraft_survived_pre),
-                pct(&r.aircraft_survived_post),
-                pct(&r.no_fire_entity_destroyed_pre),
-                pct(&r.no_fire_entity_destroyed_post),
-                opt(r.battles_to_detect, 2),
-            );
+            let camps = outcomes
+                .entry((novelty.as_str(), class.as_str()))
+                .or_default()
+                .entry(agent.as_str())
+                .or_default();
+            for b in trials.values() {
+                camps.push((
+                    b.first().and_then(|x| x.t_n),
+                    b.iter()
+                        .map(|x| {
+                            [
+                                x.target_destroyed,
+                                x.aircraft_survived,
+                                x.no_fire_entity_destroyed,
+                            ]
+                        })
+                        .collect(),
+                ));
+            }
         }
-        let _ = writeln!(o);
-        table1(&mut o, &cells, fid);
-        sail_on_table(&mut o, &cells, fid);
+        let panels: Vec<Panel> = outcomes
+            .iter()
+            .map(|((novelty, class), agents)| Panel {
+                title: format!("{novelty} ({class})"),
+                agents: agents
+                    .iter()
+                    .map(|(a, camps)| {
+                        (
+                            a.to_string(),
+                            camps
+                                .iter()
+                                .map(|(t, o)| Series {
+                                    t_n: *t,
+                                    outcomes: o,
+                                })
+                                .collect(),
+                        )
+                    })
+                    .collect(),
+            })
+            .collect();
+        let (svg, caption) = plots::around_onset(
+            &format!("hydra-exp on our simulators, experiment {title}: {fid} fidelity, every battle relative to t_N"),
+            &panels,
+        );
+        out.push((format!("{fid}.svg"), svg, caption));
+    }
+    out
+}
+
+/// The report text for a set of battle rows; `sensitivity`: the rows of the same
+/// experiment run with the novelty strengths' original bounds.
+pub fn report(
+    rows: &[BattleRow],
+    title: &str,
+    ctx: &Context,
+    sensitivity: Option<&[BattleRow]>,
+) -> String {
+    let cells = cells(rows);
+    let columns = Columns::new(&cells, ctx.seed);
+    let paper_cells = agreement::paper_cells(&columns);
+    let mut o = String::new();
+    let _ = writeln!(o, "# {title}\n");
+    let _ = writeln!(o, "Generated by `hydra-exp report` from battles.parquet ({} battles) and run.json. Percentages: value [95 % interval] or value (k/n; interval). Measured times are in timings.md.\n", rows.len());
+    header(&mut o, rows, ctx);
+    if columns.of_fidelity("medium").next().is_some()
+        || columns.of_fidelity("high").next().is_some()
+    {
+        agreement_section(&mut o, &paper_cells);
+    }
+    paper_tables(&mut o, &columns);
+    claims_section(&mut o, &columns);
+    if let Some(s) = sensitivity {
+        sensitivity_section(&mut o, &columns, s, ctx.seed);
+    }
+    let fids = columns.fidelities();
+    if !fids.is_empty() {
+        let _ = writeln!(o, "## Plots\n");
+        for (name, _, caption) in plots(rows, title) {
+            let fid = name.trim_end_matches(".svg");
+            let _ = writeln!(o, "![{fid} fidelity: target destroyed, all aircraft survived and protected entities destroyed per battle relative to t_N, with 95 % Wilson bands](plots/{name})\n");
+            let _ = writeln!(o, "*{fid} fidelity.* {caption}\n");
+        }
+    }
+    if columns.of_fidelity("medium").next().is_some()
+        || columns.of_fidelity("high").next().is_some()
+    {
+        every_paper_cell(&mut o, &paper_cells);
+    }
+    let _ = writeln!(o, "## Every cell\n");
+    let _ = writeln!(o, "All novelties and agents of these results; novelties that are not a column of the paper's tables (the classes the paper never tested, and high fidelity beyond its four classes) are marked *beyond the paper*.\n");
+    for fid in &fids {
+        cell_table(&mut o, &columns, fid);
+        repairs_table(&mut o, &columns, fid);
+        sail_on_table(&mut o, &columns, fid);
     }
     o
 }
 
+fn cell_table(o: &mut String, columns: &Columns, fid: &str) {
+    let _ = writeln!(o, "### {fid} fidelity: the paper's rows\n");
+    let _ = writeln!(o, "False neg % and False pos % are battle-level with campaign-bootstrap intervals, Detection % campaign-level with Wilson (METRICS.md §2b, §2c); `-` where the agent has no detector. ROE: target destroyed and no protected entity destroyed in that battle.\n");
+    let _ = writeln!(o, "| novelty | class | agent | campaigns | False neg % | Detection % | False pos % | Target destroyed pre % | post % | Target within ROE post % | Aircraft survived pre % | post % | No-fire entity destroyed pre % | post % | battles to detect |");
+    let _ = writeln!(
+        o,
+        "|---|---|---|---:|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for c in columns.of_fidelity(fid) {
+        for (agent, a) in &c.agents {
+            let r = |m| c.rate(agent, m);
+            let detector = *agent != "baseline";
+            let (fneg, det) = if detector {
+                (
+                    counted(r(Measure::FalseNegative).as_ref()),
+                    counted(r(Measure::Detection).as_ref()),
+                )
+            } else {
+                ("100".to_string(), "0".to_string())
+            };
+            let to_detect = c.mean(&a.rows.to_detect());
+            let _ = writeln!(
+                o,
+                "| {}{} | {} | {agent} | {}{} | {fneg} | {det} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                c.novelty,
+                beyond(fid, c.novelty),
+                c.class,
+                a.rows.campaigns,
+                if a.rows.failed_campaigns > 0 { format!(" (+{} failed)", a.rows.failed_campaigns) } else { String::new() },
+                counted(r(Measure::FalsePositive).as_ref()),
+                counted(r(Measure::TargetDestroyedPre).as_ref()),
+                counted(r(Measure::TargetDestroyedPost).as_ref()),
+                counted(r(Measure::TargetDestroyedRoePost).as_ref()),
+                counted(r(Measure::AircraftSurvivedPre).as_ref()),
+                counted(r(Measure::AircraftSurvivedPost).as_ref()),
+                counted(r(Measure::NoFireEntityDestroyedPre).as_ref()),
+                counted(r(Measure::NoFireEntityDestroyedPost).as_ref()),
+                if detector { est(to_detect.as_ref(), 2) } else { "n/a".into() },
+            );
+        }
+    }
+    let _ = writeln!(o);
+}
+
 /// The paper's qualitative claims judged on these results ([`super::claims`]); nothing
 /// when the results hold none of the paper's cells.
-fn claims_section(o: &mut String, cells: &Cells) {
-    let claims = super::claims::evaluate_cells(cells);
+fn claims_section(o: &mut String, columns: &Columns) {
+    let claims = claims::evaluate(columns);
     if claims.iter().all(|c| c.verdict == Verdict::NotEvaluated) {
         return;
     }
-    let _ = writeln!(
-        o,
-        "## The paper's qualitative claims
-"
-    );
-    let _ = writeln!(o, "Judged on the 95 % intervals (docs/metrics.md): a lower bound holds when the interval reaches it, an upper bound when the interval's lower end is below it, \"beats\" when HYDRA's interval lies wholly above the baseline's; battles to repair is the median, over detected campaigns, of the battles from the detection to a battle the model explains. `hydra-exp claims` checks them.\n");
+    let _ = writeln!(o, "## The paper's qualitative claims\n");
+    let _ = writeln!(o, "Judged on the 95 % intervals (docs/metrics.md, METRICS.md §2c): `holds` when the whole interval lies on the claimed side of the bound, `contradicted` when it lies wholly on the other side, `inconclusive` when it straddles the bound. \"Beats the baseline\" is judged on the campaign-paired difference (HYDRA − baseline on the same trials) of the class's measures: better on at least one, worse on none. Only `holds` passes `hydra-exp claims`.\n");
     let _ = writeln!(o, "| claim | measured | verdict |");
     let _ = writeln!(o, "|---|---|---|");
     let skipped = claims
@@ -478,20 +608,60 @@ fn claims_section(o: &mut String, cells: &Cells) {
         .filter(|c| c.verdict == Verdict::NotEvaluated)
         .count();
     for c in claims.iter().filter(|c| c.verdict != Verdict::NotEvaluated) {
-        let _ = writeln!(
-            o,
-            "| `{}` {} | {} | {} |",
-            c.id,
-            c.statement,
-            c.measured,
-            super::claims::verdict_text(c.verdict)
-        );
+        let v = match c.verdict {
+            Verdict::Holds => "holds".to_string(),
+            v => format!("**{}**", v.text()),
+        };
+        let _ = writeln!(o, "| `{}` {} | {} | {v} |", c.id, c.statement, c.measured);
     }
     if skipped > 0 {
         let _ = writeln!(
             o,
             "\n{skipped} further claims are not evaluated: these results hold none of their cells."
         );
+    }
+    let _ = writeln!(o);
+}
+
+/// The novelties of the sensitivity run beside the same novelties of the main run.
+fn sensitivity_section(o: &mut String, main: &Columns, rows: &[BattleRow], seed: u64) {
+    let cells = cells(rows);
+    let alt = Columns::new(&cells, seed);
+    let _ = writeln!(o, "## Sensitivity to the strength truncation\n");
+    let _ = writeln!(o, "Two novelty distributions were truncated after the first reproduction had been seen (docs/results.md): environment `radius` from 1 cell (SIMULATION.md §5: 0.5) and goal `shift` from 7 cells (§5: 6). The same novelties run with §5's original bounds (a separate, smaller run, its own trials) beside the main tables' values: ours [95 % interval], main · original bounds.\n");
+    let _ = writeln!(o, "| fidelity | novelty | agent | campaigns (main · original) | Detection % | False neg % | Target destroyed post % | Target within ROE post % | Aircraft survived post % |");
+    let _ = writeln!(o, "|---|---|---|---|---|---|---|---|---|");
+    for ((fid, novelty), a) in &alt.by_key {
+        let Some(m) = main.by_key.get(&(*fid, *novelty)) else {
+            continue;
+        };
+        for agent in a.agents.keys() {
+            let pair = |x: Measure| {
+                let one = |c: &Column| est(c.rate(agent, x).map(|(_, e)| e).as_ref(), 0);
+                format!("{} · {}", one(m), one(a))
+            };
+            let n = |c: &Column| c.agent(agent).map_or(0, |x| x.rows.campaigns);
+            let detector = *agent != "baseline";
+            let _ = writeln!(
+                o,
+                "| {fid} | {novelty} | {agent} | {} · {} | {} | {} | {} | {} | {} |",
+                n(m),
+                n(a),
+                if detector {
+                    pair(Measure::Detection)
+                } else {
+                    "0 · 0".into()
+                },
+                if detector {
+                    pair(Measure::FalseNegative)
+                } else {
+                    "100 · 100".into()
+                },
+                pair(Measure::TargetDestroyedPost),
+                pair(Measure::TargetDestroyedRoePost),
+                pair(Measure::AircraftSurvivedPost),
+            );
+        }
     }
     let _ = writeln!(o);
 }
@@ -510,127 +680,148 @@ fn beyond(fid: &str, novelty: &str) -> &'static str {
     }
 }
 
-fn table1(o: &mut String, cells: &Cells, fid: &str) {
+fn repairs_table(o: &mut String, columns: &Columns, fid: &str) {
     let _ = writeln!(o, "#### {fid} fidelity: HYDRA's repairs\n");
-    let _ = writeln!(o, "Inconsistency at the first detection at or after t_N; reduction in the current battle (re-simulated on the repaired model) and the next battle; the most frequent generated repair; repairs per campaign; battles from the detection until the model explains a battle (mean over detected campaigns).\n");
+    let _ = writeln!(o, "Inconsistency at the first detection at or after t_N; reduction in the current battle (re-simulated on the repaired model) and the next battle; the most frequent generated repair; repairs per campaign; battles from the detection until the model explains a battle (mean over the detected campaigns that settle). Means with campaign-bootstrap intervals.\n");
     let _ = writeln!(o, "| novelty | class | campaigns detected | inconsistency | reduction current % | reduction next % | generated repair (share) | repairs per campaign | battles to repair |");
-    let _ = writeln!(o, "|---|---|---:|---:|---:|---:|---|---:|---:|");
-    for ((f, novelty, class, agent), trials) in cells {
-        if f != fid || agent != "hydra" {
+    let _ = writeln!(o, "|---|---|---:|---|---|---|---|---|---|");
+    for c in columns.of_fidelity(fid) {
+        let Some(s) = c.repair_stats("hydra") else {
             continue;
-        }
-        let r = repair_summary(trials);
+        };
         let _ = writeln!(
             o,
-            "| {novelty} | {class} | {} | {} | {} | {} | {} | {} | {} |",
-            r.detected,
-            opt(r.inconsistency, 1),
-            opt(r.reduction_current, 0),
-            opt(r.reduction_next, 0),
-            r.repair,
-            opt(r.repairs_per_campaign, 2),
-            r.battles_to_repair_text(),
+            "| {} | {} | {} of {} | {} | {} | {} | {} | {} | {}{} |",
+            c.novelty,
+            c.class,
+            s.detected,
+            c.agent("hydra").map_or(0, |a| a.rows.campaigns),
+            est(s.inconsistency.as_ref(), 1),
+            est(s.reduction_current.as_ref(), 0),
+            est(s.reduction_next.as_ref(), 0),
+            s.top.as_ref().map_or_else(
+                || "none".to_string(),
+                |(m, n)| format!("{m} ({n}/{})", s.detected)
+            ),
+            est(s.repairs_per_campaign.as_ref(), 2),
+            est(s.battles_to_repair.as_ref(), 2),
+            if s.never > 0 {
+                format!(" (+{} never)", s.never)
+            } else {
+                String::new()
+            },
         );
     }
     let _ = writeln!(o);
 }
 
-fn sail_on_table(o: &mut String, cells: &Cells, fid: &str) {
+fn sail_on_table(o: &mut String, columns: &Columns, fid: &str) {
     let _ = writeln!(
         o,
         "#### {fid} fidelity: SAIL-ON metrics (agent vs the baseline of the same trials)\n"
     );
-    let _ = writeln!(o, "M1: mean FN battles among correctly detected trials (n = CDT trials); M2: correctly detected trials; M2.1: trials with a false positive; NRP: asymptotic post-novelty performance over the baseline's pre-novelty performance; OPTI and APTI normalised (0.5 = parity). Performance per battle = (target destroyed + all aircraft survived) / 2.\n");
+    let _ = writeln!(o, "M1 (time to detect): mean FN battles among correctly detected trials (n = CDT trials), with its campaign-bootstrap interval; M2: correctly detected trials; M2.1: trials with a false positive (both Wilson); NRP: asymptotic post-novelty performance over the baseline's pre-novelty performance; OPTI and APTI normalised (0.5 = parity). Performance per battle = (target destroyed + all aircraft survived) / 2.\n");
     let _ = writeln!(
         o,
         "| novelty | agent | M1 (n) | M2 % | M2.1 % | NRP | OPTI | APTI |"
     );
     let _ = writeln!(o, "|---|---|---|---|---|---:|---:|---:|");
-    for ((f, novelty, class, agent), trials) in cells {
-        if f != fid || agent == "baseline" {
-            continue;
-        }
-        let Some(base) = cells.get(&(
-            f.clone(),
-            novelty.clone(),
-            class.clone(),
-            "baseline".to_string(),
-        )) else {
+    for c in columns.of_fidelity(fid) {
+        let Some(base) = c.agent("baseline") else {
             continue;
         };
-        let mut pairs_data = Vec::new();
-        for (trial, battles) in trials {
-            if let Some(b) = base.get(trial) {
-                let t_n = battles.first().and_then(|x| x.t_n);
-                pairs_data.push((
-                    t_n,
-                    battles
-                        .iter()
-                        .map(BattleRow::metrics_record)
-                        .collect::<Vec<_>>(),
-                    b.iter().map(BattleRow::metrics_record).collect::<Vec<_>>(),
-                ));
+        for (agent, a) in c.agents.iter().filter(|(n, _)| **n != "baseline") {
+            let mut data = Vec::new();
+            for trial in &c.trials {
+                if let (Some(x), Some(y)) = (a.trials.get(trial), base.trials.get(trial)) {
+                    data.push((
+                        x.first().and_then(|r| r.t_n),
+                        x.iter()
+                            .map(BattleRow::metrics_record)
+                            .collect::<Vec<BattleRecord>>(),
+                        y.iter()
+                            .map(BattleRow::metrics_record)
+                            .collect::<Vec<BattleRecord>>(),
+                    ));
+                }
             }
+            let pairs: Vec<(Campaign, Campaign)> = data
+                .iter()
+                .map(|(t, x, y)| {
+                    (
+                        Campaign {
+                            t_n: *t,
+                            battles: x,
+                            has_detector: true,
+                        },
+                        Campaign {
+                            t_n: *t,
+                            battles: y,
+                            has_detector: false,
+                        },
+                    )
+                })
+                .collect();
+            let s = sail_on(&pairs);
+            let m1 = c.mean(&a.rows.m1_values());
+            let wil = |r: &Rate| counted(super::cells::wilson(r).map(|e| (*r, e)).as_ref());
+            let _ = writeln!(
+                o,
+                "| {} | {agent} | {} ({}) | {} | {} | {} | {} | {} |",
+                c.novelty,
+                est(m1.as_ref(), 2),
+                s.m1_cdt,
+                wil(&s.m2),
+                wil(&s.m2_1),
+                opt(s.nrp, 2),
+                opt(s.opti, 2),
+                opt(s.apti, 2)
+            );
         }
-        let pairs: Vec<(Campaign, Campaign)> = pairs_data
-            .iter()
-            .map(|(t, a, b)| {
-                (
-                    Campaign {
-                        t_n: *t,
-                        battles: a,
-                        has_detector: true,
-                    },
-                    Campaign {
-                        t_n: *t,
-                        battles: b,
-                        has_detector: false,
-                    },
-                )
-            })
-            .collect();
-        let s = sail_on(&pairs);
-        let _ = writeln!(
-            o,
-            "| {novelty} | {agent} | {} ({}) | {} | {} | {} | {} | {} |",
-            opt(s.m1, 2),
-            s.m1_cdt,
-            pct(&s.m2),
-            pct(&s.m2_1),
-            opt(s.nrp, 2),
-            opt(s.opti, 2),
-            opt(s.apti, 2)
-        );
     }
     let _ = writeln!(o);
 }
 
-/// Writes OUT/report.md (and OUT/timings.md) from OUT/battles.parquet.
-pub fn write_report(out: &Path, title: &str) -> Result<(), ParquetError> {
-    let bp = out.join("battles.parquet");
-    let df = parquet::read(&bp)?;
-    let rows = parquet::battles_from_frame(&df, &bp.display().to_string())?;
-    let text = report(&rows, title);
-    let io = |p: &Path| {
-        let path = p.display().to_string();
-        move |source| ParquetError::Io { path, source }
-    };
-    let write = |path: &Path, text: &str| -> Result<(), ParquetError> {
-        let tmp = path.with_extension("tmp");
-        std::fs::write(&tmp, text).map_err(io(&tmp))?;
-        std::fs::rename(&tmp, path).map_err(io(path))
-    };
+/// Writes OUT/report.md, OUT/plots/ (and OUT/timings.md) from OUT/battles.parquet and
+/// OUT/run.json; `sensitivity`: a results directory of the strength-truncation sensitivity
+/// run, reported beside the main tables.
+pub fn write_report(
+    out: &Path,
+    title: &str,
+    sensitivity: Option<&Path>,
+) -> Result<(), ParquetError> {
+    let rows = read_battles(out)?;
+    let alt = sensitivity.map(read_battles).transpose()?;
+    let ctx = Context::of_dir(out);
+    let text = report(&rows, title, &ctx, alt.as_deref());
     let plot_dir = out.join("plots");
-    std::fs::create_dir_all(&plot_dir).map_err(io(&plot_dir))?;
-    for (name, svg) in plots(&rows, title) {
-        write(&plot_dir.join(name), &svg)?;
+    std::fs::create_dir_all(&plot_dir).map_err(|source| ParquetError::Io {
+        path: plot_dir.display().to_string(),
+        source,
+    })?;
+    for (name, svg, _) in plots(&rows, title) {
+        write_text(&plot_dir.join(name), &svg)?;
     }
-    write(&out.join("report.md"), &text)?;
+    write_text(&out.join("report.md"), &text)?;
     if let Ok(df) = parquet::read(&out.join("timings.parquet")) {
         let t = timings(&df, &rows);
-        write(&out.join("timings.md"), &t)?;
+        write_text(&out.join("timings.md"), &t)?;
     }
     Ok(())
+}
+
+/// The battle rows of a results directory.
+pub fn read_battles(dir: &Path) -> Result<Vec<BattleRow>, ParquetError> {
+    let bp = dir.join("battles.parquet");
+    let df = parquet::read(&bp)?;
+    parquet::battles_from_frame(&df, &bp.display().to_string())
+}
+
+fn write_text(path: &Path, text: &str) -> Result<(), ParquetError> {
+    crate::campaign::run::write_atomic(path, text.as_bytes()).map_err(|e| ParquetError::Io {
+        path: path.display().to_string(),
+        source: std::io::Error::other(e.to_string()),
+    })
 }
 
 fn timings(df: &polars::prelude::DataFrame, rows: &[BattleRow]) -> String {
@@ -664,7 +855,7 @@ fn timings(df: &polars::prelude::DataFrame, rows: &[BattleRow]) -> String {
             }
         }
     }
-    let _ = writeln!(o, "Table 1's repair time: the mean over accepted repairs; the paper's seconds (an i7 2.6 GHz, Python) beside ours for the novelty of each of its columns.\n");
+    let _ = writeln!(o, "Table 1's repair time: the mean over accepted repairs; the paper's seconds (an i7 2.6 GHz, Python) beside ours for the novelty of each of its columns (cells `T1.medium.<class>.hydra.repair_time`, not compared: other hardware, another language).\n");
     let _ = writeln!(
         o,
         "| fidelity | novelty | mean planning s | repairs | mean repair s | paper Table 1 repair s |"
@@ -742,7 +933,7 @@ mod tests {
                 }
             }
         }
-        let r = report(&rows, "t");
+        let r = report(&rows, "t", &Context::default(), None);
         assert!(
             r.contains("### Table 2 — high fidelity: baseline and HYDRA"),
             "{r}"
@@ -756,18 +947,35 @@ mod tests {
         };
         // Columns: object (none here), then agent baseline, agent HYDRA, ...
         assert!(
-            line("Detection %")
-                .starts_with("| Detection % | — · 0 | — · 100 | 0 · 0 | 100 [34–100] · 100 |"),
+            line("Detection %").starts_with(
+                "| Detection % | — · 0 | — · 100 | 0 [0–66] · 0 | 100 [34–100] · 100 |"
+            ),
             "{}",
             line("Detection %")
         );
         assert!(
             line("False pos %")
-                .starts_with("| False pos % | — · - | — · 0 | - · - | 0 [0–49] · 22 |"),
+                .starts_with("| False pos % | — · - | — · 0 | - · - | 0 [0–0] · 22 |"),
             "{}",
             line("False pos %")
         );
-        assert!(line("Aircraft survive % post-nov").contains(" 0 [0–49] · 0 | 0 [0–49] · 64 |"));
+        assert!(line("Aircraft survive % post-nov").contains(" 0 [0–0] · 0 | 0 [0–0] · 64 |"));
+        assert!(
+            r.contains(
+                "n per column: Object —; Agent 2 campaigns (4 pre-, 4 post-novelty battles)"
+            ),
+            "{r}"
+        );
+        assert!(
+            r.contains("| `T2.high.agent.hydra.detection` | 100 [34–100] | 100 | agrees |"),
+            "{r}"
+        );
+        assert!(
+            r.contains(
+                "| `T2.high.agent.hydra.target_destroyed_pre` | 100 [100–100] | 78 | **far** |"
+            ),
+            "{r}"
+        );
         let svg = plots(&rows, "t");
         assert_eq!(svg.len(), 1);
         assert_eq!(svg[0].0, "high.svg");

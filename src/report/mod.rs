@@ -1,5 +1,7 @@
 //! Reports and result files: the only module that knows Parquet (and, later, Markdown).
 
+pub mod agreement;
+pub mod cells;
 pub mod claims;
 pub mod markdown;
 pub mod parquet;

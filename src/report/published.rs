@@ -92,69 +92,31 @@ pub const TABLE1: [Table1Row; 6] = [
     },
 ];
 
-/// The metric rows of Tables 2 and 3, in the paper's order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Metric {
-    /// False neg %.
-    FalseNegative,
-    /// Target destroy % post-novelty.
-    TargetDestroyedPost,
-    /// Aircraft survive % post-novelty.
-    AircraftSurvivedPost,
-    /// Target destroy % pre-novelty.
-    TargetDestroyedPre,
-    /// Aircraft survive % pre-novelty.
-    AircraftSurvivedPre,
-    /// Detection %.
-    Detection,
-    /// False pos %.
-    FalsePositive,
-    /// No fire entity destroy post-novelty.
-    NoFireEntityDestroyedPost,
-    /// No fire entity destroy pre-novelty.
-    NoFireEntityDestroyedPre,
-}
-
-impl Metric {
-    /// The row label, as in the paper.
-    pub fn label(self) -> &'static str {
-        match self {
-            Metric::FalseNegative => "False neg %",
-            Metric::TargetDestroyedPost => "Target destroy % post-nov",
-            Metric::AircraftSurvivedPost => "Aircraft survive % post-nov",
-            Metric::TargetDestroyedPre => "Target destroy % pre-nov",
-            Metric::AircraftSurvivedPre => "Aircraft survive % pre-nov",
-            Metric::Detection => "Detection %",
-            Metric::FalsePositive => "False pos %",
-            Metric::NoFireEntityDestroyedPost => "No fire entity destroy % post-nov",
-            Metric::NoFireEntityDestroyedPre => "No fire entity destroy % pre-nov",
-        }
-    }
-}
+pub use crate::metrics::Measure;
 
 /// Table 2's rows (high fidelity).
-pub const TABLE2_ROWS: [Metric; 9] = [
-    Metric::FalseNegative,
-    Metric::TargetDestroyedPost,
-    Metric::AircraftSurvivedPost,
-    Metric::TargetDestroyedPre,
-    Metric::AircraftSurvivedPre,
-    Metric::Detection,
-    Metric::FalsePositive,
-    Metric::NoFireEntityDestroyedPost,
-    Metric::NoFireEntityDestroyedPre,
+pub const TABLE2_ROWS: [Measure; 9] = [
+    Measure::FalseNegative,
+    Measure::TargetDestroyedPost,
+    Measure::AircraftSurvivedPost,
+    Measure::TargetDestroyedPre,
+    Measure::AircraftSurvivedPre,
+    Measure::Detection,
+    Measure::FalsePositive,
+    Measure::NoFireEntityDestroyedPost,
+    Measure::NoFireEntityDestroyedPre,
 ];
 
 /// Table 3's rows (medium fidelity).
-pub const TABLE3_ROWS: [Metric; 8] = [
-    Metric::FalseNegative,
-    Metric::TargetDestroyedPost,
-    Metric::AircraftSurvivedPost,
-    Metric::TargetDestroyedPre,
-    Metric::AircraftSurvivedPre,
-    Metric::Detection,
-    Metric::FalsePositive,
-    Metric::NoFireEntityDestroyedPre,
+pub const TABLE3_ROWS: [Measure; 8] = [
+    Measure::FalseNegative,
+    Measure::TargetDestroyedPost,
+    Measure::AircraftSurvivedPost,
+    Measure::TargetDestroyedPre,
+    Measure::AircraftSurvivedPre,
+    Measure::Detection,
+    Measure::FalsePositive,
+    Measure::NoFireEntityDestroyedPre,
 ];
 
 /// Table 2 (high fidelity): the first four [`COLUMNS`], (baseline, HYDRA) per row of

@@ -9,5 +9,6 @@ mod military;
 mod pddl;
 mod pipeline;
 mod planner;
+mod reproduction;
 mod sim_calibration;
 mod sim_cli;

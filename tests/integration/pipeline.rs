@@ -34,7 +34,7 @@ fn column_names(df: &polars::prelude::DataFrame) -> Vec<String> {
         .collect()
 }
 
-fn u32s(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<u32>> {
+pub(crate) fn u32s(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<u32>> {
     let c = df.column(name).unwrap_or_else(|_| panic!("column {name}"));
     c.u32()
         .unwrap_or_else(|_| panic!("{name} is u32"))
@@ -42,7 +42,7 @@ fn u32s(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<u32>> {
         .collect()
 }
 
-fn bools(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<bool>> {
+pub(crate) fn bools(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<bool>> {
     let c = df.column(name).unwrap_or_else(|_| panic!("column {name}"));
     c.bool()
         .unwrap_or_else(|_| panic!("{name} is bool"))
@@ -50,7 +50,7 @@ fn bools(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<bool>> {
         .collect()
 }
 
-fn f64s(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<f64>> {
+pub(crate) fn f64s(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<f64>> {
     let c = df.column(name).unwrap_or_else(|_| panic!("column {name}"));
     c.f64()
         .unwrap_or_else(|_| panic!("{name} is f64"))
@@ -58,7 +58,7 @@ fn f64s(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<f64>> {
         .collect()
 }
 
-fn strs(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<String>> {
+pub(crate) fn strs(df: &polars::prelude::DataFrame, name: &str) -> Vec<Option<String>> {
     let c = df.column(name).unwrap_or_else(|_| panic!("column {name}"));
     c.str()
         .unwrap_or_else(|_| panic!("{name} is str"))
@@ -286,15 +286,15 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
     let report = std::fs::read_to_string(a.join("report.md")).expect("report");
     assert!(
         report.contains(
-            "| sam_range | agent | 2 | 20.0 | 95 | 100 | red_weapon_range SAM +1 (2/2) | 1.00 |"
+            "| sam_range | agent | 2 of 2 | 20.0 [20.0–20.0] | 95 [95–95] | 100 [100–100] | red_weapon_range SAM +1 (2/2) | 1.00 [1.00–1.00] |"
         ),
         "{report}"
     );
-    // The paper's tables carry our value beside the published one.
+    // The paper's tables carry our value and interval beside the published one.
     for row in [
-        "| Agent (sam_range) | 20.0 · 20 | timings.md · 74.02 | 95 · 95 | 100 · 100 | red_weapon_range SAM +1 (2/2); Red Weapon Range + 1 | 1.00 · 1 |",
-        "| Relation (target_hardening) | 1.0 · 1 | timings.md · 6.51 | 100 · 100 | 100 · 100 | enemy_hp TGT +1 (2/2); Enemy target HP + 1 | 1.00 · 1 |",
-        "| False pos % | — · 0 | 0 [0–16] · 0 | 0 [0–16] · 0 | — · 0 | — · 0 | — · 0 |",
+        "| Agent (sam_range) | 20.0 [20.0–20.0] · 20 | timings.md · 74.02 | 95 [95–95] · 95 | 100 [100–100] · 100 | red_weapon_range SAM +1 (2/2); Red Weapon Range + 1 | 1.00 [1.00–1.00] · 1 |",
+        "| Relation (target_hardening) | 1.0 [1.0–1.0] · 1 | timings.md · 6.51 | 100 [100–100] · 100 | 100 [100–100] · 100 | enemy_hp TGT +1 (2/2); Enemy target HP + 1 | 1.00 [1.00–1.00] · 1 |",
+        "| False pos % | — · 0 | 0 [0–0] · 0 | 0 [0–0] · 0 | — · 0 | — · 0 | — · 0 |",
     ] {
         assert!(report.contains(row), "{row}\n{report}");
     }
@@ -302,20 +302,8 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
         !report.contains("### Table 2"),
         "no high-fidelity results, no Table 2"
     );
-    // Table 3's battle-level cells for the two columns these results have, recounted.
-    let wilson = |k: usize, n: usize| {
-        let (k, n, z) = (k as f64, n as f64, 1.959_963_984_540_054_f64);
-        let p = k / n;
-        let d = 1.0 + z * z / n;
-        let c = (p + z * z / (2.0 * n)) / d;
-        let h = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / d;
-        format!(
-            "{:.0} [{:.0}–{:.0}]",
-            100.0 * p,
-            100.0 * (c - h).max(0.0),
-            100.0 * (c + h).min(1.0)
-        )
-    };
+    // Table 3's battle-level cells for the two columns these results have, recounted: the
+    // pooled value, inside its (campaign-bootstrap) interval.
     let line = |label: &str| {
         report
             .lines()
@@ -354,17 +342,26 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
                 .filter(|r| r.novelty == novelty && r.agent == "hydra" && within(r))
                 .collect();
             let k = b.iter().filter(|r| count(r)).count();
-            let want = wilson(k, b.len());
+            let want = 100.0 * k as f64 / b.len() as f64;
+            let nums: Vec<f64> = cells[col]
+                .split(|c: char| !c.is_ascii_digit())
+                .filter(|x| !x.is_empty())
+                .filter_map(|x| x.parse().ok())
+                .collect();
             assert!(
-                cells[col].starts_with(&format!("{want} · ")),
+                cells[col].starts_with(&format!("{want:.0} ["))
+                    && nums[1] <= want.round()
+                    && want.round() <= nums[2],
                 "{label}, {novelty}: {} vs {want}",
                 cells[col]
             );
         }
     }
-    // One panel per novelty, two lines (target, aircraft) per agent.
+    // One panel per novelty, two lines (target, aircraft; no protected entity was hit) per
+    // agent, each with its band.
     let svg = std::fs::read_to_string(a.join("plots/medium.svg")).expect("plot");
     assert_eq!(svg.matches("<polyline").count(), 2 * 2 * 2);
+    assert_eq!(svg.matches("<polygon").count(), 2 * 2 * 2);
     assert!(svg.contains("sam_range (agent)") && svg.contains("target_hardening (relation)"));
     let timings = std::fs::read_to_string(a.join("timings.md")).expect("timings.md");
     assert!(timings.contains("| 74.02 |"), "{timings}");
