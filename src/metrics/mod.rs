@@ -410,10 +410,22 @@ fn mean(v: impl Iterator<Item = f64>) -> Option<f64> {
 
 /// Pools the paper's rows over the campaigns of one cell.
 pub fn paper_rows(campaigns: &[Campaign]) -> PaperRows {
+    let all: Vec<Option<Campaign>> = campaigns.iter().copied().map(Some).collect();
+    paper_rows_aligned(&all)
+}
+
+/// [`paper_rows`] over positions of a column: `None` is a trial the agent does not have
+/// (neither scored nor failed), kept as `None` in `per_campaign` so that positions stay
+/// aligned with the column's trials.
+pub fn paper_rows_aligned(campaigns: &[Option<Campaign>]) -> PaperRows {
     let mut pooled = [Rate::new(0, 0); 11];
     let mut per_campaign = Vec::with_capacity(campaigns.len());
-    let mut failed = 0;
+    let (mut scored, mut failed) = (0, 0);
     for c in campaigns {
+        let Some(c) = c else {
+            per_campaign.push(None);
+            continue;
+        };
         let Ok(t) = TrialMetrics::compute(c) else {
             failed += 1;
             per_campaign.push(None);
@@ -423,12 +435,13 @@ pub fn paper_rows(campaigns: &[Campaign]) -> PaperRows {
         for (acc, r) in pooled.iter_mut().zip(p.0) {
             acc.add(r);
         }
+        scored += 1;
         per_campaign.push(Some((t, p)));
     }
     PaperRows {
-        campaigns: (campaigns.len() - failed) as u64,
-        failed_campaigns: failed as u64,
-        has_detector: campaigns.iter().any(|c| c.has_detector),
+        campaigns: scored,
+        failed_campaigns: failed,
+        has_detector: campaigns.iter().flatten().any(|c| c.has_detector),
         per_campaign,
         pooled: Parts(pooled),
     }

@@ -13,7 +13,7 @@ use std::collections::BTreeMap;
 
 use crate::campaign::record::BattleRow;
 use crate::metrics::bootstrap::Resamples;
-use crate::metrics::{paper_rows, BattleRecord, Campaign, Measure, PaperRows, Rate};
+use crate::metrics::{paper_rows_aligned, BattleRecord, Campaign, Measure, PaperRows, Rate};
 
 /// One agent's campaigns in a cell: trial → battles in order.
 pub type Trials = BTreeMap<u32, Vec<BattleRow>>;
@@ -233,35 +233,41 @@ impl<'a> Columns<'a> {
 }
 
 fn agent_cell<'a>(trials: &'a Trials, order: &[u32], detector: bool) -> AgentCell<'a> {
-    let recs: Vec<(Option<u32>, Vec<BattleRecord>)> = order
+    let recs: Vec<Option<(Option<u32>, Vec<BattleRecord>)>> = order
         .iter()
-        .map(|t| match trials.get(t) {
-            Some(b) => (
-                b.first().and_then(|x| x.t_n),
-                b.iter().map(BattleRow::metrics_record).collect(),
-            ),
-            None => (None, Vec::new()),
+        .map(|t| {
+            trials.get(t).map(|b| {
+                (
+                    b.first().and_then(|x| x.t_n),
+                    b.iter().map(BattleRow::metrics_record).collect(),
+                )
+            })
         })
         .collect();
-    let camps: Vec<Campaign> = recs
+    let camps: Vec<Option<Campaign>> = recs
         .iter()
-        .map(|(t, b)| Campaign {
-            t_n: *t,
-            battles: b,
-            has_detector: detector,
+        .map(|r| {
+            r.as_ref().map(|(t, b)| Campaign {
+                t_n: *t,
+                battles: b,
+                has_detector: detector,
+            })
         })
         .collect();
-    let mut rows = paper_rows(&camps);
-    // A trial the agent lacks is not a campaign of this cell: neither scored nor failed.
-    let absent = order.iter().filter(|t| !trials.contains_key(t)).count() as u64;
-    rows.failed_campaigns -= absent.min(rows.failed_campaigns);
+    let rows = paper_rows_aligned(&camps);
+    // A campaign that is not scored (a failed battle) is left out of Table 1 as well.
+    let repairs = order
+        .iter()
+        .zip(&rows.per_campaign)
+        .map(|(t, scored)| {
+            scored.as_ref()?;
+            trials.get(t).map(|b| repair_campaign(b))
+        })
+        .collect();
     AgentCell {
         trials,
         rows,
-        repairs: order
-            .iter()
-            .map(|t| trials.get(t).map(|b| repair_campaign(b)))
-            .collect(),
+        repairs,
     }
 }
 
@@ -339,16 +345,36 @@ impl<'a> Column<'a> {
         })
     }
 
-    /// `a`'s rate of `m` minus `b`'s, in points, on the same trials, with the paired
-    /// bootstrap interval.
+    /// `a`'s rate of `m` minus `b`'s, in points, on the trials scored for both, with the
+    /// paired bootstrap interval.
     pub fn paired_difference(&self, a: &str, b: &str, m: Measure) -> Option<Estimate> {
         let (ca, cb) = (self.agent(a)?, self.agent(b)?);
-        let (ra, rb) = (ca.rows.rate(m)?, cb.rows.rate(m)?);
-        let (lo, hi) = self
-            .resamples
-            .paired_difference(&ca.rows.parts(m), &cb.rows.parts(m))?;
+        ca.rows.rate(m)?;
+        cb.rows.rate(m)?;
+        // Only trials both agents have scored: a trial one of them failed counts for neither.
+        let both: Vec<bool> = ca
+            .rows
+            .per_campaign
+            .iter()
+            .zip(&cb.rows.per_campaign)
+            .map(|(x, y)| x.is_some() && y.is_some())
+            .collect();
+        let mask = |parts: Vec<Rate>| -> Vec<Rate> {
+            parts
+                .into_iter()
+                .zip(&both)
+                .map(|(r, keep)| if *keep { r } else { Rate::new(0, 0) })
+                .collect()
+        };
+        let (pa, pb) = (mask(ca.rows.parts(m)), mask(cb.rows.parts(m)));
+        let sum = |p: &[Rate]| {
+            let mut t = Rate::new(0, 0);
+            p.iter().for_each(|r| t.add(*r));
+            t
+        };
+        let (lo, hi) = self.resamples.paired_difference(&pa, &pb)?;
         Some(Estimate {
-            value: ra.percent()? - rb.percent()?,
+            value: sum(&pa).percent()? - sum(&pb).percent()?,
             lo,
             hi,
             kind: Interval::Bootstrap,
@@ -460,5 +486,89 @@ impl Column<'_> {
                 })
                 .collect()
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::campaign::record::Status;
+
+    fn campaign(agent: &str, trial: u32, target_post: bool) -> Vec<BattleRow> {
+        (0..4)
+            .map(|battle| BattleRow {
+                run_id: format!("{agent}{trial}"),
+                experiment: "t".into(),
+                fidelity: "high".into(),
+                agent: agent.into(),
+                novelty: "sam_range".into(),
+                novelty_class: "agent".into(),
+                novelty_strength: Some(1.0),
+                novelty_applied: Some(1.0),
+                t_n: Some(2),
+                trial,
+                battle,
+                seed: 1,
+                novelty_active: battle >= 2,
+                detected: agent == "hydra" && battle == 2,
+                inconsistency: Some(if agent == "hydra" && battle == 2 {
+                    20.0
+                } else {
+                    0.0
+                }),
+                repaired: false,
+                repair_mmos: None,
+                repair_candidates: 0,
+                inconsistency_after_repair: None,
+                target_destroyed: battle < 2 || target_post,
+                aircraft_survived: true,
+                no_fire_entity_destroyed: false,
+                aborted: false,
+                abort_reason: None,
+                plan_length: 0,
+                nodes_expanded: 0,
+                status: Status::Ok,
+                error: None,
+            })
+            .collect()
+    }
+
+    /// A failed campaign is counted as failed and left out of every statistic, Table 1's
+    /// included; a trial an agent lacks is neither scored nor failed; a paired difference
+    /// uses only the trials both agents have scored.
+    #[test]
+    fn failed_and_absent_campaigns_are_kept_apart() {
+        let mut rows = Vec::new();
+        for t in 0..4 {
+            rows.extend(campaign("hydra", t, true));
+            if t != 3 {
+                rows.extend(campaign("baseline", t, false));
+            }
+        }
+        // HYDRA's trial 1 fails in its last battle.
+        for r in rows
+            .iter_mut()
+            .filter(|r| r.agent == "hydra" && r.trial == 1 && r.battle == 3)
+        {
+            r.status = Status::Failed;
+        }
+        let cells = cells(&rows);
+        let cols = Columns::new(&cells, 3);
+        let c = &cols.by_key[&("high", "sam_range")];
+        assert_eq!(c.trials, [0, 1, 2, 3]);
+        let (h, b) = (
+            c.agent("hydra").expect("hydra"),
+            c.agent("baseline").expect("baseline"),
+        );
+        assert_eq!((h.rows.campaigns, h.rows.failed_campaigns), (3, 1));
+        assert_eq!((b.rows.campaigns, b.rows.failed_campaigns), (3, 0));
+        assert!(h.repairs[1].is_none() && h.repairs[0].is_some());
+        assert_eq!(c.repair_stats("hydra").map(|s| s.detected), Some(3));
+        assert_eq!(h.rows.m2_1(), Rate::new(0, 3));
+        // Both scored: trials 0 and 2. HYDRA 100 % post-novelty targets, baseline 0 %.
+        let d = c
+            .paired_difference("hydra", "baseline", Measure::TargetDestroyedPost)
+            .expect("a difference");
+        assert_eq!((d.value, d.lo, d.hi), (100.0, 100.0, 100.0));
     }
 }

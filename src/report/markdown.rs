@@ -32,6 +32,8 @@ pub struct Context {
     pub seed: u64,
     /// What was run, when run.json says it.
     pub setup: Option<Setup>,
+    /// Why the seed or the design is not known (no run.json, unreadable, no design).
+    pub missing: Option<String>,
 }
 
 /// The experiment's design, as run.json records it.
@@ -61,12 +63,28 @@ pub struct NoveltySetup {
 impl Context {
     /// The context of a results directory: its run.json, or seed 0 and no setup.
     pub fn of_dir(dir: &Path) -> Self {
-        let Ok(Some(m)) = crate::campaign::run::read_manifest(dir) else {
-            return Context::default();
+        let m = match crate::campaign::run::read_manifest(dir) {
+            Ok(Some(m)) => m,
+            Ok(None) => {
+                return Context {
+                    missing: Some("no run.json beside battles.parquet".into()),
+                    ..Context::default()
+                }
+            }
+            Err(e) => {
+                return Context {
+                    missing: Some(format!("run.json cannot be read ({e})")),
+                    ..Context::default()
+                }
+            }
         };
+        let setup = setup(&m.config);
         Context {
             seed: m.seed,
-            setup: setup(&m.config),
+            missing: setup
+                .is_none()
+                .then(|| "run.json records no experiment design".to_string()),
+            setup,
         }
     }
 }
@@ -185,18 +203,39 @@ impl Extra {
     }
 }
 
-/// `n: Object 96 campaigns (773 pre-, 1147 post-novelty battles), …` for a table's columns.
-fn n_line(cols: &[(usize, Option<&Column>)], agent: &str) -> String {
+/// `n: Object 96 campaigns (773 pre-, 1147 post-novelty battles), …` for a table's columns;
+/// the agents' counts apart where they differ.
+fn n_line(cols: &[(usize, Option<&Column>)], agents: &[&str]) -> String {
     let parts: Vec<String> = cols
         .iter()
         .map(|(i, c)| {
             let label = COLUMNS[*i].2;
-            match c.and_then(|c| Some((c.agent(agent)?, c.battles(agent)?))) {
-                Some((a, (pre, post))) => format!(
-                    "{label} {} campaigns ({pre} pre-, {post} post-novelty battles)",
-                    a.rows.campaigns
+            let each: Vec<(&str, String)> = agents
+                .iter()
+                .filter_map(|agent| {
+                    let c = (*c)?;
+                    let (a, (pre, post)) = (c.agent(agent)?, c.battles(agent)?);
+                    Some((
+                        *agent,
+                        format!(
+                            "{} campaigns ({pre} pre-, {post} post-novelty battles)",
+                            a.rows.campaigns
+                        ),
+                    ))
+                })
+                .collect();
+            match each.as_slice() {
+                [] => format!("{label} —"),
+                [(_, one), rest @ ..] if rest.iter().all(|(_, x)| x == one) => {
+                    format!("{label} {one}")
+                }
+                many => format!(
+                    "{label} {}",
+                    many.iter()
+                        .map(|(a, x)| format!("{a} {x}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 ),
-                None => format!("{label} —"),
             }
         })
         .collect();
@@ -227,7 +266,8 @@ fn paper_tables(o: &mut String, columns: &Columns) {
             };
             let (name, repair, never) = match (&column, &stats) {
                 (Some(c), Some(s)) => {
-                    ns.push(format!("{label} {} of {}", s.detected, c.campaigns()));
+                    let scored = c.agent("hydra").map_or(0, |a| a.rows.campaigns);
+                    ns.push(format!("{label} {} of {scored}", s.detected));
                     (
                         format!("{label} ({})", c.novelty),
                         s.top.as_ref().map_or_else(
@@ -304,7 +344,7 @@ fn paper_tables(o: &mut String, columns: &Columns) {
         let _ = writeln!(
             o,
             "\n{} Baseline and HYDRA share the trials of a column (paired).\n",
-            n_line(&cols, "hydra")
+            n_line(&cols, &["baseline", "hydra"])
         );
     }
     if has("medium") {
@@ -342,7 +382,7 @@ fn paper_tables(o: &mut String, columns: &Columns) {
             }
             let _ = writeln!(o);
         }
-        let _ = writeln!(o, "\n{}\n", n_line(&cols, "hydra"));
+        let _ = writeln!(o, "\n{}\n", n_line(&cols, &["hydra"]));
     }
 }
 
@@ -366,7 +406,11 @@ fn header(o: &mut String, rows: &[BattleRow], ctx: &Context) {
             }
         }
         None => {
-            let _ = writeln!(o, "{} battles; no run.json beside battles.parquet, so the design is not known here and the bootstrap streams use seed {}.\n", rows.len(), ctx.seed);
+            let why = ctx
+                .missing
+                .as_deref()
+                .unwrap_or("the design is not recorded");
+            let _ = writeln!(o, "{} battles; {why}, so the design is not known here; the bootstrap streams use seed {}.\n", rows.len(), ctx.seed);
         }
     }
     let _ = writeln!(o, "Shared seeds: every battle's randomness comes from (experiment seed, trial, battle). Baseline and HYDRA of one trial share every battle key, onset, strength and placement (a paired design), and so do the medium and high presets. The battle key does not yet take the novelty column (SIMULATION.md's decision 3 is not built): the pre-novelty battles of a trial are the same battles in every column, so False pos % and the pre-novelty rows repeat across columns and columns are not independent samples of them.\n");
@@ -500,12 +544,12 @@ pub fn plots(rows: &[BattleRow], title: &str) -> Vec<(String, String, String)> {
 }
 
 /// The report text for a set of battle rows; `sensitivity`: the rows of the same
-/// experiment run with the novelty strengths' original bounds.
+/// experiment run with the novelty strengths' original bounds, and that run's seed.
 pub fn report(
     rows: &[BattleRow],
     title: &str,
     ctx: &Context,
-    sensitivity: Option<&[BattleRow]>,
+    sensitivity: Option<(&[BattleRow], u64)>,
 ) -> String {
     let cells = cells(rows);
     let columns = Columns::new(&cells, ctx.seed);
@@ -521,8 +565,8 @@ pub fn report(
     }
     paper_tables(&mut o, &columns);
     claims_section(&mut o, &columns);
-    if let Some(s) = sensitivity {
-        sensitivity_section(&mut o, &columns, s, ctx.seed);
+    if let Some((s, seed)) = sensitivity {
+        sensitivity_section(&mut o, &columns, s, seed);
     }
     let fids = columns.fidelities();
     if !fids.is_empty() {
@@ -625,6 +669,7 @@ fn claims_section(o: &mut String, columns: &Columns) {
 
 /// The novelties of the sensitivity run beside the same novelties of the main run.
 fn sensitivity_section(o: &mut String, main: &Columns, rows: &[BattleRow], seed: u64) {
+    // `seed`: the sensitivity run's own experiment seed (its run.json).
     let cells = cells(rows);
     let alt = Columns::new(&cells, seed);
     let _ = writeln!(o, "## Sensitivity to the strength truncation\n");
@@ -763,14 +808,16 @@ fn sail_on_table(o: &mut String, columns: &Columns, fid: &str) {
                 })
                 .collect();
             let s = sail_on(&pairs);
-            let m1 = c.mean(&a.rows.m1_values());
+            let m1_values = a.rows.m1_values();
+            let m1 = c.mean(&m1_values);
+            let cdt = m1_values.iter().flatten().count();
             let wil = |r: &Rate| counted(super::cells::wilson(r).map(|e| (*r, e)).as_ref());
             let _ = writeln!(
                 o,
                 "| {} | {agent} | {} ({}) | {} | {} | {} | {} | {} |",
                 c.novelty,
                 est(m1.as_ref(), 2),
-                s.m1_cdt,
+                cdt,
                 wil(&s.m2),
                 wil(&s.m2_1),
                 opt(s.nrp, 2),
@@ -791,9 +838,16 @@ pub fn write_report(
     sensitivity: Option<&Path>,
 ) -> Result<(), ParquetError> {
     let rows = read_battles(out)?;
-    let alt = sensitivity.map(read_battles).transpose()?;
+    let alt = sensitivity
+        .map(|d| Ok::<_, ParquetError>((read_battles(d)?, Context::of_dir(d).seed)))
+        .transpose()?;
     let ctx = Context::of_dir(out);
-    let text = report(&rows, title, &ctx, alt.as_deref());
+    let text = report(
+        &rows,
+        title,
+        &ctx,
+        alt.as_ref().map(|(r, seed)| (r.as_slice(), *seed)),
+    );
     let plot_dir = out.join("plots");
     std::fs::create_dir_all(&plot_dir).map_err(|source| ParquetError::Io {
         path: plot_dir.display().to_string(),

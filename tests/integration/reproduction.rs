@@ -78,7 +78,8 @@ fn bootstrap<T>(values: &[T], stat: impl Fn(&[&T]) -> Option<f64>) -> (f64, f64,
         })
         .collect();
     est.sort_by(f64::total_cmp);
-    let q = |p: f64| est[((p * est.len() as f64) as usize).min(est.len() - 1)];
+    // The ⌈p·B′⌉-th smallest (1-based), as docs/metrics.md states.
+    let q = |p: f64| est[((p * est.len() as f64).ceil() as usize).clamp(1, est.len()) - 1];
     (point, q(0.025), q(0.975))
 }
 
