@@ -262,7 +262,7 @@ impl Agent {
             heuristic: HeuristicKind::Hadd,
             horizon: self.planner.horizon,
             node_limit: Some(self.planner.max_nodes),
-            time_limit: Some(std::time::Duration::from_secs_f64(self.planner.timeout_s)),
+            time_limit: Some(crate::planner::time_limit(self.planner.timeout_s)),
             memory_limit: Some(self.planner.max_memory_mb.saturating_mul(1 << 20) as usize),
             ..PlanOptions::default()
         };

@@ -163,7 +163,7 @@ enum Command {
         #[arg(long)]
         horizon: Option<f64>,
         /// Threads generating successors (BFS only; the plan and every count are the same
-        /// for any number, only the time changes).
+        /// for any number, only the time changes); 1 to 256.
         #[arg(long, default_value_t = 1)]
         threads: usize,
         /// Generate commuting successors too (BFS prunes them by default: same states in

@@ -6,7 +6,6 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
 use crate::pddl::check::{check_domain, check_problem, has_errors, CheckOptions};
 use crate::pddl::error::render_all;
@@ -94,8 +93,13 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
         let _ = writeln!(err, "--delta must be finite and > 0, got {}", a.delta);
         return super::EXIT_BAD_INPUT;
     }
-    if a.threads == 0 {
-        let _ = writeln!(err, "--threads must be at least 1, got 0");
+    if !(1..=crate::planner::MAX_THREADS).contains(&a.threads) {
+        let _ = writeln!(
+            err,
+            "--threads must be from 1 to {}, got {}",
+            crate::planner::MAX_THREADS,
+            a.threads
+        );
         return super::EXIT_BAD_INPUT;
     }
     let (domain, problem) = match load_pair(a, err) {
@@ -138,7 +142,7 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
         heuristic,
         horizon: a.horizon,
         node_limit: a.node_limit,
-        time_limit: Some(Duration::from_secs_f64(a.timeout)),
+        time_limit: Some(crate::planner::time_limit(a.timeout)),
         memory_limit: a
             .memory_mb
             .map(|m| usize::try_from(m.saturating_mul(1 << 20)).unwrap_or(usize::MAX))

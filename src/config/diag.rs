@@ -228,7 +228,9 @@ pub fn did_you_mean<'a>(
     for c in candidates {
         let d = strsim::damerau_levenshtein(&lower, &c.to_ascii_lowercase());
         let limit = (c.len().max(word.len()) / 3).max(1);
-        let prefix_hit = c.len() >= 3 && lower.starts_with(&c.to_ascii_lowercase()[..3]);
+        // The first three characters (not bytes: identifiers are user text, `SAé`).
+        let head: String = c.to_ascii_lowercase().chars().take(3).collect();
+        let prefix_hit = c.chars().count() >= 3 && lower.starts_with(&head);
         if (d <= limit || (prefix_hit && d <= limit + 2)) && best.is_none_or(|(_, bd)| d < bd) {
             best = Some((c, d));
         }
@@ -262,6 +264,15 @@ mod tests {
         assert_eq!(did_you_mean("treshold", c), Some("threshold"));
         assert_eq!(did_you_mean("zebra", c), None);
         assert_eq!(did_you_mean("medum", ["medium", "high"]), Some("medium"));
+    }
+
+    /// Identifiers are user text: a candidate whose third byte is inside a multi-byte
+    /// character (`SAé`) once panicked the prefix test.
+    #[test]
+    fn suggestions_take_non_ascii_identifiers() {
+        assert_eq!(did_you_mean("SAx", ["SAé", "TGT"]), Some("SAé"));
+        assert_eq!(did_you_mean("éé", ["ééé"]), Some("ééé"));
+        assert_eq!(did_you_mean("zzzzzz", ["SAéé", "é"]), None);
     }
 
     #[test]

@@ -32,6 +32,16 @@ use std::time::Duration;
 pub use heuristic::{Heuristic, HeuristicKind};
 pub use search::SearchKind;
 
+/// The most `threads` a user may ask for: helpers beyond the machine's cores only add
+/// synchronisation, and each one is a spawned thread.
+pub const MAX_THREADS: usize = 256;
+
+/// A wall-clock limit of `seconds` (finite and > 0, as callers check), saturating at
+/// [`Duration::MAX`] for a limit too far to represent (`1e20` s) instead of panicking.
+pub fn time_limit(seconds: f64) -> Duration {
+    Duration::try_from_secs_f64(seconds).unwrap_or(Duration::MAX)
+}
+
 /// Options of one planning call.
 #[derive(Debug, Clone)]
 pub struct PlanOptions {
@@ -60,7 +70,8 @@ pub struct PlanOptions {
     pub max_relaxed_layers: usize,
     /// Threads that generate successors (BFS only; other searches use one). The result
     /// is the same for every value: only the wall-clock time changes (see
-    /// [`parallel`]). 0 is taken as 1.
+    /// [`parallel`]). 0 is taken as 1; callers taking it from a user bound it by
+    /// [`MAX_THREADS`].
     pub threads: usize,
     /// Breadth-first search skips an action that comes before the one that made the
     /// state it expands (at the same time point) and commutes with it: the same states are

@@ -519,3 +519,28 @@ fn planner_limits_become_recorded_outcomes() {
     let _ = std::fs::remove_dir_all(&nodes);
     let _ = std::fs::remove_dir_all(&clock);
 }
+
+/// `planner.timeout_s: 1e20` (a safety net set out of reach) runs; it once overflowed
+/// `Duration::from_secs_f64` and panicked the campaign runner.
+#[test]
+fn a_huge_planner_timeout_runs() {
+    let out = tmp("huge-timeout");
+    let (code, o, e) = hydra(&[
+        "run",
+        "experiments/smoke.yaml",
+        "--set",
+        "planner.timeout_s=1e20",
+        "--set",
+        "trials=1",
+        "--quiet",
+        "--out",
+        &out.display().to_string(),
+    ]);
+    assert_eq!(code, 0, "{o}\n{e}");
+    assert_eq!(
+        rows(&out).len(),
+        4 * 20,
+        "2 novelties × 2 agents × 1 trial × 20 battles"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

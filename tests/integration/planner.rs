@@ -775,3 +775,19 @@ fn bench_table(config: impl Fn(&NyxRow) -> Vec<(SearchKind, HeuristicKind, Optio
         );
     }
 }
+
+/// Limits a user writes are bounded or saturate, never panic: `--timeout 1e20` is a
+/// limit too far to matter (it overflowed `Duration` and panicked), and `--threads` above
+/// the documented maximum is refused with exit 2 (it tried to spawn them).
+#[test]
+fn plan_cli_limits_from_user_input_do_not_panic() {
+    let dir = benchmarks_dir().join("car");
+    let (d, p) = (dir.join("domain.pddl"), dir.join("p01.pddl"));
+    let (d, p) = (d.to_string_lossy(), p.to_string_lossy());
+    let (code, out, err) = crate::pipeline::hydra(&["plan", &d, &p, "--timeout", "1e20"]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let (code, out, err) = crate::pipeline::hydra(&["plan", &d, &p, "--threads", "100000000"]);
+    assert_eq!(code, 2, "{out}\n{err}");
+    assert!(out.is_empty(), "{out}");
+    assert!(err.contains("--threads"), "{err}");
+}
