@@ -18,7 +18,7 @@ use crate::config::experiment::{
 use crate::config::fidelity::{HighPreset, MediumPreset};
 use crate::config::novelty::Novelty;
 use crate::config::Experiment;
-use crate::rng::{trial_seed, BattleKey, Stream};
+use crate::rng::trial_seed;
 
 /// Version of the run-config canonical form; bump when its meaning changes.
 pub const RUN_CONFIG_SCHEMA: u32 = 1;
@@ -98,20 +98,14 @@ struct NoveltyCanon<'a> {
     params: &'a crate::config::novelty::NoveltyParams,
 }
 
-/// Samples t_N and strength for `trial` from the trial-level stream: onset first, then
-/// strength (SIMULATION.md §5).
+/// t_N and strength of `trial`: the novelty's own draw ([`crate::novelty::draw`]), which
+/// the simulators' novelty instance is made from too.
 pub fn sample_novelty(seed: u64, trial: u32, n: &Novelty) -> SampledNovelty {
-    let mut rng = BattleKey::trial_level(seed, trial).rng(Stream::Trial);
-    let t_n = rng.uniform_int(n.onset.min, n.onset.max);
-    let s = &n.strength;
-    let strength = match s.fixed {
-        Some(x) => x,
-        None => rng.truncated_normal(s.mean, s.sd, s.min, s.max),
-    };
+    let (d, _) = crate::novelty::draw(n, seed, trial);
     SampledNovelty {
-        strength,
-        applied: s.applied(strength),
-        t_n,
+        strength: d.strength,
+        applied: d.applied,
+        t_n: d.onset,
     }
 }
 

@@ -3,10 +3,9 @@
 //! construction ([`corridor`]) that corridor-relative placements use.
 //!
 //! Invariants: the trial stream (`Stream::Trial` of the trial-level key) is drawn in the
-//! order onset, strength, placement — exactly the draws of
-//! [`sample_novelty`](crate::campaign::expand::sample_novelty) followed by the placement
-//! draws, so onset and strength agree with the campaign expansion (checked by a test);
-//! nothing here depends on the agent or the fidelity (the paired design). Entity ids in the
+//! order onset, strength, placement; onset and strength come from one function, [`draw`],
+//! which the campaign expansion uses too, so the two cannot disagree; nothing here depends
+//! on the agent or the fidelity (the paired design). Entity ids in the
 //! novelty's parameters are resolved against the scenario here, so the simulators never
 //! meet a dangling reference.
 //! Must not know: the agent, PDDL.
@@ -56,6 +55,31 @@ pub fn instantiate(
     seed: u64,
     trial: u32,
 ) -> Result<NoveltyInstance, NoveltyError> {
+    let (d, mut rng) = draw(novelty, seed, trial);
+    let effect = place(novelty, scenario, d.applied, &mut rng)?;
+    Ok(NoveltyInstance {
+        variant: novelty.variant,
+        strength: d.strength,
+        applied: d.applied,
+        onset: d.onset,
+        effect,
+    })
+}
+
+/// A trial's onset and strength of a novelty.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Draw {
+    /// Onset battle t_N.
+    pub onset: u32,
+    /// Raw strength x (the fixed value where the file fixes one).
+    pub strength: f64,
+    /// The applied parameter (rounded where the strength rounds).
+    pub applied: f64,
+}
+
+/// Draws `trial`'s onset, then its strength, from the trial-level stream (SIMULATION.md
+/// §5), and returns the stream positioned after them, where the placement draws go on.
+pub fn draw(novelty: &Novelty, seed: u64, trial: u32) -> (Draw, Rng) {
     let mut rng = BattleKey::trial_level(seed, trial).rng(Stream::Trial);
     let onset = rng.uniform_int(novelty.onset.min, novelty.onset.max);
     let s = &novelty.strength;
@@ -63,15 +87,14 @@ pub fn instantiate(
         Some(x) => x,
         None => rng.truncated_normal(s.mean, s.sd, s.min, s.max),
     };
-    let applied = s.applied(strength);
-    let effect = place(novelty, scenario, applied, &mut rng)?;
-    Ok(NoveltyInstance {
-        variant: novelty.variant,
-        strength,
-        applied,
-        onset,
-        effect,
-    })
+    (
+        Draw {
+            onset,
+            strength,
+            applied: s.applied(strength),
+        },
+        rng,
+    )
 }
 
 fn round_cell(x: f64, y: f64) -> Cell {
