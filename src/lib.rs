@@ -2,6 +2,7 @@
 //! multi-agent PDDL+ planning). See ARCHITECTURE.md for the module map and invariants.
 
 pub mod agent;
+pub mod atomic;
 pub mod campaign;
 pub mod cli;
 pub mod config;

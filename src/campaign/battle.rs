@@ -252,7 +252,7 @@ impl CampaignExecutor for StackExecutor {
             if let Some(dir) = &self.keep_pddl {
                 let name = format!("{}-b{battle}", run.id.0);
                 let path = dir.join(format!("{name}.pddl"));
-                std::fs::write(&path, m.problem(&name))
+                crate::atomic::write_bytes(&path, m.problem(&name).as_bytes())
                     .map_err(|e| fail(&out, format!("--keep-pddl {}: {e}", path.display())))?;
             }
             let plan = agent

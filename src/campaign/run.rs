@@ -334,17 +334,9 @@ fn io_err(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
     }
 }
 
-/// Writes bytes atomically: temporary file in the same directory, fsync, rename.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RunError> {
-    use std::io::Write;
-    let tmp = path.with_extension("tmp");
-    let mut f = std::fs::File::create(&tmp).map_err(io_err(&tmp))?;
-    let res = f.write_all(bytes).and_then(|_| f.sync_all());
-    if let Err(e) = res {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io_err(&tmp)(e));
-    }
-    std::fs::rename(&tmp, path).map_err(io_err(path))
+/// Writes bytes atomically ([`crate::atomic`]).
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RunError> {
+    crate::atomic::write_bytes(path, bytes).map_err(io_err(path))
 }
 
 fn runs_dir(out: &Path) -> PathBuf {

@@ -366,11 +366,12 @@ pub(super) fn sim(a: &SimArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -> 
     let written = std::fs::create_dir_all(a.out)
         .map_err(|e| format!("{}: {e}", a.out.display()))
         .and_then(|_| {
-            crate::campaign::run::write_atomic(&traj_path, jsonl.as_bytes())
-                .map_err(|e| e.to_string())
+            crate::atomic::write_bytes(&traj_path, jsonl.as_bytes())
+                .map_err(|e| format!("{}: {e}", traj_path.display()))
         })
         .and_then(|_| {
-            crate::campaign::run::write_atomic(&map_path, svg.as_bytes()).map_err(|e| e.to_string())
+            crate::atomic::write_bytes(&map_path, svg.as_bytes())
+                .map_err(|e| format!("{}: {e}", map_path.display()))
         });
     if let Err(e) = written {
         let _ = writeln!(err, "error: cannot write the outputs: {e}");

@@ -872,9 +872,9 @@ pub fn read_battles(dir: &Path) -> Result<Vec<BattleRow>, ParquetError> {
 }
 
 fn write_text(path: &Path, text: &str) -> Result<(), ParquetError> {
-    crate::campaign::run::write_atomic(path, text.as_bytes()).map_err(|e| ParquetError::Io {
+    crate::atomic::write_bytes(path, text.as_bytes()).map_err(|source| ParquetError::Io {
         path: path.display().to_string(),
-        source: std::io::Error::other(e.to_string()),
+        source,
     })
 }
 

@@ -6,7 +6,6 @@
 //! with fixed options so the bytes depend only on the rows.
 
 use std::fs::File;
-use std::io::Write;
 use std::path::Path;
 
 use polars::prelude::*;
@@ -279,31 +278,27 @@ pub fn repairs_frame(battles: &[BattleRow]) -> PolarsResult<DataFrame> {
     )
 }
 
-/// Writes `df` to `path` atomically (temporary file in the same directory, fsync, rename).
+/// Writes `df` to `path` atomically ([`crate::atomic`]).
 pub fn write_atomic(path: &Path, df: &mut DataFrame) -> Result<(), ParquetError> {
     let shown = path.display().to_string();
-    let io = |source| ParquetError::Io {
-        path: shown.clone(),
-        source,
-    };
-    let tmp = path.with_extension("parquet.tmp");
-    let mut file = File::create(&tmp).map_err(io)?;
-    let result = ParquetWriter::new(&mut file)
-        .with_compression(ParquetCompression::Zstd(None))
-        .with_statistics(StatisticsOptions::full())
-        .set_parallel(false)
-        .finish(df);
-    if let Err(source) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(ParquetError::Polars {
+    crate::atomic::write_with(path, |file| {
+        ParquetWriter::new(file)
+            .with_compression(ParquetCompression::Zstd(None))
+            .with_statistics(StatisticsOptions::full())
+            .set_parallel(false)
+            .finish(df)
+            .map(|_| ())
+    })
+    .map_err(|e| match e {
+        crate::atomic::Error::Io(source) => ParquetError::Io {
             path: shown,
             source,
-        });
-    }
-    file.flush().map_err(io)?;
-    file.sync_all().map_err(io)?;
-    drop(file);
-    std::fs::rename(&tmp, path).map_err(io)
+        },
+        crate::atomic::Error::Write(source) => ParquetError::Polars {
+            path: shown,
+            source,
+        },
+    })
 }
 
 /// Reads a Parquet file.
