@@ -125,6 +125,42 @@ impl BattleRow {
         }
     }
 
+    /// A row for tests: battle `battle` of `agent`'s trial `trial` of the high-fidelity
+    /// `sam_range` (agent) column, t_N = 2, seed 1, an empty outcome as [`Self::for_run`]'s.
+    #[cfg(test)]
+    pub(crate) fn fixture(agent: &str, trial: u32, battle: u32) -> Self {
+        BattleRow {
+            run_id: format!("{agent}{trial}"),
+            experiment: "t".into(),
+            fidelity: "high".into(),
+            agent: agent.into(),
+            novelty: "sam_range".into(),
+            novelty_class: "agent".into(),
+            novelty_strength: Some(1.0),
+            novelty_applied: Some(1.0),
+            t_n: Some(2),
+            trial,
+            battle,
+            seed: 1,
+            novelty_active: battle >= 2,
+            detected: false,
+            inconsistency: Some(0.0),
+            repaired: false,
+            repair_mmos: None,
+            repair_candidates: 0,
+            inconsistency_after_repair: None,
+            target_destroyed: false,
+            aircraft_survived: false,
+            no_fire_entity_destroyed: false,
+            aborted: false,
+            abort_reason: None,
+            plan_length: 0,
+            nodes_expanded: 0,
+            status: Status::Ok,
+            error: None,
+        }
+    }
+
     /// The projection the metrics read.
     pub fn metrics_record(&self) -> crate::metrics::BattleRecord {
         crate::metrics::BattleRecord {

@@ -496,39 +496,15 @@ mod tests {
 
     fn campaign(agent: &str, trial: u32, target_post: bool) -> Vec<BattleRow> {
         (0..4)
-            .map(|battle| BattleRow {
-                run_id: format!("{agent}{trial}"),
-                experiment: "t".into(),
-                fidelity: "high".into(),
-                agent: agent.into(),
-                novelty: "sam_range".into(),
-                novelty_class: "agent".into(),
-                novelty_strength: Some(1.0),
-                novelty_applied: Some(1.0),
-                t_n: Some(2),
-                trial,
-                battle,
-                seed: 1,
-                novelty_active: battle >= 2,
-                detected: agent == "hydra" && battle == 2,
-                inconsistency: Some(if agent == "hydra" && battle == 2 {
-                    20.0
-                } else {
-                    0.0
-                }),
-                repaired: false,
-                repair_mmos: None,
-                repair_candidates: 0,
-                inconsistency_after_repair: None,
-                target_destroyed: battle < 2 || target_post,
-                aircraft_survived: true,
-                no_fire_entity_destroyed: false,
-                aborted: false,
-                abort_reason: None,
-                plan_length: 0,
-                nodes_expanded: 0,
-                status: Status::Ok,
-                error: None,
+            .map(|battle| {
+                let flag = agent == "hydra" && battle == 2;
+                BattleRow {
+                    detected: flag,
+                    inconsistency: Some(if flag { 20.0 } else { 0.0 }),
+                    target_destroyed: battle < 2 || target_post,
+                    aircraft_survived: true,
+                    ..BattleRow::fixture(agent, trial, battle)
+                }
             })
             .collect()
     }

@@ -447,34 +447,22 @@ mod tests {
             .map(|battle| {
                 let inconsistent = detect && battle >= 2 && battle < consistent_from;
                 BattleRow {
-                    run_id: format!("{fidelity}{agent}{trial}"),
-                    experiment: "t".into(),
                     fidelity: fidelity.into(),
-                    agent: agent.into(),
+                    run_id: format!("{fidelity}{agent}{trial}"),
                     novelty: "patrol_shift".into(),
                     novelty_class: "goal".into(),
                     novelty_strength: Some(7.0),
                     novelty_applied: Some(7.0),
-                    t_n: Some(2),
-                    trial,
-                    battle,
-                    seed: 1,
-                    novelty_active: battle >= 2,
                     detected: inconsistent,
                     inconsistency: Some(if inconsistent { 20.0 } else { 0.0 }),
                     repaired: inconsistent,
                     repair_mmos: inconsistent.then(|| mmo.to_string()),
-                    repair_candidates: 0,
                     inconsistency_after_repair: inconsistent.then_some(0.0),
                     target_destroyed: true,
                     aircraft_survived: battle < 2 || battle >= safe_from,
-                    no_fire_entity_destroyed: false,
-                    aborted: false,
-                    abort_reason: None,
                     plan_length: 1,
                     nodes_expanded: 1,
-                    status: crate::campaign::record::Status::Ok,
-                    error: None,
+                    ..BattleRow::fixture(agent, trial, battle)
                 }
             })
             .collect()

@@ -940,38 +940,16 @@ fn timings(df: &polars::prelude::DataFrame, rows: &[BattleRow]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::campaign::record::Status;
 
     fn row(agent: &str, trial: u32, battle: u32, detected: bool) -> BattleRow {
         BattleRow {
-            run_id: format!("{agent}{trial}"),
-            experiment: "t".into(),
-            fidelity: "high".into(),
-            agent: agent.into(),
-            novelty: "sam_range".into(),
-            novelty_class: "agent".into(),
-            novelty_strength: Some(1.0),
-            novelty_applied: Some(1.0),
-            t_n: Some(2),
-            trial,
-            battle,
-            seed: 1,
-            novelty_active: battle >= 2,
             detected,
             inconsistency: Some(if detected { 20.0 } else { 0.0 }),
             repaired: detected,
             repair_mmos: detected.then(|| "red_weapon_range SAM +1".into()),
-            repair_candidates: 0,
-            inconsistency_after_repair: None,
             target_destroyed: true,
             aircraft_survived: battle < 2,
-            no_fire_entity_destroyed: false,
-            aborted: false,
-            abort_reason: None,
-            plan_length: 0,
-            nodes_expanded: 0,
-            status: Status::Ok,
-            error: None,
+            ..BattleRow::fixture(agent, trial, battle)
         }
     }
 
