@@ -51,11 +51,6 @@ impl Resamples {
         Resamples { n, draws }
     }
 
-    /// The number of campaigns per resample.
-    pub fn campaigns(&self) -> usize {
-        self.n
-    }
-
     fn each(&self) -> impl Iterator<Item = &[u32]> {
         self.draws.chunks(self.n.max(1))
     }

@@ -129,20 +129,41 @@ pub fn table1_values(
     ]
 }
 
+/// A compared cell: its id from its place, its verdict from the values.
+fn compared(
+    (table, fidelity): (u8, &'static str),
+    class: &str,
+    agent: &str,
+    what: &str,
+    ours: Option<Estimate>,
+    paper: f64,
+    percent: bool,
+) -> PaperCell {
+    PaperCell {
+        id: format!("T{table}.{fidelity}.{class}.{agent}.{what}"),
+        table,
+        fidelity,
+        verdict: judge(ours.as_ref(), paper, percent),
+        ours,
+        paper,
+        percent,
+    }
+}
+
 /// Every numeric cell of Tables 1–3, in table order.
 pub fn paper_cells(columns: &Columns) -> Vec<PaperCell> {
     let mut out = Vec::new();
     for (col, (class, _, _)) in COLUMNS.iter().enumerate() {
         for (what, ours, paper, percent) in table1_values(columns, col) {
-            out.push(PaperCell {
-                id: format!("T1.medium.{class}.hydra.{what}"),
-                table: 1,
-                fidelity: "medium",
-                verdict: judge(ours.as_ref(), paper, percent),
+            out.push(compared(
+                (1, "medium"),
+                class,
+                "hydra",
+                what,
                 ours,
                 paper,
                 percent,
-            });
+            ));
         }
         out.push(PaperCell {
             id: format!("T1.medium.{class}.hydra.repair_time"),
@@ -160,15 +181,15 @@ pub fn paper_cells(columns: &Columns) -> Vec<PaperCell> {
             for (agent, paper) in [("baseline", b), ("hydra", h)] {
                 if let Some(paper) = paper {
                     let ours = table_estimate(columns, "high", col, agent, *m);
-                    out.push(PaperCell {
-                        id: format!("T2.high.{class}.{agent}.{}", m.id()),
-                        table: 2,
-                        fidelity: "high",
-                        verdict: judge(ours.as_ref(), paper, true),
+                    out.push(compared(
+                        (2, "high"),
+                        class,
+                        agent,
+                        m.id(),
                         ours,
                         paper,
-                        percent: true,
-                    });
+                        true,
+                    ));
                 }
             }
         }
@@ -179,15 +200,15 @@ pub fn paper_cells(columns: &Columns) -> Vec<PaperCell> {
                 // The paper's one MF no-fire row is labelled pre-novelty but its value fits
                 // post-novelty (METRICS.md §2b): it is compared as printed.
                 let ours = table_estimate(columns, "medium", col, "hydra", *m);
-                out.push(PaperCell {
-                    id: format!("T3.medium.{class}.hydra.{}", m.id()),
-                    table: 3,
-                    fidelity: "medium",
-                    verdict: judge(ours.as_ref(), paper, true),
+                out.push(compared(
+                    (3, "medium"),
+                    class,
+                    "hydra",
+                    m.id(),
                     ours,
                     paper,
-                    percent: true,
-                });
+                    true,
+                ));
             }
         }
     }

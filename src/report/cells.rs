@@ -288,11 +288,6 @@ impl<'a> Column<'a> {
         self.agents.get(agent)
     }
 
-    /// The campaign count of the column's resamples.
-    pub fn campaigns(&self) -> usize {
-        self.resamples.campaigns()
-    }
-
     /// `agent`'s pooled rate of `m` with its interval (Wilson for campaign-level rates,
     /// else the campaign bootstrap); `None` without the agent, without a count, or for
     /// False pos % without a detector.

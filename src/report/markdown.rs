@@ -544,13 +544,14 @@ pub fn plots(rows: &[BattleRow], title: &str) -> Vec<(String, String, String)> {
 }
 
 /// The report text for a set of battle rows; `sensitivity`: the rows of the same
-/// experiment run with the novelty strengths' original bounds, and that run's seed.
+/// experiment run with the novelty strengths' original bounds, and that run's seed. Returns
+/// the text and the plots it shows ([`plots`]: file name, SVG, caption).
 pub fn report(
     rows: &[BattleRow],
     title: &str,
     ctx: &Context,
     sensitivity: Option<(&[BattleRow], u64)>,
-) -> String {
+) -> (String, Vec<(String, String, String)>) {
     let cells = cells(rows);
     let columns = Columns::new(&cells, ctx.seed);
     let paper_cells = agreement::paper_cells(&columns);
@@ -569,9 +570,10 @@ pub fn report(
         sensitivity_section(&mut o, &columns, s, seed);
     }
     let fids = columns.fidelities();
+    let svgs = plots(rows, title);
     if !fids.is_empty() {
         let _ = writeln!(o, "## Plots\n");
-        for (name, _, caption) in plots(rows, title) {
+        for (name, _, caption) in &svgs {
             let fid = name.trim_end_matches(".svg");
             let _ = writeln!(o, "![{fid} fidelity: target destroyed, all aircraft survived and protected entities destroyed per battle relative to t_N, with 95 % Wilson bands](plots/{name})\n");
             let _ = writeln!(o, "*{fid} fidelity.* {caption}\n");
@@ -589,7 +591,7 @@ pub fn report(
         repairs_table(&mut o, &columns, fid);
         sail_on_table(&mut o, &columns, fid);
     }
-    o
+    (o, svgs)
 }
 
 fn cell_table(o: &mut String, columns: &Columns, fid: &str) {
@@ -842,7 +844,7 @@ pub fn write_report(
         .map(|d| Ok::<_, ParquetError>((read_battles(d)?, Context::of_dir(d).seed)))
         .transpose()?;
     let ctx = Context::of_dir(out);
-    let text = report(
+    let (text, svgs) = report(
         &rows,
         title,
         &ctx,
@@ -853,8 +855,8 @@ pub fn write_report(
         path: plot_dir.display().to_string(),
         source,
     })?;
-    for (name, svg, _) in plots(&rows, title) {
-        write_text(&plot_dir.join(name), &svg)?;
+    for (name, svg, _) in &svgs {
+        write_text(&plot_dir.join(name), svg)?;
     }
     write_text(&out.join("report.md"), &text)?;
     if let Ok(df) = parquet::read(&out.join("timings.parquet")) {
@@ -965,7 +967,7 @@ mod tests {
                 }
             }
         }
-        let r = report(&rows, "t", &Context::default(), None);
+        let (r, svg) = report(&rows, "t", &Context::default(), None);
         assert!(
             r.contains("### Table 2 — high fidelity: baseline and HYDRA"),
             "{r}"
@@ -1008,7 +1010,6 @@ mod tests {
             ),
             "{r}"
         );
-        let svg = plots(&rows, "t");
         assert_eq!(svg.len(), 1);
         assert_eq!(svg[0].0, "high.svg");
     }
