@@ -35,7 +35,7 @@ inconsistency:
 planner:
   delta_t: 1.0
   search: gbfs
-  heuristic: hadd
+  heuristic: domain
   max_nodes: 200000
 repair:
   budget: 200

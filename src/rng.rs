@@ -22,7 +22,24 @@ pub struct BattleKey {
     pub trial: u32,
     /// The battle (0-based), or [`TRIAL_LEVEL`].
     pub battle: u32,
+    /// The novelty column ([`column_of`] its variant, `none` for a control campaign): each
+    /// novelty column of a table is an independent sample (SIMULATION.md §1 decision 3).
+    /// The key ignores the agent and the fidelity, so those stay paired.
+    pub column: u64,
 }
+
+/// The column word of a novelty `variant` (`none` for a control campaign): the first 8
+/// bytes, little-endian, of the SHA-256 of its name.
+pub fn column_of(variant: &str) -> u64 {
+    use sha2::{Digest, Sha256};
+    let d = Sha256::digest(variant.as_bytes());
+    let mut w = [0u8; 8];
+    w.copy_from_slice(&d[..8]);
+    u64::from_le_bytes(w)
+}
+
+/// The variant name of a control campaign's column.
+pub const CONTROL_COLUMN: &str = "none";
 
 /// Named streams isolate subsystems' draws (SIMULATION.md §1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -63,11 +80,12 @@ pub fn trial_seed(seed: u64, trial: u32) -> u64 {
 
 impl BattleKey {
     /// The key for trial-level draws of `trial`.
-    pub fn trial_level(seed: u64, trial: u32) -> Self {
+    pub fn trial_level(seed: u64, trial: u32, column: u64) -> Self {
         BattleKey {
             seed,
             trial,
             battle: TRIAL_LEVEL,
+            column,
         }
     }
 
@@ -78,7 +96,7 @@ impl BattleKey {
         let words = [
             u64::from(self.trial),
             u64::from(self.battle),
-            0x4859_4452_415F_5631,
+            self.column,
             0x5349_4D5F_5345_4544,
         ];
         for (i, v) in words.into_iter().enumerate() {
@@ -197,18 +215,21 @@ mod tests {
             seed: 7,
             trial: 0,
             battle: 0,
+            column: 0,
         }
         .chacha_key();
         let b = BattleKey {
             seed: 7,
             trial: 1,
             battle: 0,
+            column: 0,
         }
         .chacha_key();
         let c = BattleKey {
             seed: 7,
             trial: 0,
             battle: 1,
+            column: 0,
         }
         .chacha_key();
         assert_ne!(a, b);
@@ -222,6 +243,7 @@ mod tests {
             seed: 1,
             trial: 2,
             battle: 3,
+            column: 0,
         };
         let x: Vec<u64> = (0..4).map(|_| key.rng(Stream::Trial).next_u64()).collect();
         assert!(x.windows(2).all(|w| w[0] == w[1]));
@@ -233,7 +255,7 @@ mod tests {
 
     #[test]
     fn uniform_int_covers_range_evenly() {
-        let mut rng = BattleKey::trial_level(11, 0).rng(Stream::Trial);
+        let mut rng = BattleKey::trial_level(11, 0, 0).rng(Stream::Trial);
         let mut counts = [0u32; 10];
         for _ in 0..100_000 {
             let k = rng.uniform_int(3, 12);
@@ -249,7 +271,7 @@ mod tests {
 
     #[test]
     fn truncated_normal_stays_in_bounds_with_right_mean() {
-        let mut rng = BattleKey::trial_level(5, 0).rng(Stream::Trial);
+        let mut rng = BattleKey::trial_level(5, 0, 0).rng(Stream::Trial);
         let n = 20_000;
         let mut sum = 0.0;
         for _ in 0..n {
@@ -264,7 +286,7 @@ mod tests {
 
     #[test]
     fn gamma2_moments() {
-        let mut rng = BattleKey::trial_level(9, 0).rng(Stream::Actuation);
+        let mut rng = BattleKey::trial_level(9, 0, 0).rng(Stream::Actuation);
         let n = 50_000;
         let xs: Vec<f64> = (0..n).map(|_| rng.gamma2(1.0)).collect();
         let mean = xs.iter().sum::<f64>() / n as f64;

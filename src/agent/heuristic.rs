@@ -7,14 +7,15 @@
 //! is no longer alive, or an objective that the missiles left cannot destroy, makes the
 //! state a dead end.
 //!
-//! Invariants: reads only the grounded model and the agent's model (static positions and
-//! ranges); never allocates per call; knows nothing of simulators.
+//! Invariants: reads only the grounded problem (its initial values and goal), so a problem
+//! file alone gives the same heuristic as the agent's model; never allocates per call;
+//! knows nothing of simulators.
 
 use crate::pddl::ground::{AtomId, FluentId, Grounded, State};
 use crate::planner::heuristic::Heuristic;
 
-use super::model::{object, Model};
 
+#[derive(Debug, PartialEq)]
 struct Plane {
     x: FluentId,
     y: FluentId,
@@ -23,6 +24,7 @@ struct Plane {
     landed: Option<AtomId>,
 }
 
+#[derive(Debug, PartialEq)]
 struct Objective {
     destroyed: Option<AtomId>,
     hp: Option<FluentId>,
@@ -31,7 +33,8 @@ struct Objective {
     fire_cells: Vec<Vec<(f64, f64)>>,
 }
 
-/// The domain heuristic for problems generated from a [`Model`].
+/// The domain heuristic for problems of domains/military/domain.pddl.
+#[derive(Debug, PartialEq)]
 pub struct MilitaryHeuristic {
     planes: Vec<Plane>,
     objectives: Vec<Objective>,
@@ -43,55 +46,78 @@ fn cheb(ax: f64, ay: f64, bx: f64, by: f64) -> f64 {
 }
 
 impl MilitaryHeuristic {
-    /// Binds the heuristic to the grounded problem of `m`; `None` if the grounded model lacks
-    /// an aircraft position (then the planner's own heuristic must do).
-    pub fn new(g: &Grounded, m: &Model) -> Option<Self> {
+    /// Binds the heuristic to a grounded problem of domains/military/domain.pddl, reading
+    /// everything from the problem itself: the aircraft are the objects with `x` and `y`
+    /// fluents (in grounding order), the objectives the `destroyed` atoms of the goal, their
+    /// fire cells from `ex`, `ey`, `weapon_range` and the grid size, home from `home_x`,
+    /// `home_y`. `None` if the problem lacks one of these (then the problem is not of that
+    /// domain and the domain heuristic does not apply). So `hydra-exp plan --heuristic
+    /// domain` on a `--keep-pddl` problem searches exactly as the agent did.
+    pub fn from_grounded(g: &Grounded) -> Option<Self> {
+        let init = &g.init;
+        let value = |symbol: &str, args: &[&str]| g.value_of(init, symbol, args);
+        let width = value("grid_width", &[])?.round() as i64;
+        let height = value("grid_height", &[])?.round() as i64;
+        let home = (value("home_x", &[])?, value("home_y", &[])?);
         let mut planes = Vec::new();
-        for a in &m.aircraft {
-            let n = object(&a.id);
+        let mut ranges = Vec::new();
+        for f in g.fluents.iter().filter(|f| f.symbol == "x" && f.args.len() == 1) {
+            let n = f.args[0].as_str();
             planes.push(Plane {
-                x: g.fluent_id("x", &[&n])?,
-                y: g.fluent_id("y", &[&n])?,
-                missiles: g.fluent_id("missiles", &[&n]),
-                alive: g.atom_id("alive", &[&n]),
-                landed: g.atom_id("landed", &[&n]),
+                x: g.fluent_id("x", &[n])?,
+                y: g.fluent_id("y", &[n])?,
+                missiles: g.fluent_id("missiles", &[n]),
+                alive: g.atom_id("alive", &[n]),
+                landed: g.atom_id("landed", &[n]),
+            });
+            ranges.push(value("weapon_range", &[n])?);
+        }
+        if planes.is_empty() {
+            return None;
+        }
+        let mut objectives = Vec::new();
+        for &a in &g.goal.pos {
+            let atom = &g.atoms[a as usize];
+            if atom.symbol != "destroyed" || atom.args.len() != 1 {
+                continue;
+            }
+            let e = atom.args[0].as_str();
+            let cell = (
+                value("ex", &[e])?.round() as i64,
+                value("ey", &[e])?.round() as i64,
+            );
+            objectives.push(Objective {
+                destroyed: Some(a),
+                hp: g.fluent_id("enemy_hp", &[e]),
+                fire_cells: ranges
+                    .iter()
+                    .map(|&r| fire_cells(cell, r, width, height))
+                    .collect(),
             });
         }
-        let objectives = m
-            .enemies
-            .iter()
-            .filter(|e| e.objective && !e.destroyed && !e.no_fire_near)
-            .map(|e| Objective {
-                destroyed: g.atom_id("destroyed", &[&object(&e.id)]),
-                hp: g.fluent_id("enemy_hp", &[&object(&e.id)]),
-                fire_cells: m
-                    .aircraft
-                    .iter()
-                    .map(|a| {
-                        let r = a.weapon_range;
-                        let k = r.floor() as i64;
-                        let mut cells = Vec::new();
-                        for dx in -k..=k {
-                            for dy in -k..=k {
-                                let (x, y) = (e.cell.x + dx, e.cell.y + dy);
-                                let inside = (0..m.grid_width).contains(&x)
-                                    && (0..m.grid_height).contains(&y);
-                                if inside && ((dx * dx + dy * dy) as f64) <= r * r + 1e-9 {
-                                    cells.push((x as f64, y as f64));
-                                }
-                            }
-                        }
-                        cells
-                    })
-                    .collect(),
-            })
-            .collect();
         Some(MilitaryHeuristic {
             planes,
             objectives,
-            home: (m.home.x as f64, m.home.y as f64),
+            home,
         })
     }
+}
+
+/// The cells of a `width` × `height` grid within Euclidean `range` of `target` (cell
+/// centres), from which the domain's `fire` precondition allows a release.
+fn fire_cells(target: (i64, i64), range: f64, width: i64, height: i64) -> Vec<(f64, f64)> {
+    let k = range.floor() as i64;
+    let mut cells = Vec::new();
+    for dx in -k..=k {
+        for dy in -k..=k {
+            let (x, y) = (target.0 + dx, target.1 + dy);
+            let inside = (0..width).contains(&x) && (0..height).contains(&y);
+            if inside && ((dx * dx + dy * dy) as f64) <= range * range + 1e-9 {
+                cells.push((x as f64, y as f64));
+            }
+        }
+    }
+    cells
 }
 
 impl Heuristic for MilitaryHeuristic {
@@ -162,5 +188,90 @@ impl Heuristic for MilitaryHeuristic {
         }
         let longest = ticks[..n].iter().copied().fold(0.0, f64::max);
         Some(longest + actions)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::agent::model::{object, Model};
+    use crate::pddl::GroundOptions;
+
+    /// The constructor the agent used before the heuristic read the problem alone: from
+    /// the agent's model. Kept as the reference the problem-only binding must equal.
+    fn from_model(g: &Grounded, m: &Model) -> Option<MilitaryHeuristic> {
+        let mut planes = Vec::new();
+        for a in &m.aircraft {
+            let n = object(&a.id);
+            planes.push(Plane {
+                x: g.fluent_id("x", &[&n])?,
+                y: g.fluent_id("y", &[&n])?,
+                missiles: g.fluent_id("missiles", &[&n]),
+                alive: g.atom_id("alive", &[&n]),
+                landed: g.atom_id("landed", &[&n]),
+            });
+        }
+        let objectives = m
+            .enemies
+            .iter()
+            .filter(|e| e.objective && !e.destroyed && !e.no_fire_near)
+            .map(|e| Objective {
+                destroyed: g.atom_id("destroyed", &[&object(&e.id)]),
+                hp: g.fluent_id("enemy_hp", &[&object(&e.id)]),
+                fire_cells: m
+                    .aircraft
+                    .iter()
+                    .map(|a| {
+                        fire_cells(
+                            (e.cell.x, e.cell.y),
+                            a.weapon_range,
+                            m.grid_width,
+                            m.grid_height,
+                        )
+                    })
+                    .collect(),
+            })
+            .collect();
+        Some(MilitaryHeuristic {
+            planes,
+            objectives,
+            home: (m.home.x as f64, m.home.y as f64),
+        })
+    }
+
+    #[test]
+    fn the_problem_alone_binds_the_heuristic_the_model_did() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let s = crate::config::load_scenario(&root.join("domains/military/scenario.yaml"), None)
+            .expect("scenario");
+        let text =
+            std::fs::read_to_string(root.join("domains/military/domain.pddl")).expect("domain");
+        let d = crate::pddl::parse_domain(&text, "domain.pddl").expect("domain");
+        let reference = Model::from_scenario(&s, 1, 2).with_comms(14.0, 10.0);
+        let mut hardened = reference.clone();
+        let mut no_fire = reference.clone();
+        let mut far = reference.clone();
+        for e in hardened.enemies.iter_mut().filter(|e| e.objective) {
+            e.hp = 3.0;
+        }
+        for e in no_fire.enemies.iter_mut().filter(|e| e.objective) {
+            e.no_fire_near = true;
+        }
+        for a in &mut far.aircraft {
+            a.weapon_range = 3.5;
+        }
+        far.home.x += 2;
+        for m in [reference, hardened, no_fire, far] {
+            let p = crate::pddl::parse_problem(&m.problem("battle"), "battle").expect("problem");
+            let g = crate::pddl::ground(&d, &p, &GroundOptions::default()).expect("grounds");
+            let h = MilitaryHeuristic::from_grounded(&g).expect("binds");
+            assert_eq!(Some(&h), from_model(&g, &m).as_ref());
+            let standing = m
+                .enemies
+                .iter()
+                .filter(|e| e.objective && !e.destroyed && !e.no_fire_near)
+                .count();
+            assert_eq!(h.objectives.len(), standing);
+        }
     }
 }

@@ -58,6 +58,22 @@ pub enum Aspect {
         /// Cells per step.
         step: f64,
     },
+    /// A free zone slot placed at a cell where the observation shows evidence of a zone
+    /// (one step places it; it is then moved and sized by the slot's other aspects). The
+    /// candidate cells come from the caller's reading of the observation, never from the
+    /// simulator: the search scores a placement like every other candidate.
+    ZonePlace {
+        /// MMO id.
+        mmo: String,
+        /// The free zone slot it fills.
+        slot: usize,
+        /// Centre (cells).
+        x: f64,
+        /// Centre (cells).
+        y: f64,
+        /// Radius (cells).
+        radius: f64,
+    },
     /// A zone slot's radius, `step` cells per step, within bounds.
     ZoneRadius {
         /// MMO id.
@@ -93,13 +109,19 @@ impl Aspect {
                 let name = model.zone_names().get(*slot).cloned().unwrap_or_default();
                 format!("{mmo} {name} radius")
             }
+            Aspect::ZonePlace {
+                mmo, slot, x, y, ..
+            } => {
+                let name = model.zone_names().get(*slot).cloned().unwrap_or_default();
+                format!("{mmo} {name} at ({x}, {y})")
+            }
         }
     }
 
     fn unit(&self) -> f64 {
         match self {
             Aspect::Numeric { delta, .. } => *delta,
-            Aspect::Boolean { .. } => 1.0,
+            Aspect::Boolean { .. } | Aspect::ZonePlace { .. } => 1.0,
             Aspect::ZonePosition { step, .. } | Aspect::ZoneRadius { step, .. } => *step,
         }
     }
@@ -161,6 +183,27 @@ impl Aspect {
                 } else {
                     z.y += k * step;
                 }
+                !covers(z, home)
+            }
+            Aspect::ZonePlace {
+                slot,
+                x,
+                y,
+                radius,
+                ..
+            } => {
+                let home = m.home;
+                let Some(z) = m.zones.get_mut(*slot) else {
+                    return false;
+                };
+                // One placement per free slot: a second one in the same candidate, or one
+                // over a zone the model already holds, is not a candidate.
+                if steps != 1 || z.active() {
+                    return false;
+                }
+                z.x = *x;
+                z.y = *y;
+                z.radius = *radius;
                 !covers(z, home)
             }
             Aspect::ZoneRadius {
@@ -303,6 +346,72 @@ pub fn aspects(mmos: &[Mmo], m: &Model) -> Vec<Aspect> {
     out
 }
 
+/// Placement aspects for zone MMOs of `kind`: the first free slot of that kind placed at
+/// each of `cells` (centre and the radius the evidence asks for: at least 1 cell, 0.5 next
+/// to HOME, within the MMO's bounds; a placement that would cover HOME is refused when
+/// applied), in the order given, followed
+/// by that slot's position and radius aspects so a placed zone can be moved and sized in
+/// the same search. Empty without a free slot or a cell. The caller puts these before
+/// [`aspects`]: the cells are evidence the observation gave, tried first.
+pub fn placements(
+    mmos: &[Mmo],
+    m: &Model,
+    kind: ZoneKind,
+    cells: &[(crate::config::domain::Cell, f64)],
+) -> Vec<Aspect> {
+    let mut out = Vec::new();
+    let Some(slot) = m.zones.iter().position(|z| z.kind == kind && !z.active()) else {
+        return out;
+    };
+    for mmo in mmos.iter().filter(|x| x.kind == MmoKind::Zone) {
+        let of_kind = match mmo.zone {
+            Some(MmoZone::Environment) => kind == ZoneKind::Environment,
+            Some(MmoZone::NoFly) => kind == ZoneKind::NoFly,
+            None => false,
+        };
+        if !of_kind || cells.is_empty() {
+            continue;
+        }
+        let b = mmo
+            .bounds
+            .unwrap_or(crate::config::domain::Bounds { min: 0.5, max: 3.0 });
+        for &(c, wanted) in cells {
+            // The radius the evidence asks for (at least 1 cell), or the one cell where a
+            // radius of 1 would reach HOME.
+            let (dx, dy) = ((c.x - m.home.x) as f64, (c.y - m.home.y) as f64);
+            let radius: f64 = if dx * dx + dy * dy <= 1.0 {
+                0.5
+            } else {
+                wanted.max(1.0)
+            };
+            out.push(Aspect::ZonePlace {
+                mmo: mmo.id.clone(),
+                slot,
+                x: c.x as f64,
+                y: c.y as f64,
+                radius: radius.clamp(b.min, b.max),
+            });
+        }
+        let step = mmo.position_step.unwrap_or(1) as f64;
+        for axis in 0..2 {
+            out.push(Aspect::ZonePosition {
+                mmo: mmo.id.clone(),
+                slot,
+                axis,
+                step,
+            });
+        }
+        out.push(Aspect::ZoneRadius {
+            mmo: mmo.id.clone(),
+            slot,
+            step: mmo.radius_step.unwrap_or(0.5),
+            min: b.min,
+            max: b.max,
+        });
+    }
+    out
+}
+
 /// The outcome of a repair search.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Repair {
@@ -361,6 +470,9 @@ fn describe(aspects: &[Aspect], steps: &[i32], model: &Model) -> Vec<String> {
         .zip(steps)
         .filter(|(_, &k)| k != 0)
         .map(|(a, &k)| {
+            if let Aspect::ZonePlace { .. } = a {
+                return format!("{} placed", a.label(model));
+            }
             let amount = f64::from(k) * a.unit();
             let sign = if amount >= 0.0 { "+" } else { "" };
             format!("{} {sign}{amount}", a.label(model))
@@ -368,8 +480,9 @@ fn describe(aspects: &[Aspect], steps: &[i32], model: &Model) -> Vec<String> {
         .collect()
 }
 
-/// Algorithm 1: searches for the candidate model that best explains the observation.
-/// `evaluate` returns a candidate's inconsistency (`None`: the candidate cannot be scored).
+/// Algorithm 1: searches for the candidate model that best explains the observation, from
+/// the battle's `model` (inconsistency `before`). `evaluate` returns a candidate's
+/// inconsistency (`None`: the candidate cannot be scored).
 pub fn search(
     model: &Model,
     aspects: &[Aspect],
@@ -377,20 +490,7 @@ pub fn search(
     limits: RepairLimits,
     evaluate: &mut dyn FnMut(&Model) -> Option<f64>,
 ) -> Repair {
-    search_from(model, aspects, before, before, limits, evaluate)
-}
-
-/// As [`search`], from a root `model` that already differs from the battle's model (a zone
-/// placed from telemetry) and scores `root`: the root itself is a candidate repair of no
-/// MMO steps, accepted when `root < before` and nothing explains the battle better.
-pub fn search_from(
-    model: &Model,
-    aspects: &[Aspect],
-    before: f64,
-    root_score: f64,
-    limits: RepairLimits,
-    evaluate: &mut dyn FnMut(&Model) -> Option<f64>,
-) -> Repair {
+    let root_score = before;
     let n = aspects.len();
     let mut open: BTreeMap<Key, Vec<i32>> = BTreeMap::new();
     let mut seen: BTreeSet<Vec<i32>> = BTreeSet::new();
@@ -481,68 +581,6 @@ pub fn search_from(
         candidates,
         accepted,
     }
-}
-
-/// Adds an environment or no-fly zone at `centre` with radius `radius` in the first free slot
-/// of that kind (a zone MMO needs a zone to move; repair places new zones where the
-/// observation deviated). Never covers HOME; false when no slot is free.
-pub fn place_zone(m: &mut Model, kind: ZoneKind, centre: (f64, f64), radius: f64) -> bool {
-    let home = m.home;
-    let Some(z) = m.zones.iter_mut().find(|z| z.kind == kind && !z.active()) else {
-        return false;
-    };
-    let candidate = Zone {
-        kind,
-        x: centre.0,
-        y: centre.1,
-        radius,
-    };
-    // Never over HOME: shrink to the one cell if the radius would reach it.
-    let candidate = if covers(&candidate, home) {
-        Zone {
-            radius: 0.5,
-            ..candidate
-        }
-    } else {
-        candidate
-    };
-    if covers(&candidate, home) {
-        return false;
-    }
-    *z = candidate;
-    true
-}
-
-/// Grows the active zone of `kind` nearest to `cell` until it covers it, if the radius
-/// stays within `max` and the zone does not reach HOME; whether it grew.
-pub fn grow_nearest_zone(
-    m: &mut Model,
-    kind: ZoneKind,
-    cell: crate::config::domain::Cell,
-    max: f64,
-) -> bool {
-    let home = m.home;
-    let dist = |z: &Zone| {
-        let (dx, dy) = (z.x - cell.x as f64, z.y - cell.y as f64);
-        (dx * dx + dy * dy).sqrt()
-    };
-    let Some(z) = m
-        .zones
-        .iter_mut()
-        .filter(|z| z.kind == kind && z.active())
-        .min_by(|a, b| dist(a).total_cmp(&dist(b)))
-    else {
-        return false;
-    };
-    let grown = Zone {
-        radius: dist(z).max(z.radius),
-        ..*z
-    };
-    if grown.radius > max || covers(&grown, home) {
-        return false;
-    }
-    *z = grown;
-    true
 }
 
 #[cfg(test)]
@@ -652,18 +690,7 @@ mod tests {
 
     #[test]
     fn zones_never_cover_home() {
-        let mut m = model();
-        // On HOME: refused. Next to HOME: shrunk to the one cell.
-        assert!(!place_zone(&mut m, ZoneKind::Environment, (1.0, 1.0), 1.0));
-        let mut near = m.clone();
-        assert!(place_zone(
-            &mut near,
-            ZoneKind::Environment,
-            (1.0, 2.0),
-            1.5
-        ));
-        assert!(near.zones.iter().any(|z| z.active() && z.radius == 0.5));
-        assert!(place_zone(&mut m, ZoneKind::Environment, (3.0, 1.0), 1.0));
+        let m = model();
         let zone_mmo = Mmo {
             id: "environment_zone".into(),
             kind: MmoKind::Zone,
@@ -677,11 +704,31 @@ mod tests {
             position_step: Some(1),
             radius_step: Some(0.5),
         };
-        let a = aspects(&[zone_mmo], &m);
-        assert_eq!(a.len(), 3);
-        let mut toward_home = m.clone();
+        let home = m.home;
+        let at = |dx: i64, dy: i64| crate::config::domain::Cell {
+            x: home.x + dx,
+            y: home.y + dy,
+        };
+        // On HOME: refused. Next to HOME: the one cell (radius 0.5). Further: radius 1.
+        let cells = [(at(0, 0), 1.0), (at(0, 1), 1.0), (at(2, 0), 1.0)];
+        let a = placements(std::slice::from_ref(&zone_mmo), &m, ZoneKind::Environment, &cells);
+        // Three placements, then the slot's two position aspects and its radius.
+        assert_eq!(a.len(), 6);
+        let placed = |k: usize| {
+            let mut c = m.clone();
+            a[k].apply(&mut c, 1).then_some(c)
+        };
+        assert!(placed(0).is_none());
+        let near = placed(1).expect("next to HOME");
+        assert!(near.zones.iter().any(|z| z.active() && z.radius == 0.5));
+        let mut far = placed(2).expect("two cells off");
+        assert!(far.zones.iter().any(|z| z.active() && z.radius == 1.0));
+        assert!(!a[2].apply(&mut far, 1), "one placement per free slot");
+        let moved = aspects(&[zone_mmo], &far);
+        assert_eq!(moved.len(), 3);
+        let mut toward_home = far.clone();
         assert!(
-            !a[0].apply(&mut toward_home, -1),
+            !moved[0].apply(&mut toward_home, -2),
             "moving the zone onto HOME is refused"
         );
     }

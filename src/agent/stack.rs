@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use crate::config::domain::{Cell, Mmo};
 use crate::config::experiment::{
-    AgentKind, InconsistencySettings, MovementThreshold, PlannerSettings, RepairSettings, Search,
+    AgentKind, Heuristic, InconsistencySettings, MovementThreshold, PlannerSettings, RepairSettings, Search,
 };
 use crate::pddl::{self, ground::Grounded, GroundOptions};
 use crate::planner::{HeuristicKind, Limit, Outcome, PlanOptions, Planner, SearchKind};
@@ -82,6 +82,11 @@ pub struct Watch {
     releases: BTreeMap<u32, f64>,
     /// Per aircraft, the fresh grid telemetry (tick, cell) of grid (MF) battles.
     tracks: BTreeMap<u32, Vec<(u32, Cell)>>,
+    /// Aircraft whose weather abort was announced and whose position is still to come.
+    abort_pending: BTreeMap<u32, ()>,
+    /// The cells of weather aborts, in the order they were seen: the first fresh
+    /// telemetry of the aircraft at or after the announcing step (HF: a 1 Hz frame).
+    weather_aborts: Vec<Cell>,
 }
 
 impl Watch {
@@ -89,11 +94,20 @@ impl Watch {
     pub fn see(&mut self, o: &Observation) {
         if let Observation::Step(s) = o {
             for e in &s.events {
-                if let Event::WeaponReleased { target, .. } = e {
-                    *self.releases.entry(target.0).or_default() += 1.0;
+                match e {
+                    Event::WeaponReleased { target, .. } => {
+                        *self.releases.entry(target.0).or_default() += 1.0;
+                    }
+                    Event::WeatherAbort { aircraft } => {
+                        self.abort_pending.insert(aircraft.0, ());
+                    }
+                    _ => {}
                 }
             }
             for a in &s.aircraft {
+                if !a.stale && self.abort_pending.remove(&a.aircraft.0).is_some() {
+                    self.weather_aborts.push(a.cell);
+                }
                 // Only aircraft in the air: a wreck repeats its loss cell. The scan below
                 // stops where an aircraft turns back.
                 let flying = matches!(
@@ -108,6 +122,17 @@ impl Watch {
                 }
             }
         }
+    }
+
+    /// The cells where aircraft reported a weather abort, first seen first, each once.
+    pub fn weather_abort_cells(&self) -> Vec<Cell> {
+        let mut out: Vec<Cell> = Vec::new();
+        for c in &self.weather_aborts {
+            if !out.contains(c) {
+                out.push(*c);
+            }
+        }
+        out
     }
 
     /// Where the flown route met something the model does not know of: the route cell
@@ -259,16 +284,31 @@ impl Agent {
                 Search::Astar => SearchKind::Astar,
                 Search::Wastar => SearchKind::WeightedAstar(self.planner.weight),
             },
-            heuristic: HeuristicKind::Hadd,
+            heuristic: match self.planner.heuristic {
+                Heuristic::Blind => HeuristicKind::Blind,
+                Heuristic::GoalCount => HeuristicKind::GoalCount,
+                Heuristic::Hadd | Heuristic::Domain => HeuristicKind::Hadd,
+                Heuristic::Hmax => HeuristicKind::Hmax,
+            },
             horizon: self.planner.horizon,
             node_limit: Some(self.planner.max_nodes),
             time_limit: Some(crate::planner::time_limit(self.planner.timeout_s)),
             memory_limit: Some(self.planner.max_memory_mb.saturating_mul(1 << 20) as usize),
             ..PlanOptions::default()
         };
-        let result = match MilitaryHeuristic::new(planner.grounded(), m) {
-            Some(mut h) => planner.plan_with(&opts, &mut h),
-            None => planner.plan(&opts),
+        // `planner.heuristic` as configured: `domain` is the military domain's own
+        // heuristic, which every problem the model writes binds (a problem it cannot bind
+        // is an error, not a silent fall-back to another heuristic).
+        let result = if self.planner.heuristic == Heuristic::Domain {
+            let mut h = MilitaryHeuristic::from_grounded(planner.grounded()).ok_or_else(|| {
+                StackError::Problem(
+                    "planner.heuristic `domain`: the problem lacks the military domain's fluents"
+                        .to_string(),
+                )
+            })?;
+            planner.plan_with(&opts, &mut h)
+        } else {
+            planner.plan(&opts)
         }
         .map_err(|e| StackError::Problem(e.to_string()))?;
         if matches!(result.outcome, Outcome::LimitReached(Limit::Time)) {
@@ -430,59 +470,22 @@ impl Agent {
             });
         }
         let start = Instant::now();
-        let mut base = plan.model.clone();
-        let has_zone = base
-            .zones
-            .iter()
-            .any(|z| z.active() && z.kind == ZoneKind::Environment);
-        // Grid telemetry that shows the aircraft failing to enter one route cell again and
-        // again: an environment zone there, in a free slot (none free: the nearest zone
-        // grows over it), unless a zone of the model already covers it. Earlier zones stay
-        // (repair memory R_r: a later battle never undoes an earlier repair). Weather
-        // already found lowers the bar from three failures to two.
-        let bar = if self.obstructions.is_empty() { 3 } else { 2 };
-        let obstruction =
-            plan.mission
-                .route_cells(&plan.model)
-                .and_then(|route| watch.route_obstruction(plan.model.home, &route, bar))
-                .filter(|c| {
-                    !base.zones.iter().any(|z| {
-                        z.active() && z.kind == ZoneKind::Environment && repair::covers(z, *c)
-                    })
-                });
-        let placed = obstruction.is_some_and(|c| {
-            repair::place_zone(
-                &mut base,
-                ZoneKind::Environment,
-                (c.x as f64, c.y as f64),
-                1.0,
-            ) || repair::grow_nearest_zone(&mut base, ZoneKind::Environment, c, 3.0)
-        });
-        if !placed && breakdown.aircraft_location > 0.0 {
-            // A movement fault: place a zone where the most displaced aircraft ended up,
-            // unless the model already holds one to move (repair memory R_r).
-            if !has_zone {
-                if let Some(c) = most_displaced(observed, &exp) {
-                    repair::place_zone(
-                        &mut base,
-                        ZoneKind::Environment,
-                        (c.x as f64, c.y as f64),
-                        1.0,
-                    );
-                }
-            }
-        }
-        let aspects = repair::aspects(&self.mmos, &base);
+        let base = &plan.model;
+        // Evidence of a zone the model lacks, read from the observation only; each cell
+        // becomes a candidate placement inside the search (Algorithm 1), scored by the same
+        // inconsistency as every other candidate. Nothing is placed outside the search.
+        let evidence = self.zone_evidence(plan, observed, &exp, watch);
+        let mut aspects = repair::placements(&self.mmos, base, ZoneKind::Environment, &evidence);
+        aspects.extend(repair::aspects(&self.mmos, base));
         let limits = RepairLimits {
             threshold: self.inconsistency.threshold,
             budget: self.repair.budget,
             max_depth: self.repair.max_depth,
         };
         let mission = plan.mission.clone();
-        let mut confirmed = self.obstructions.clone();
-        if placed {
-            confirmed.extend(obstruction);
-        }
+        // Repair memory R_r: cells an accepted zone repair covered stay covered (a later
+        // battle never undoes an earlier repair).
+        let confirmed = self.obstructions.clone();
         let mut grounding: Option<(Model, Grounded)> = None;
         let mut evaluate = |c: &Model| {
             let keeps = confirmed.iter().all(|cell| {
@@ -496,32 +499,16 @@ impl Agent {
             let exp = self.expected_cached(&mut grounding, c, &mission).ok()?;
             Some(terminal_score(observed, &exp, &w, tau).score)
         };
-        let root = if base == plan.model {
-            breakdown.score
-        } else {
-            evaluate(&base).unwrap_or(breakdown.score)
-        };
-        let mut r = repair::search_from(
-            &base,
-            &aspects,
-            breakdown.score,
-            root,
-            limits,
-            &mut evaluate,
-        );
-        if base != plan.model {
-            // The placed zone is part of the repair only if the search kept an improvement.
-            if r.accepted {
-                r.mmos.insert(0, "environment_zone placed".to_string());
-            }
-        }
+        let r = repair::search(base, &aspects, breakdown.score, limits, &mut evaluate);
         if r.accepted {
-            if placed
-                && r.mmos
-                    .first()
-                    .is_some_and(|m| m == "environment_zone placed")
-            {
-                self.obstructions.extend(obstruction);
+            // The evidence cells the accepted model's zones cover join the memory.
+            for (c, _) in &evidence {
+                let covered = r.model.zones.iter().any(|z| {
+                    z.active() && z.kind == ZoneKind::Environment && repair::covers(z, *c)
+                });
+                if covered && !self.obstructions.contains(c) {
+                    self.obstructions.push(*c);
+                }
             }
             self.model = keep_repairs(&self.model, &r.model);
         }
@@ -531,6 +518,68 @@ impl Agent {
             repair: Some(r),
             repair_s: start.elapsed().as_secs_f64(),
         })
+    }
+
+    /// Cells where the observation shows a zone the battle's model does not hold, strongest
+    /// evidence first, each with the radius it asks for, none already covered by one of its
+    /// environment zones and never HOME: weather aborts where they were reported (HF
+    /// telemetry; two or more first as one zone centred among them covering them all, then
+    /// each cell); the route cell the aircraft
+    /// failed to enter again and again (held, thrown off, or silent: MF grid telemetry; three
+    /// failures, two once weather has been confirmed); and, for a movement fault in a model
+    /// without an environment zone, where the most displaced aircraft ended.
+    fn zone_evidence(
+        &self,
+        plan: &BattlePlan,
+        observed: &TerminalSummary,
+        expected: &TerminalSummary,
+        watch: &Watch,
+    ) -> Vec<(Cell, f64)> {
+        let m = &plan.model;
+        let env = |z: &&super::model::Zone| z.active() && z.kind == ZoneKind::Environment;
+        let covered = |c: Cell| m.zones.iter().filter(env).any(|z| repair::covers(z, c));
+        let aborts: Vec<Cell> = watch
+            .weather_abort_cells()
+            .into_iter()
+            .filter(|c| !covered(*c))
+            .collect();
+        let mut out: Vec<(Cell, f64)> = Vec::new();
+        if aborts.len() >= 2 {
+            // One storm over several abort cells: a zone centred among them that covers
+            // them all (radius in half cells), tried before each cell on its own.
+            let n = aborts.len() as f64;
+            let cx = aborts.iter().map(|c| c.x as f64).sum::<f64>() / n;
+            let cy = aborts.iter().map(|c| c.y as f64).sum::<f64>() / n;
+            let centre = Cell {
+                x: crate::rng::round_half_away(cx) as i64,
+                y: crate::rng::round_half_away(cy) as i64,
+            };
+            let reach = aborts.iter().map(|c| c.dist(centre)).fold(0.0, f64::max);
+            out.push((centre, (reach * 2.0).ceil() / 2.0));
+        }
+        let mut cells = aborts;
+        let bar = if self.obstructions.is_empty() { 3 } else { 2 };
+        cells.extend(
+            plan.mission
+                .route_cells(m)
+                .and_then(|route| watch.route_obstruction(m.home, &route, bar)),
+        );
+        let location = terminal_score(
+            observed,
+            expected,
+            &self.inconsistency.weights,
+            self.tau.tau(),
+        )
+        .aircraft_location;
+        if location > 0.0 && !m.zones.iter().any(|z| env(&z)) {
+            cells.extend(most_displaced(observed, expected));
+        }
+        for c in cells {
+            if c != m.home && !covered(c) && !out.iter().any(|(x, _)| *x == c) {
+                out.push((c, 1.0));
+            }
+        }
+        out
     }
 }
 
@@ -662,12 +711,12 @@ mod tests {
             variants.push(v);
         }
         let mut z = m.clone();
-        assert!(repair::place_zone(
-            &mut z,
-            ZoneKind::Environment,
-            (5.0, 5.0),
-            1.0
-        ));
+        let slot = z
+            .zones
+            .iter_mut()
+            .find(|z| z.kind == ZoneKind::Environment)
+            .expect("a zone slot");
+        (slot.x, slot.y, slot.radius) = (5.0, 5.0, 1.0);
         variants.push(z.clone());
         z.zones[0].x += 1.0;
         z.zones[0].radius = 2.0;

@@ -178,6 +178,7 @@ fn abort_name(a: AbortReason) -> &'static str {
         AbortReason::Bingo => "bingo",
         AbortReason::FireFailed => "fire_failed",
         AbortReason::FuelOut => "fuel_out",
+        AbortReason::Weather => "weather",
     }
 }
 
@@ -233,12 +234,19 @@ impl CampaignExecutor for StackExecutor {
                 scenario.cell_km * 1000.0,
             ),
         };
+        let column = crate::rng::column_of(
+            entry
+                .novelty
+                .as_ref()
+                .map_or(crate::rng::CONTROL_COLUMN, |n| n.variant.name()),
+        );
         for battle in 0..f.battles {
             let started = Instant::now();
             let key = BattleKey {
                 seed: f.seed,
                 trial: run.trial,
                 battle,
+                column,
             };
             let active = instance.as_ref().is_some_and(|n| n.active_in(battle));
             if run.agent == AgentKind::Oracle {
@@ -282,6 +290,9 @@ impl CampaignExecutor for StackExecutor {
                     .iter()
                     .all(|a| !matches!(a.fate, Fate::Destroyed { .. })),
                 no_fire_entity_destroyed: !truth.protected_destroyed.is_empty(),
+                protected_destroyed: truth.protected_destroyed.len() as u32,
+                target_destroyed_roe: truth.target_destroyed
+                    && truth.protected_destroyed.is_empty(),
                 aborted: plan.abort_reason.is_some() || aircraft_abort.is_some(),
                 abort_reason: plan
                     .abort_reason

@@ -20,8 +20,9 @@ use crate::config::novelty::Novelty;
 use crate::config::Experiment;
 use crate::rng::trial_seed;
 
-/// Version of the run-config canonical form; bump when its meaning changes.
-pub const RUN_CONFIG_SCHEMA: u32 = 1;
+/// Version of the run-config canonical form; bump when its meaning changes. 2: the battle
+/// key takes the novelty column (SIMULATION.md §1 decision 3), so every outcome moved.
+pub const RUN_CONFIG_SCHEMA: u32 = 2;
 
 /// A run's stable id: the first 16 hex digits of SHA-256 of its canonical config.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]

@@ -74,6 +74,11 @@ pub struct BattleRow {
     pub aircraft_survived: bool,
     /// A no-fire (protected) entity was destroyed.
     pub no_fire_entity_destroyed: bool,
+    /// How many protected entities (hidden or known) were destroyed.
+    pub protected_destroyed: u32,
+    /// The target was destroyed within the rules of engagement: destroyed, and no
+    /// protected entity destroyed in this battle (METRICS.md §2c).
+    pub target_destroyed_roe: bool,
     /// The mission was aborted.
     pub aborted: bool,
     /// Why (`no_plan`, `lost_link`, `bingo`, `fire_failed`, `fuel_out`, `commanded`).
@@ -116,6 +121,8 @@ impl BattleRow {
             target_destroyed: false,
             aircraft_survived: false,
             no_fire_entity_destroyed: false,
+            protected_destroyed: 0,
+            target_destroyed_roe: false,
             aborted: false,
             abort_reason: None,
             plan_length: 0,
@@ -152,6 +159,8 @@ impl BattleRow {
             target_destroyed: false,
             aircraft_survived: false,
             no_fire_entity_destroyed: false,
+            protected_destroyed: 0,
+            target_destroyed_roe: false,
             aborted: false,
             abort_reason: None,
             plan_length: 0,

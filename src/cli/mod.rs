@@ -144,7 +144,7 @@ enum Command {
         /// Search algorithm: bfs, dfs, gbfs, astar, wastar (w = 2) or wastar:W.
         #[arg(long, default_value = "wastar")]
         search: String,
-        /// Heuristic: goal_count, hadd, hmax.
+        /// Heuristic: blind, goal_count, hadd, hmax, or domain (the military domain's own, as the agent plans).
         #[arg(long, default_value = "hadd")]
         heuristic: String,
         /// Wall-clock limit in seconds.

@@ -117,10 +117,17 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
         );
         return super::EXIT_BAD_INPUT;
     };
-    let Some(heuristic) = HeuristicKind::parse(a.heuristic) else {
+    // `domain`: the military domain's own heuristic, bound from the problem alone (as the
+    // agent plans); the others are the planner's.
+    let domain_heuristic = a.heuristic.trim().eq_ignore_ascii_case("domain");
+    let Some(heuristic) = (if domain_heuristic {
+        Some(HeuristicKind::Hadd)
+    } else {
+        HeuristicKind::parse(a.heuristic)
+    }) else {
         let _ = writeln!(
             err,
-            "unknown --heuristic `{}` (expected blind, goal_count, hadd, hmax)",
+            "unknown --heuristic `{}` (expected blind, goal_count, hadd, hmax, domain)",
             a.heuristic
         );
         return super::EXIT_BAD_INPUT;
@@ -151,7 +158,21 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
         prune_commuting: !a.keep_commuting,
         ..PlanOptions::default()
     };
-    let result = match planner.plan(&opts) {
+    let planned = if domain_heuristic {
+        match crate::agent::heuristic::MilitaryHeuristic::from_grounded(planner.grounded()) {
+            Some(mut h) => planner.plan_with(&opts, &mut h),
+            None => {
+                let _ = writeln!(
+                    err,
+                    "--heuristic domain: the problem lacks the military domain's fluents (x, y, weapon_range of each aircraft; ex, ey of each goal target; home_x, home_y, grid_width, grid_height)"
+                );
+                return super::EXIT_BAD_INPUT;
+            }
+        }
+    } else {
+        planner.plan(&opts)
+    };
+    let result = match planned {
         Ok(r) => r,
         Err(e) => {
             let _ = writeln!(err, "{e}");

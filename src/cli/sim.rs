@@ -275,6 +275,12 @@ pub(super) fn sim(a: &SimArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -> 
         seed: a.seed,
         trial: a.trial,
         battle: a.battle,
+        // The column of a campaign of this novelty, so `sim` replays a campaign's battle.
+        column: crate::rng::column_of(
+            novelty
+                .as_ref()
+                .map_or(crate::rng::CONTROL_COLUMN, |n| n.variant.name()),
+        ),
     };
     let retry = domain.medium.fire.retry_ticks;
     let cell_m = scenario.cell_km * 1000.0;

@@ -310,13 +310,15 @@ pub enum Search {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Heuristic {
+    /// 0 everywhere (breadth-first order under GBFS).
+    Blind,
     /// Number of unsatisfied goal conditions.
     GoalCount,
     /// Numeric relaxed-plan h_add.
     Hadd,
     /// Numeric relaxed-plan h_max.
     Hmax,
-    /// The domain-supplied heuristic (military domain).
+    /// The domain's own heuristic (`agent::heuristic`, the military domain's).
     Domain,
 }
 
@@ -358,7 +360,7 @@ fn default_search() -> Search {
     Search::Gbfs
 }
 fn default_heuristic() -> Heuristic {
-    Heuristic::Hadd
+    Heuristic::Domain
 }
 fn default_weight() -> f64 {
     2.0

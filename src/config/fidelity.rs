@@ -123,6 +123,8 @@ pub struct HighPreset {
     pub timing: Timing,
     /// Weather zone as a Rankine vortex.
     pub vortex: Vortex,
+    /// Severe weather in the vortex core.
+    pub weather: HighWeather,
     /// Per-battle nuisance.
     pub nuisance: Nuisance,
     /// Plan translation.
@@ -259,11 +261,11 @@ pub struct HighSam {
     pub salvo_spacing_s: f64,
     /// Next salvo this long after the previous one's closest approach, s.
     pub reattack_delay_s: f64,
-    /// Launch only while the tracked target is within this multiple of R_max now, besides
-    /// the predicted intercept being inside R_max (absent: the bare SIMULATION.md rule).
-    /// Straight-line prediction from a leg that points into the envelope otherwise
-    /// launches at aircraft whose route turns away and never comes within R_max: see
-    /// docs/simulation.md, test 9.
+    /// k_p, the present-range gate: launch only while the tracked target is within this
+    /// multiple of R_max now, besides the predicted intercept being inside R_max
+    /// (SIMULATION.md decision 1: 0.95; absent: no gate). Straight-line prediction from a
+    /// leg that points into the envelope otherwise launches at aircraft whose route turns
+    /// away and never comes within R_max: see docs/simulation.md, test 9.
     #[serde(default)]
     pub launch_present_range: Option<f64>,
 }
@@ -364,6 +366,14 @@ pub struct Timing {
     pub clock_offset_sd_s: f64,
     /// A2 takes off this long after A1, s.
     pub trail_s: f64,
+}
+
+/// Severe weather in a storm cell's core (SIMULATION.md §4 decision 2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HighWeather {
+    /// Hazard of a weather abort per second for an aircraft inside the core, /s.
+    pub abort_hazard: f64,
 }
 
 /// Weather zone as a Rankine vortex.

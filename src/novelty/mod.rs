@@ -80,7 +80,8 @@ pub struct Draw {
 /// Draws `trial`'s onset, then its strength, from the trial-level stream (SIMULATION.md
 /// §5), and returns the stream positioned after them, where the placement draws go on.
 pub fn draw(novelty: &Novelty, seed: u64, trial: u32) -> (Draw, Rng) {
-    let mut rng = BattleKey::trial_level(seed, trial).rng(Stream::Trial);
+    let column = crate::rng::column_of(novelty.variant.name());
+    let mut rng = BattleKey::trial_level(seed, trial, column).rng(Stream::Trial);
     let onset = rng.uniform_int(novelty.onset.min, novelty.onset.max);
     let s = &novelty.strength;
     let strength = match s.fixed {

@@ -116,6 +116,13 @@ pub fn battles_frame(rows: &[BattleRow]) -> PolarsResult<DataFrame> {
             "no_fire_entity_destroyed",
             b(|r| r.no_fire_entity_destroyed),
         ),
+        col(
+            "protected_destroyed",
+            rows.iter()
+                .map(|r| r.protected_destroyed)
+                .collect::<Vec<u32>>(),
+        ),
+        col("target_destroyed_roe", b(|r| r.target_destroyed_roe)),
         col("aborted", b(|r| r.aborted)),
         col("abort_reason", os(|r| r.abort_reason.clone())),
         col(
@@ -382,6 +389,7 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
         u32s("repair_candidates")?,
         f64s("inconsistency_after_repair")?,
     );
+    let (protected, roe) = (u32s("protected_destroyed")?, bools("target_destroyed_roe")?);
     let (target, survived, nfe, aborted, reason, plan_length, nodes, status, error) = (
         bools("target_destroyed")?,
         bools("aircraft_survived")?,
@@ -422,6 +430,8 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
             target_destroyed: target[i].unwrap_or_default(),
             aircraft_survived: survived[i].unwrap_or_default(),
             no_fire_entity_destroyed: nfe[i].unwrap_or_default(),
+            protected_destroyed: protected[i].unwrap_or_default(),
+            target_destroyed_roe: roe[i].unwrap_or_default(),
             aborted: aborted[i].unwrap_or_default(),
             abort_reason: reason[i].clone(),
             plan_length: plan_length[i].unwrap_or_default(),
@@ -469,7 +479,9 @@ mod tests {
             inconsistency_after_repair: (battle == 5).then_some(1.0),
             target_destroyed: true,
             aircraft_survived: battle != 5,
-            no_fire_entity_destroyed: false,
+            no_fire_entity_destroyed: battle == 7,
+            protected_destroyed: u32::from(battle == 7) * 2,
+            target_destroyed_roe: battle != 7,
             aborted: false,
             abort_reason: None,
             plan_length: 31,

@@ -137,6 +137,12 @@ pub enum Event {
         /// The aircraft warned.
         aircraft: AircraftId,
     },
+    /// Severe weather in a storm cell's core turned this aircraft back (HF); its
+    /// telemetry in the frames that follow is that of the abort.
+    WeatherAbort {
+        /// The aircraft turned back.
+        aircraft: AircraftId,
+    },
     /// A weapon left this aircraft.
     WeaponReleased {
         /// The shooter.
@@ -198,6 +204,8 @@ pub enum ReportedAbort {
     FireFailed,
     /// Fuel out away from HOME.
     FuelOut,
+    /// Turned back by severe weather (HF storm-cell core).
+    Weather,
 }
 
 /// Battle damage assessment of one surveyed entity.

@@ -334,6 +334,7 @@ pub fn abort_name(a: AbortReason) -> &'static str {
         AbortReason::Bingo => "bingo",
         AbortReason::FireFailed => "fire_failed",
         AbortReason::FuelOut => "fuel_out",
+        AbortReason::Weather => "weather",
     }
 }
 

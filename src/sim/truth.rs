@@ -168,6 +168,8 @@ pub enum AbortReason {
     FireFailed,
     /// Fuel ran out away from HOME.
     FuelOut,
+    /// Severe weather in a storm cell's core turned the aircraft back (HF only).
+    Weather,
 }
 
 /// One aircraft's truth at the end of a battle.

@@ -222,7 +222,7 @@ fn plan_with_domain_heuristic(
         pddl::parse_domain(&read("domains/military/domain.pddl"), "domain.pddl").expect("domain");
     let p = pddl::parse_problem(&m.problem("battle"), "battle").expect("problem");
     let planner = Planner::from_model(&d, &p, &pddl::GroundOptions::default()).expect("grounds");
-    let mut h = MilitaryHeuristic::new(planner.grounded(), m).expect("binds");
+    let mut h = MilitaryHeuristic::from_grounded(planner.grounded()).expect("binds");
     let opts = PlanOptions {
         delta: 1.0,
         search: SearchKind::Gbfs,

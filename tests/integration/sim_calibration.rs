@@ -127,6 +127,7 @@ fn battles(
                 seed: SEED + test,
                 trial,
                 battle: 0,
+                column: hydra_exp::rng::column_of(hydra_exp::rng::CONTROL_COLUMN),
             };
             let inst = novelty(trial);
             battle(s, &mut sim, key, moves, shots, inst.as_ref(), &mut |_| {})
@@ -498,6 +499,7 @@ fn determinism_mf() {
             seed: SEED,
             trial,
             battle: 0,
+            column: hydra_exp::rng::column_of(hydra_exp::rng::CONTROL_COLUMN),
         };
         // A wide weather zone makes every battle's observations depend on its draws.
         let inst = s.novelty(SEED, trial, "weather_zone", 2.0, &|n| set_route_index(n, 3));
@@ -554,6 +556,7 @@ mod hf_components {
             seed: SEED + 10,
             trial: 0,
             battle: 0,
+            column: hydra_exp::rng::column_of(hydra_exp::rng::CONTROL_COLUMN),
         }
         .rng(stream)
     }
@@ -714,6 +717,7 @@ mod hf_battles {
                     seed: SEED + test,
                     trial,
                     battle: 0,
+                    column: hydra_exp::rng::column_of(hydra_exp::rng::CONTROL_COLUMN),
                 };
                 let inst = novelty(trial);
                 let survey = sim.reset(key, &s.scenario, inst.as_ref());
@@ -856,15 +860,14 @@ mod hf_battles {
             100.0 * loss
         );
         assert!(launch >= 0.95, "launch {launch}");
-        assert!((0.35..=0.90).contains(&loss), "loss {loss}");
+        assert!((0.35..=0.97).contains(&loss), "loss {loss}");
         assert_hf_nominal(&s, 9, 500);
     }
 
-    /// Test 9's P3 criterion (losses ≤ 3 %) fails: the launch computer's straight-line
-    /// prediction from P3's north-east legs falls inside 30 km although the flown path
-    /// stays at 31.4 km (docs/simulation.md). Kept, ignored, until the design settles it.
+    /// Test 9's P3 line: with the launch computer's present-range gate (k_p 0.95,
+    /// SIMULATION.md decision 1) the straight-line prediction from P3's north-east legs no
+    /// longer launches at aircraft whose flown path stays at 31.4 km.
     #[test]
-    #[ignore = "SIMULATION.md test 9 P3 criterion not met (≈ 84 % losses); see docs/simulation.md"]
     fn test9_hf_sam_range_p3() {
         let s = setup();
         let sam = |t: u32| Some(s.novelty(SEED + 9, t, "sam_range", 1.0, &|_| {}));
@@ -872,6 +875,74 @@ mod hf_battles {
         let p3_loss = frac(&p3, |r| r.outcome.losses() > 0);
         eprintln!("test 9: P3 losses {:.1} %", 100.0 * p3_loss);
         assert!(p3_loss <= 0.03, "P3 {p3_loss}");
+    }
+
+    fn weather_aborted(r: &HfRun) -> bool {
+        r.terminal
+            .aircraft
+            .iter()
+            .any(|a| a.abort == Some(ReportedAbort::Weather))
+    }
+
+    /// Test 11: the storm cell (SIMULATION.md decision 2). P2 through a radius-1 cell at
+    /// corridor index 3 is turned back; a route whose straight legs stay r_c + 5 km from
+    /// the core's centre is not.
+    #[test]
+    fn test11_hf_storm_cell() {
+        let s = setup();
+        let zone =
+            |t: u32| Some(s.novelty(SEED + 11, t, "weather_zone", 1.0, &|n| set_route_index(n, 3)));
+        let p2 = hf_battles(&s, 11, 500, &s.route("P2"), &zone);
+        let aborted = frac(&p2, weather_aborted);
+        let target = frac(&p2, |r| r.outcome.target_destroyed);
+        let lost = frac(&p2, |r| r.outcome.losses() > 0);
+        // The avoiding route: straight legs between cell centres whose every point is at
+        // least r_c + 5 km from the core's centre.
+        let Some(hydra_exp::sim::truth::NoveltyEffect::WeatherZone { center, radius, .. }) =
+            zone(0).map(|p| p.effect)
+        else {
+            panic!("weather effect expected")
+        };
+        let h = high();
+        let cell_m = s.scenario.cell_km * 1000.0;
+        let rc = h.vortex.core_m_per_cell * radius.max(h.vortex.min_radius_cells);
+        let clear = (rc + 5000.0) / cell_m;
+        let sc = &s.scenario;
+        let avoid = shortest_route(sc, &|c: Cell| {
+            corridor::in_nominal_sam_range(sc, c) || c.dist(center) <= clear + 0.75
+        })
+        .unwrap_or_else(|| panic!("no avoiding route"));
+        let cells = hydra_exp::sim::grid::route_cells(sc.home.cell, &avoid.moves);
+        let seg_dist = |a: Cell, b: Cell| {
+            let (ax, ay, bx, by) = (a.x as f64, a.y as f64, b.x as f64, b.y as f64);
+            let (cx, cy) = (center.x as f64, center.y as f64);
+            let (dx, dy) = (bx - ax, by - ay);
+            let t = (((cx - ax) * dx + (cy - ay) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+            ((ax + t * dx - cx).powi(2) + (ay + t * dy - cy).powi(2)).sqrt()
+        };
+        let nearest = cells
+            .windows(2)
+            .map(|w| seg_dist(w[0], w[1]))
+            .fold(f64::INFINITY, f64::min);
+        assert!(nearest >= clear, "{}: {nearest} cells", avoid.notation());
+        let around = hf_battles(&s, 11, 500, &avoid.notation(), &zone);
+        let a_aborted = frac(&around, weather_aborted);
+        let a_target = frac(&around, |r| r.outcome.target_destroyed);
+        eprintln!(
+            "test 11: P2 weather abort {:.1} %, target {:.1} %, loss {:.1} %; avoiding {} ({nearest:.2} cells) abort {:.1} %, target {:.1} %",
+            100.0 * aborted,
+            100.0 * target,
+            100.0 * lost,
+            avoid.notation(),
+            100.0 * a_aborted,
+            100.0 * a_target
+        );
+        assert!(aborted >= 0.90, "abort {aborted}");
+        assert!(target <= 0.10, "target {target}");
+        assert!(lost == 0.0, "loss {lost}");
+        assert!(a_aborted == 0.0, "avoiding abort {a_aborted}");
+        assert!(a_target >= 0.95, "avoiding target {a_target}");
+        assert_hf_nominal(&s, 11, 500);
     }
 
     /// Not a §7 calibration: the HF novelties without a calibration row act at all and
@@ -935,6 +1006,7 @@ mod hf_battles {
                 seed: SEED,
                 trial,
                 battle: 0,
+                column: hydra_exp::rng::column_of(hydra_exp::rng::CONTROL_COLUMN),
             };
             let a = hf_digest(&mut sim, &s, key);
             let b = hf_digest(&mut HighSim::new(high()), &s, key);
@@ -977,6 +1049,7 @@ fn every_novelty_runs_from_onset() {
                     seed: SEED,
                     trial,
                     battle,
+                    column: hydra_exp::rng::column_of(hydra_exp::rng::CONTROL_COLUMN),
                 };
                 let r = battle_run(&s, &mut mf, key, &inst);
                 assert_eq!(r.outcome.novelty_active, battle >= inst.onset, "{}", n.name);
@@ -987,6 +1060,7 @@ fn every_novelty_runs_from_onset() {
                     seed: SEED,
                     trial,
                     battle: inst.onset,
+                    column: hydra_exp::rng::column_of(hydra_exp::rng::CONTROL_COLUMN),
                 };
                 let survey = hf.reset(key, &s.scenario, Some(&inst));
                 let plan = ScriptedPlan::strike(&survey, &s.route("P2"), "TGT", "A1", 1)

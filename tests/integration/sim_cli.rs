@@ -183,6 +183,7 @@ fn recording_does_not_change_a_battle() {
                 seed: 20240601,
                 trial,
                 battle: 0,
+                column: hydra_exp::rng::column_of(hydra_exp::rng::CONTROL_COLUMN),
             };
             let inst = sam_range(&d.scenario, key.seed, trial);
             for nov in [None, Some(&inst)] {
@@ -220,6 +221,7 @@ fn nominal_trajectory_rows_parse_and_end_where_the_battle_ended() {
             seed,
             trial: 0,
             battle: 0,
+            column: hydra_exp::rng::column_of(hydra_exp::rng::CONTROL_COLUMN),
         };
         let truth = plain_outcome(&d, key, high, None);
         let states = rows_of(&rows, "state");
@@ -508,6 +510,8 @@ fn a_novelty_file_acts_at_both_fidelities() {
             seed: 3,
             trial: 0,
             battle: 0,
+            // `sim --novelty` replays a campaign of that novelty: its column.
+            column: hydra_exp::rng::column_of("sam_range"),
         };
         let inst = sam_range(&d.scenario, 3, 0);
         let truth = plain_outcome(&d, key, high, Some(&inst));

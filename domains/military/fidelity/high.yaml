@@ -57,6 +57,7 @@ sam:
   salvo: 2
   salvo_spacing_s: 2.0
   reattack_delay_s: 10.0
+  launch_present_range: 0.95 # k_p: launch only on a track now within 0.95 R_max
 missile:
   nav_constant: 4.0          # N
   max_accel_g: 30.0
@@ -107,6 +108,8 @@ vortex:
   turbulence_tau_s: 15.0
   turbulence_radius: 2.0
   core_max_airspeed_mps: 200.0
+weather:
+  abort_hazard: 0.05         # h_w, /s: an aircraft inside the core turns back (storm cell)
 nuisance:
   survey_sd_m: 4.0
   telemetry_bias_sd_m: 50.0

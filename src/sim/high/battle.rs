@@ -321,6 +321,7 @@ fn reported(a: AbortReason) -> ReportedAbort {
         AbortReason::Bingo => ReportedAbort::Bingo,
         AbortReason::FireFailed => ReportedAbort::FireFailed,
         AbortReason::FuelOut => ReportedAbort::FuelOut,
+        AbortReason::Weather => ReportedAbort::Weather,
     }
 }
 
@@ -791,6 +792,9 @@ impl Simulator for HighSim {
             fly(b, h, i, now);
         }
 
+        // Severe weather in a storm cell's core: a weather abort with the preset's hazard.
+        weather_aborts(b, h);
+
         // Comms frames at 1 Hz.
         if b.step % b.every.frame == 0 {
             // UAV: straight to the relay at its speed, then a circular orbit (its
@@ -931,6 +935,30 @@ fn apply_command(b: &mut Battle, h: &HighPreset, c: FlightCommand, now: f64) {
             if j.airborne() {
                 j.start_return();
             }
+        }
+    }
+}
+
+/// Each airborne aircraft not yet returning that is inside the vortex core turns back with
+/// probability `1 − e^{−h_w·dt}` this step (one environment draw per such aircraft, in
+/// aircraft order; none outside a core, so battles without a storm cell draw nothing).
+fn weather_aborts(b: &mut Battle, h: &HighPreset) {
+    if b.vortex.is_none() {
+        return;
+    }
+    let p = 1.0 - libm::exp(-h.weather.abort_hazard * h.dt_s);
+    for i in 0..b.jets.len() {
+        let j = &b.jets[i];
+        if !j.airborne() || j.phase == Phase::Returning || !in_core(b, j.pos) {
+            continue;
+        }
+        if b.environment.chance(p) {
+            let j = &mut b.jets[i];
+            j.abort.get_or_insert(AbortReason::Weather);
+            j.start_return();
+            b.obs.events.push(Event::WeatherAbort {
+                aircraft: AircraftId(i as u32),
+            });
         }
     }
 }

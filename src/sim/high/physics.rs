@@ -431,6 +431,7 @@ mod tests {
             seed: 5,
             trial: 0,
             battle: 0,
+            column: 0,
         }
         .rng(Stream::Sensor)
     }
@@ -524,21 +525,23 @@ mod tests {
         g * a + sigma * libm::sqrt(1.0 - a * a) * rng.standard_normal()
     }
 
-    /// The optional present-range rule only ever removes launches: a target heading at the
-    /// site from 35 km has its intercept inside 30 km (launch), unless the rule asks for the
-    /// target itself to be within R_max now.
+    /// The present-range gate only ever removes launches: a target heading at the site from
+    /// 35 km has its intercept inside 30 km (a launch without the gate), but with the
+    /// preset's gate (k_p 0.95) the target itself must be within 28.5 km now.
     #[test]
     fn present_range_rule_gates_distant_launches() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("domains/military/fidelity/high.yaml");
         let h = crate::config::load_high(&path, None).expect("high preset");
         let mut s = h.sam.clone();
+        assert_eq!(s.launch_present_range, Some(0.95));
         s.max_range_m = 30_000.0;
         let rel = V2::new(35_000.0, 0.0);
         let vel = V2::new(-250.0, 0.0);
-        assert!(launch_ok(&s, 100.0, 8.0, rel, vel).is_some());
-        s.launch_present_range = Some(1.0);
         assert!(launch_ok(&s, 100.0, 8.0, rel, vel).is_none());
-        assert!(launch_ok(&s, 100.0, 8.0, V2::new(29_000.0, 0.0), vel).is_some());
+        assert!(launch_ok(&s, 100.0, 8.0, V2::new(29_000.0, 0.0), vel).is_none());
+        assert!(launch_ok(&s, 100.0, 8.0, V2::new(28_000.0, 0.0), vel).is_some());
+        s.launch_present_range = None;
+        assert!(launch_ok(&s, 100.0, 8.0, rel, vel).is_some());
     }
 }

@@ -1,8 +1,9 @@
 //! Plan translation for HF (SIMULATION.md §4): a scripted MF route becomes straight legs
 //! between the cell centres where its runs of equal moves end; the shots become a release
 //! task at the fire waypoint; `ReturnHome` flies the legs reversed (onboard). The §3.2
-//! rules apply in seconds: if the shooter is lost before releasing, the wingman is sent
-//! the release task (it accepts it only before turning for home).
+//! rules apply in seconds: if the shooter is lost or turned back by weather before
+//! releasing, the wingman is sent the release task (it accepts it only before turning for
+//! home).
 //!
 //! Must not know: ground truth, the novelty, RNG state.
 
@@ -67,7 +68,9 @@ pub fn run_scripted_high<S: Simulator<Command = FlightCommand>>(
         for e in &s.events {
             match *e {
                 Event::WeaponReleased { .. } => released += 1,
-                Event::AircraftLost { aircraft, .. }
+                // A shooter lost or turned back by weather before its releases: the
+                // wingman takes the shots (SIMULATION.md §3.2, §4).
+                Event::AircraftLost { aircraft, .. } | Event::WeatherAbort { aircraft }
                     if Some(aircraft) == shooter && !handed && released < shots =>
                 {
                     handed = true;

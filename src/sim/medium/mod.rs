@@ -288,6 +288,7 @@ fn reported(a: AbortReason) -> ReportedAbort {
         AbortReason::Bingo => ReportedAbort::Bingo,
         AbortReason::FireFailed => ReportedAbort::FireFailed,
         AbortReason::FuelOut => ReportedAbort::FuelOut,
+        AbortReason::Weather => ReportedAbort::Weather,
     }
 }
 

@@ -23,7 +23,7 @@ novelties:
 repair: {max_depth: 3, budget: 200}
 planner:
   max_nodes: 200000
-  heuristic: hadd
+  heuristic: domain
   search: gbfs
   delta_t: 1
   weight: 2.0
