@@ -14,7 +14,6 @@
 use crate::pddl::ground::{AtomId, FluentId, Grounded, State};
 use crate::planner::heuristic::Heuristic;
 
-
 #[derive(Debug, PartialEq)]
 struct Plane {
     x: FluentId,
@@ -61,7 +60,11 @@ impl MilitaryHeuristic {
         let home = (value("home_x", &[])?, value("home_y", &[])?);
         let mut planes = Vec::new();
         let mut ranges = Vec::new();
-        for f in g.fluents.iter().filter(|f| f.symbol == "x" && f.args.len() == 1) {
+        for f in g
+            .fluents
+            .iter()
+            .filter(|f| f.symbol == "x" && f.args.len() == 1)
+        {
             let n = f.args[0].as_str();
             planes.push(Plane {
                 x: g.fluent_id("x", &[n])?,

@@ -186,11 +186,7 @@ impl Aspect {
                 !covers(z, home)
             }
             Aspect::ZonePlace {
-                slot,
-                x,
-                y,
-                radius,
-                ..
+                slot, x, y, radius, ..
             } => {
                 let home = m.home;
                 let Some(z) = m.zones.get_mut(*slot) else {
@@ -711,7 +707,12 @@ mod tests {
         };
         // On HOME: refused. Next to HOME: the one cell (radius 0.5). Further: radius 1.
         let cells = [(at(0, 0), 1.0), (at(0, 1), 1.0), (at(2, 0), 1.0)];
-        let a = placements(std::slice::from_ref(&zone_mmo), &m, ZoneKind::Environment, &cells);
+        let a = placements(
+            std::slice::from_ref(&zone_mmo),
+            &m,
+            ZoneKind::Environment,
+            &cells,
+        );
         // Three placements, then the slot's two position aspects and its radius.
         assert_eq!(a.len(), 6);
         let placed = |k: usize| {

@@ -12,7 +12,8 @@ use std::time::Instant;
 
 use crate::config::domain::{Cell, Mmo};
 use crate::config::experiment::{
-    AgentKind, Heuristic, InconsistencySettings, MovementThreshold, PlannerSettings, RepairSettings, Search,
+    AgentKind, Heuristic, InconsistencySettings, MovementThreshold, PlannerSettings,
+    RepairSettings, Search,
 };
 use crate::pddl::{self, ground::Grounded, GroundOptions};
 use crate::planner::{HeuristicKind, Limit, Outcome, PlanOptions, Planner, SearchKind};
@@ -191,6 +192,9 @@ pub struct Agent {
     /// every later zone repair must keep covering them (a later battle never undoes an
     /// earlier repair).
     obstructions: Vec<Cell>,
+    /// The standing model and repair memory before each accepted repair, oldest first: a
+    /// repair under which no plan exists is revisited ([`Agent::plan_battle`]).
+    history: Vec<(Model, Vec<Cell>)>,
 }
 
 impl Agent {
@@ -228,6 +232,7 @@ impl Agent {
             repair,
             tau: LocationThreshold::new(movement),
             obstructions: Vec::new(),
+            history: Vec::new(),
         })
     }
 
@@ -259,6 +264,29 @@ impl Agent {
             a.weapon_range = s.weapon_range;
         }
         m
+    }
+
+    /// Plans the battle of `survey` on the standing model. A model under which no plan
+    /// exists is a hypothesis to revisit, not the end of the campaign: HYDRA drops its most
+    /// recent accepted repair (model and repair memory as they were before it) and plans
+    /// again, until a plan exists or no repair is left; the next battle's observation then
+    /// judges the older model. Returns the plan (its model is the one flown) and how many
+    /// repairs were dropped. The baseline and the oracle never drop anything.
+    pub fn plan_battle(&mut self, survey: &Survey) -> Result<(BattlePlan, u32), StackError> {
+        let mut dropped = 0;
+        loop {
+            let plan = self.plan(&self.model_for(survey))?;
+            let none = plan.abort_reason.as_deref() == Some("no_plan");
+            if !none || self.kind != AgentKind::Hydra {
+                return Ok((plan, dropped));
+            }
+            let Some((model, memory)) = self.history.pop() else {
+                return Ok((plan, dropped));
+            };
+            self.model = model;
+            self.obstructions = memory;
+            dropped += 1;
+        }
     }
 
     fn ground(&self, m: &Model) -> Result<Grounded, StackError> {
@@ -501,6 +529,8 @@ impl Agent {
         };
         let r = repair::search(base, &aspects, breakdown.score, limits, &mut evaluate);
         if r.accepted {
+            self.history
+                .push((self.model.clone(), self.obstructions.clone()));
             // The evidence cells the accepted model's zones cover join the memory.
             for (c, _) in &evidence {
                 let covered = r.model.zones.iter().any(|z| {

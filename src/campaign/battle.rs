@@ -256,16 +256,17 @@ impl CampaignExecutor for StackExecutor {
                 });
             }
             let survey = sim.reset(key, scenario, instance.as_ref());
-            let m = agent.model_for(&survey);
+            let (plan, revisited) = agent
+                .plan_battle(&survey)
+                .map_err(|e| fail(&out, format!("battle {battle}: {e}")))?;
+            let m = plan.model.clone();
             if let Some(dir) = &self.keep_pddl {
+                // The problem the flown plan was found on.
                 let name = format!("{}-b{battle}", run.id.0);
                 let path = dir.join(format!("{name}.pddl"));
                 crate::atomic::write_bytes(&path, m.problem(&name).as_bytes())
                     .map_err(|e| fail(&out, format!("--keep-pddl {}: {e}", path.display())))?;
             }
-            let plan = agent
-                .plan(&m)
-                .map_err(|e| fail(&out, format!("battle {battle}: {e}")))?;
             let script = scripted(&plan.mission, &survey, &m);
             let mut watch = Watch::default();
             let terminal = sim.fly(&survey, &script, preset.fire.retry_ticks, &mut watch);
@@ -291,6 +292,7 @@ impl CampaignExecutor for StackExecutor {
                     .all(|a| !matches!(a.fate, Fate::Destroyed { .. })),
                 no_fire_entity_destroyed: !truth.protected_destroyed.is_empty(),
                 protected_destroyed: truth.protected_destroyed.len() as u32,
+                repairs_revisited: revisited,
                 target_destroyed_roe: truth.target_destroyed
                     && truth.protected_destroyed.is_empty(),
                 aborted: plan.abort_reason.is_some() || aircraft_abort.is_some(),

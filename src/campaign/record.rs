@@ -65,6 +65,9 @@ pub struct BattleRow {
     pub repair_mmos: Option<String>,
     /// Candidate models evaluated by the repair.
     pub repair_candidates: u32,
+    /// Accepted repairs dropped before this battle because no plan existed under them
+    /// (most recent first; the battle is flown on the older model).
+    pub repairs_revisited: u32,
     /// The inconsistency of this battle under the repaired model (repair's "current
     /// battle" performance), when a repair was accepted.
     pub inconsistency_after_repair: Option<f64>,
@@ -117,6 +120,7 @@ impl BattleRow {
             repaired: false,
             repair_mmos: None,
             repair_candidates: 0,
+            repairs_revisited: 0,
             inconsistency_after_repair: None,
             target_destroyed: false,
             aircraft_survived: false,
@@ -155,6 +159,7 @@ impl BattleRow {
             repaired: false,
             repair_mmos: None,
             repair_candidates: 0,
+            repairs_revisited: 0,
             inconsistency_after_repair: None,
             target_destroyed: false,
             aircraft_survived: false,

@@ -105,6 +105,12 @@ pub fn battles_frame(rows: &[BattleRow]) -> PolarsResult<DataFrame> {
                 .collect::<Vec<u32>>(),
         ),
         col(
+            "repairs_revisited",
+            rows.iter()
+                .map(|r| r.repairs_revisited)
+                .collect::<Vec<u32>>(),
+        ),
+        col(
             "inconsistency_after_repair",
             rows.iter()
                 .map(|r| r.inconsistency_after_repair)
@@ -390,6 +396,7 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
         f64s("inconsistency_after_repair")?,
     );
     let (protected, roe) = (u32s("protected_destroyed")?, bools("target_destroyed_roe")?);
+    let revisited = u32s("repairs_revisited")?;
     let (target, survived, nfe, aborted, reason, plan_length, nodes, status, error) = (
         bools("target_destroyed")?,
         bools("aircraft_survived")?,
@@ -426,6 +433,7 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
             repaired: repaired[i].unwrap_or_default(),
             repair_mmos: mmos[i].clone(),
             repair_candidates: candidates[i].unwrap_or_default(),
+            repairs_revisited: revisited[i].unwrap_or_default(),
             inconsistency_after_repair: after[i],
             target_destroyed: target[i].unwrap_or_default(),
             aircraft_survived: survived[i].unwrap_or_default(),
@@ -476,6 +484,7 @@ mod tests {
             repaired: battle == 5,
             repair_mmos: (battle == 5).then(|| "red_weapon_range SAM +1".to_string()),
             repair_candidates: if battle == 5 { 12 } else { 0 },
+            repairs_revisited: u32::from(battle == 9),
             inconsistency_after_repair: (battle == 5).then_some(1.0),
             target_destroyed: true,
             aircraft_survived: battle != 5,

@@ -265,7 +265,8 @@ fn environment_novelty_is_repaired_with_zones_within_3_battles() {
             .filter(|r| r.repaired)
             .filter_map(|r| r.repair_mmos.as_deref())
             .collect();
-        let zones_only = repairs.len() <= 3 && repairs.iter().all(|m| m.starts_with("environment_zone"));
+        let zones_only =
+            repairs.len() <= 3 && repairs.iter().all(|m| m.starts_with("environment_zone"));
         if !zones_only {
             eprintln!("trial {t}: not only zone repairs: {repairs:?}");
         }

@@ -259,7 +259,9 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
             let right: Vec<&&str> = repairs.iter().filter(|m| m.starts_with(mmo)).collect();
             let applied = camp[0].novelty_applied.unwrap_or(1.0);
             assert!(
-                !right.is_empty() && right.len() as f64 <= applied && repairs.len() <= right.len() + 1,
+                !right.is_empty()
+                    && right.len() as f64 <= applied
+                    && repairs.len() <= right.len() + 1,
                 "{novelty} trial {trial}: {repairs:?}"
             );
             // After its last repair, HYDRA's model explains every battle.
@@ -283,7 +285,10 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
     assert!(
         missed.iter().all(|r| r.detected && r.repaired) && missed.len() <= 4,
         "{:?}",
-        missed.iter().map(|r| (r.trial, r.battle)).collect::<Vec<_>>()
+        missed
+            .iter()
+            .map(|r| (r.trial, r.battle))
+            .collect::<Vec<_>>()
     );
     // trials.parquet and repairs.parquet agree with an independent recount from battles.
     let trials = parquet::read(&a.join("trials.parquet")).expect("trials.parquet");

@@ -890,8 +890,11 @@ mod hf_battles {
     #[test]
     fn test11_hf_storm_cell() {
         let s = setup();
-        let zone =
-            |t: u32| Some(s.novelty(SEED + 11, t, "weather_zone", 1.0, &|n| set_route_index(n, 3)));
+        let zone = |t: u32| {
+            Some(s.novelty(SEED + 11, t, "weather_zone", 1.0, &|n| {
+                set_route_index(n, 3)
+            }))
+        };
         let p2 = hf_battles(&s, 11, 500, &s.route("P2"), &zone);
         let aborted = frac(&p2, weather_aborted);
         let target = frac(&p2, |r| r.outcome.target_destroyed);
