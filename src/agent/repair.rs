@@ -312,29 +312,10 @@ pub fn aspects(mmos: &[Mmo], m: &Model) -> Vec<Aspect> {
                     Some(MmoZone::NoFly) => ZoneKind::NoFly,
                     None => continue,
                 };
-                let step = mmo.position_step.unwrap_or(1) as f64;
-                let b = mmo
-                    .bounds
-                    .unwrap_or(crate::config::domain::Bounds { min: 0.5, max: 3.0 });
                 for (slot, z) in m.zones.iter().enumerate() {
-                    if z.kind != want || !z.active() {
-                        continue;
+                    if z.kind == want && z.active() {
+                        out.extend(slot_aspects(mmo, slot));
                     }
-                    for axis in 0..2 {
-                        out.push(Aspect::ZonePosition {
-                            mmo: mmo.id.clone(),
-                            slot,
-                            axis,
-                            step,
-                        });
-                    }
-                    out.push(Aspect::ZoneRadius {
-                        mmo: mmo.id.clone(),
-                        slot,
-                        step: mmo.radius_step.unwrap_or(0.5),
-                        min: b.min,
-                        max: b.max,
-                    });
                 }
             }
         }
@@ -388,24 +369,34 @@ pub fn placements(
                 radius: radius.clamp(b.min, b.max),
             });
         }
-        let step = mmo.position_step.unwrap_or(1) as f64;
-        for axis in 0..2 {
-            out.push(Aspect::ZonePosition {
-                mmo: mmo.id.clone(),
-                slot,
-                axis,
-                step,
-            });
-        }
-        out.push(Aspect::ZoneRadius {
+        out.extend(slot_aspects(mmo, slot));
+    }
+    out
+}
+
+/// A zone MMO's aspects on one slot: its column, its row, its radius (in that order).
+fn slot_aspects(mmo: &Mmo, slot: usize) -> [Aspect; 3] {
+    let step = mmo.position_step.unwrap_or(1) as f64;
+    let b = mmo
+        .bounds
+        .unwrap_or(crate::config::domain::Bounds { min: 0.5, max: 3.0 });
+    let position = |axis| Aspect::ZonePosition {
+        mmo: mmo.id.clone(),
+        slot,
+        axis,
+        step,
+    };
+    [
+        position(0),
+        position(1),
+        Aspect::ZoneRadius {
             mmo: mmo.id.clone(),
             slot,
             step: mmo.radius_step.unwrap_or(0.5),
             min: b.min,
             max: b.max,
-        });
-    }
-    out
+        },
+    ]
 }
 
 /// The outcome of a repair search.

@@ -726,6 +726,94 @@ mod tests {
     /// Candidates re-simulated on one grounding with rewritten initial values expect exactly
     /// what a fresh grounding of each candidate expects, and a candidate of another
     /// structure (a no-fire entity) is re-grounded.
+    /// A battle whose aircraft turned back in weather at one cell: the repair search, and
+    /// nothing before it, places the zone. With a budget of no candidate the model stays as
+    /// it was although the evidence is there; with the experiment's budget the accepted
+    /// repair names every zone it made active, as a placement at the evidence cell.
+    #[test]
+    fn zones_come_only_from_the_repair_search() {
+        use crate::sim::observation::{AircraftId, AircraftRecord, StepObservation};
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let domain =
+            crate::config::load_domain(&root.join("domains/military"), None).expect("domain");
+        let text = std::fs::read_to_string(root.join("domains/military/domain.pddl"))
+            .expect("domain.pddl");
+        let m = Model::from_scenario(&domain.scenario, 1, 3).with_comms(14.0, 10.0);
+        let evidence = Cell { x: 5, y: 5 };
+        for (budget, repaired) in [(0, false), (200, true)] {
+            let mut agent = Agent::new(
+                AgentKind::Hydra,
+                &text,
+                m.clone(),
+                domain.mmo.mmos.clone(),
+                InconsistencySettings::default(),
+                MovementThresholds::default().high,
+                PlannerSettings::default(),
+                RepairSettings {
+                    budget,
+                    ..RepairSettings::default()
+                },
+            )
+            .expect("agent");
+            let plan = agent.plan(&m).expect("plan");
+            assert!(plan.mission.strikes());
+            // Both aircraft turned back at (5, 5) and landed; the target is intact.
+            let mut watch = Watch::default();
+            let record = |i: u32| AircraftRecord {
+                aircraft: AircraftId(i),
+                cell: evidence,
+                position_m: Some([55_000.0, 55_000.0]),
+                fuel: 1000,
+                missiles: 2,
+                status: AircraftStatus::Returning,
+                linked: true,
+                stale: false,
+                fire: None,
+            };
+            watch.see(&Observation::Step(StepObservation {
+                tick: 1000,
+                aircraft: vec![record(0), record(1)],
+                events: vec![
+                    Event::WeatherAbort {
+                        aircraft: AircraftId(0),
+                    },
+                    Event::WeatherAbort {
+                        aircraft: AircraftId(1),
+                    },
+                ],
+                uav: m.relay,
+            }));
+            let mut observed = agent.expected(&m, &plan.mission).expect("expected");
+            for (hp, e) in observed.enemy_hp.iter_mut().zip(&m.enemies) {
+                if e.objective {
+                    *hp = e.hp;
+                }
+            }
+            let v = agent.judge(&plan, &observed, &watch).expect("judge");
+            assert!(v.detected);
+            let r = v.repair.expect("a repair was searched");
+            assert_eq!(r.accepted, repaired, "{:?}", r.mmos);
+            let placed: Vec<&String> = r.mmos.iter().filter(|x| x.ends_with(" placed")).collect();
+            let newly_active = r
+                .model
+                .zones
+                .iter()
+                .zip(&m.zones)
+                .filter(|(a, b)| a.active() && !b.active())
+                .count();
+            assert_eq!(placed.len(), newly_active, "{:?}", r.mmos);
+            if repaired {
+                assert_eq!(
+                    r.mmos.first().map(String::as_str),
+                    Some("environment_zone env1 at (5, 5) placed")
+                );
+            } else {
+                assert_eq!(&r.model, &m);
+                assert_eq!(agent.model(), &m);
+            }
+        }
+    }
+
     #[test]
     fn cached_expectations_equal_fresh_ones() {
         let (agent, m) = agent_and_model();

@@ -413,7 +413,7 @@ fn header(o: &mut String, rows: &[BattleRow], ctx: &Context) {
             let _ = writeln!(o, "{} battles; {why}, so the design is not known here; the bootstrap streams use seed {}.\n", rows.len(), ctx.seed);
         }
     }
-    let _ = writeln!(o, "Shared seeds: every battle's randomness comes from (experiment seed, trial, battle). Baseline and HYDRA of one trial share every battle key, onset, strength and placement (a paired design), and so do the medium and high presets. The battle key does not yet take the novelty column (SIMULATION.md's decision 3 is not built): the pre-novelty battles of a trial are the same battles in every column, so False pos % and the pre-novelty rows repeat across columns and columns are not independent samples of them.\n");
+    let _ = writeln!(o, "Shared seeds: every battle's randomness comes from (experiment seed, trial, battle, novelty column). Baseline and HYDRA of one trial share every battle key, onset, strength and placement (a paired design), and so do the medium and high presets; the novelty column in the key (SIMULATION.md §1) makes the columns of a table independent samples, pre-novelty battles included.\n");
     let _ = writeln!(o, "Simulators: both presets are this project's own (docs/simulation.md, from SIMULATION.md), not AFSIM or SOLVE, which the paper used and which are not public. The paper's values are the paper's; every other number and every plot here is ours.\n");
 }
 

@@ -17,16 +17,14 @@ medium.detection.event: >-
   Sample size, not a failure: 10 campaigns per column cannot show a rate of at least 90 %; 10 of 10 detected is a Wilson interval of [72-100], which straddles the bound (inconclusive). The full run (96 campaigns, reports/paper/) shows it.
 medium.battles_to_repair.relation: >-
   Sample size: with 10 detected campaigns the bootstrap interval of the median battles to repair reaches past the paper's # Repairs (inconclusive). The full run (96 campaigns, reports/paper/) shows it.
-medium.battles_to_repair.environment: >-
-  Sample size: with 10 detected campaigns the bootstrap interval of the median battles to repair reaches past the paper's # Repairs (inconclusive). The full run (96 campaigns, reports/paper/) shows it.
 medium.battles_to_repair.goal: >-
   Sample size: with 10 detected campaigns the bootstrap interval of the median battles to repair reaches past the paper's # Repairs (inconclusive). The full run (96 campaigns, reports/paper/) shows it.
 medium.battles_to_repair.event: >-
   Sample size: with 10 detected campaigns the bootstrap interval of the median battles to repair reaches past the paper's # Repairs (inconclusive). The full run (96 campaigns, reports/paper/) shows it.
-high.beats_baseline.environment: >-
-  Our high-fidelity weather follows SIMULATION.md's Rankine vortex, which guidance flies
-  through: in these 10 campaigns HYDRA and the baseline have identical post-novelty
-  outcomes (target within ROE 97.5 % each, all aircraft survived 100 %), so the paired
-  difference is exactly 0 and HYDRA cannot be better (contradicted). The full run's +0.9
-  points comes from 10 of 1147 battles. SIMULATION.md's storm-cell decision, which lets
-  HF weather stop a strike as the paper's did, is not built yet.
+medium.repair.environment: >-
+  Sample size: in 8 of the 10 detected campaigns the first repair changes only
+  `environment_zone` (a zone placed by the repair search where telemetry showed the
+  aircraft held or thrown off), a Wilson interval of [49-94] % that straddles the 50 % bound
+  (inconclusive). In the other two the detection battle showed only a displaced aircraft
+  (C = 10), which no candidate explained better, so no repair was accepted in it; the zone
+  came a battle later. The full run (96 campaigns, reports/paper/) shows it.
