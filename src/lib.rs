@@ -11,5 +11,6 @@ pub mod novelty;
 pub mod pddl;
 pub mod planner;
 pub mod report;
+pub mod results;
 pub mod rng;
 pub mod sim;

@@ -18,9 +18,10 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use super::expand::Run;
-use super::record::{BattleRow, Status, TimingRow};
 use crate::config::Experiment;
-use crate::report::parquet::{self, ParquetError};
+use crate::results::manifest::{read_manifest, Manifest, ManifestError};
+use crate::results::parquet::{self, ParquetError};
+use crate::results::record::{BattleRow, Status, TimingRow};
 
 /// Version of the results directory layout and run.json.
 pub const RESULTS_SCHEMA_VERSION: u32 = 1;
@@ -191,6 +192,9 @@ pub enum RunError {
     /// Parquet I/O failed.
     #[error(transparent)]
     Parquet(#[from] ParquetError),
+    /// run.json could not be read.
+    #[error(transparent)]
+    Manifest(#[from] ManifestError),
     /// Shards to merge do not add up to the whole matrix.
     #[error("cannot merge: {0}")]
     Merge(String),
@@ -208,27 +212,6 @@ impl RunError {
                 | RunError::Exists { .. }
         )
     }
-}
-
-/// run.json: what produced a results directory.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Manifest {
-    /// Layout version.
-    pub schema_version: u32,
-    /// Experiment name.
-    pub experiment: String,
-    /// SHA-256 of the canonical resolved configuration.
-    pub config_hash: String,
-    /// hydra-exp version.
-    pub tool_version: String,
-    /// Git revision of the source, when known at build time.
-    pub git_revision: Option<String>,
-    /// The experiment seed.
-    pub seed: u64,
-    /// Every run id of the full matrix, in matrix order.
-    pub runs: Vec<String>,
-    /// The resolved configuration.
-    pub config: serde_json::Value,
 }
 
 /// The per-run record file (`OUT/runs/<id>.json`), written when a run finishes.
@@ -380,21 +363,6 @@ pub fn manifest(exp: &Experiment, runs: &[Run]) -> Manifest {
         seed: exp.file.seed,
         runs: runs.iter().map(|r| r.id.0.clone()).collect(),
         config,
-    }
-}
-
-/// Reads OUT/run.json, if any.
-pub fn read_manifest(out: &Path) -> Result<Option<Manifest>, RunError> {
-    let p = out.join("run.json");
-    match std::fs::read(&p) {
-        Ok(b) => serde_json::from_slice(&b)
-            .map(Some)
-            .map_err(|e| RunError::Corrupt {
-                path: p.display().to_string(),
-                problem: e.to_string(),
-            }),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-        Err(e) => Err(io_err(&p)(e)),
     }
 }
 

@@ -281,7 +281,7 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
         } => claims::claims(&dir, known.as_deref(), differences.as_deref(), out, err),
         Command::Report { dir, sensitivity } => {
             // The title is the experiment's name from run.json, when there is one.
-            let title = crate::campaign::run::read_manifest(&dir)
+            let title = crate::results::manifest::read_manifest(&dir)
                 .ok()
                 .flatten()
                 .map_or_else(|| "hydra-exp report".to_string(), |m| m.experiment);

@@ -1,4 +1,4 @@
-//! Domain folder schemas (domains/<name>/): the manifest (domain.yaml), the scenario
+//! Domain folder schemas (`domains/<name>/`): the manifest (domain.yaml), the scenario
 //! (scenario.yaml), the MMO set (mmo.yaml) and the observation mapping (observation.yaml).
 //!
 //! Invariant: these are plain data; every number of the battlefield lives in these files
@@ -51,7 +51,7 @@ impl std::fmt::Display for Cell {
     }
 }
 
-/// domains/<name>/domain.yaml: what the folder holds. Paths are relative to the folder.
+/// `domains/<name>/domain.yaml`: what the folder holds. Paths are relative to the folder.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DomainManifest {

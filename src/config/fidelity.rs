@@ -1,4 +1,4 @@
-//! Fidelity preset schemas (domains/<name>/fidelity/{medium,high}.yaml): every simulator
+//! Fidelity preset schemas (`domains/<name>/fidelity/{medium,high}.yaml`): every simulator
 //! parameter of ../shared/SIMULATION.md §3–4, so that no number is buried in code.
 //!
 //! Invariant: no field has a code default; a preset file states every value, and a missing

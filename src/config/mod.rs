@@ -548,23 +548,23 @@ pub fn hex(bytes: &[u8]) -> String {
 /// The kinds of configuration file `validate` understands.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FileKind {
-    /// experiments/*.yaml
+    /// `experiments/*.yaml`
     Experiment,
-    /// novelties/*.yaml
+    /// `novelties/*.yaml`
     Novelty,
-    /// domains/<name>/domain.yaml
+    /// `domains/<name>/domain.yaml`
     Domain,
-    /// domains/<name>/scenario.yaml
+    /// `domains/<name>/scenario.yaml`
     Scenario,
-    /// domains/<name>/mmo.yaml
+    /// `domains/<name>/mmo.yaml`
     Mmo,
-    /// domains/<name>/observation.yaml
+    /// `domains/<name>/observation.yaml`
     Observation,
-    /// domains/<name>/fidelity/medium.yaml
+    /// `domains/<name>/fidelity/medium.yaml`
     MediumPreset,
-    /// domains/<name>/fidelity/high.yaml
+    /// `domains/<name>/fidelity/high.yaml`
     HighPreset,
-    /// domains/<name>/routes/*.yaml
+    /// `domains/<name>/routes/*.yaml`
     Route,
 }
 

@@ -1,4 +1,4 @@
-//! Novelty file schema (novelties/<variant>.yaml; ../shared/SIMULATION.md §5): class,
+//! Novelty file schema (`novelties/<variant>.yaml`; ../shared/SIMULATION.md §5): class,
 //! variant, onset range, what it changes (`params`, typed per variant) and the strength
 //! distribution (truncated normal).
 //!

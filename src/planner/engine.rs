@@ -2,8 +2,8 @@
 //!
 //! Owns: straight-line numeric programs per operator (every distinct sub-expression of an
 //! operator's conditions and effects computed once, into a register; constant
-//! sub-expressions folded), and the happening functions [`Engine::holds`],
-//! [`Engine::apply`], [`Engine::step_processes`] and [`Engine::fire_events`].
+//! sub-expressions folded), and the happening functions [`Engine::action_holds`],
+//! [`Engine::apply_action`], [`Engine::step_processes`] and [`Engine::fire_events`].
 //!
 //! Invariant: each function returns bit-for-bit the state that the `Grounded` function of
 //! the same name returns (`crate::pddl::ground`), which is what the validator executes.

@@ -17,6 +17,7 @@
 //! Must not know: YAML, simulators, experiments. It uses only `crate::pddl`. See
 //! docs/planner.md for the full statement of the semantics.
 
+mod driver;
 pub mod engine;
 pub mod heuristic;
 pub mod parallel;
@@ -303,7 +304,7 @@ impl Planner {
     pub fn plan(&self, opts: &PlanOptions) -> Result<SearchResult, PlanError> {
         validate_options(opts)?;
         let mut h = heuristic::build(opts.heuristic, &self.grounded, opts);
-        search::run(&self.grounded, opts, h.as_mut())
+        driver::run(&self.grounded, opts, h.as_mut())
     }
 
     /// Search for a plan with a domain-supplied heuristic (used by GBFS, A*, weighted A*;
@@ -314,7 +315,7 @@ impl Planner {
         h: &mut dyn Heuristic,
     ) -> Result<SearchResult, PlanError> {
         validate_options(opts)?;
-        search::run(&self.grounded, opts, h)
+        driver::run(&self.grounded, opts, h)
     }
 }
 

@@ -15,7 +15,7 @@
 
 use super::heuristic::Heuristic;
 use super::space::{Batch, Inherit, Quiet, Space, Store, Successor, Successors, QUIET_WORDS, WAIT};
-use super::{make_plan, Happening, Limit, Outcome, PlanError, PlanOptions, SearchResult, Stats};
+use super::{make_plan, Happening, Limit, Outcome, PlanOptions, SearchResult, Stats};
 use crate::pddl::ground::{Grounded, State};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, VecDeque};
@@ -53,7 +53,7 @@ impl SearchKind {
         }
     }
 
-    fn uses_heuristic(self) -> bool {
+    pub(super) fn uses_heuristic(self) -> bool {
         !matches!(self, SearchKind::Bfs | SearchKind::Dfs)
     }
 }
@@ -301,12 +301,9 @@ impl Search<'_, '_> {
     }
 }
 
-/// Run the search selected by `opts` with heuristic `h` (unused by BFS and DFS).
-pub fn run(
-    g: &Grounded,
-    opts: &PlanOptions,
-    h: &mut dyn Heuristic,
-) -> Result<SearchResult, PlanError> {
+/// A search over `g` with `opts`, nothing stored yet (the first stage of a search; the
+/// planner's driver picks the algorithm).
+pub(super) fn start<'a, 'g>(g: &'g Grounded, opts: &'a PlanOptions) -> Search<'a, 'g> {
     let space = Space::new(g, opts.delta, opts.max_cascade_rounds, opts.horizon);
     let store = Store::new(g, opts.epsilon, space.timed_key());
     let per_state = store.bytes_per_state() + NODE_BYTES + ENTRY_BYTES;
@@ -327,45 +324,42 @@ pub fn run(
     if opts.prune_commuting && opts.search == SearchKind::Bfs && s.space.prune_commuting() {
         s.quiet_words = g.actions.len().div_ceil(64);
     }
-    let outcome = match s.space.initial() {
-        None => Outcome::Unsolvable,
-        Some(init) => {
-            let (id, _) = s.store.insert(&init, 0);
-            s.nodes.push(Node {
-                parent: u32::MAX,
-                action: WAIT,
-                g: 0,
-            });
-            if opts.search.uses_heuristic() {
-                best_first(&mut s, g, h, id, &init)
-            } else if g.goal_holds(&init) {
-                Ok(id)
-            } else if opts.search == SearchKind::Bfs && opts.threads > 1 {
-                super::parallel::bfs(&mut s, g, id, opts.threads)
-            } else if opts.search == SearchKind::Bfs {
-                blind(&mut s, g, id, false)
-            } else {
-                blind(&mut s, g, id, true)
-            }
-            .map_or_else(
-                |stop| match stop {
-                    Some(l) => Outcome::LimitReached(l),
-                    None => Outcome::Unsolvable,
-                },
-                |goal| {
-                    let path = s.path(goal);
-                    Outcome::Solved(make_plan(g, path, opts.delta, s.store.k(goal)))
-                },
-            )
+    s
+}
+
+/// Stores the initial state `init` as the root; its id.
+pub(super) fn root(s: &mut Search<'_, '_>, init: &State) -> u32 {
+    let (id, _) = s.store.insert(init, 0);
+    s.nodes.push(Node {
+        parent: u32::MAX,
+        action: WAIT,
+        g: 0,
+    });
+    id
+}
+
+/// The result of a search that ended with `found`: `None` when there was no initial state,
+/// else the goal's id or why it stopped (a limit, or `None`: the space was exhausted).
+pub(super) fn finish(
+    mut s: Search<'_, '_>,
+    g: &Grounded,
+    found: Option<Result<u32, Option<Limit>>>,
+) -> SearchResult {
+    let outcome = match found {
+        None | Some(Err(None)) => Outcome::Unsolvable,
+        Some(Err(Some(l))) => Outcome::LimitReached(l),
+        Some(Ok(goal)) => {
+            let path = s.path(goal);
+            Outcome::Solved(make_plan(g, path, s.opts.delta, s.store.k(goal)))
         }
     };
     s.stats.stored = s.store.len() as u64;
     s.stats.memory_bytes = s.memory(0);
     s.stats.search_time = s.start.elapsed();
-    Ok(SearchResult {
+    SearchResult {
         outcome,
         stats: s.stats,
-    })
+    }
 }
 
 /// The successors of stored state `of`, generated ([`generate`]) but not yet counted or
@@ -593,7 +587,12 @@ const LOOKAHEAD_BYTES: usize = 32 << 20;
 /// those of generating and inserting one state at a time. DFS cannot look ahead: its next
 /// state is a successor not yet inserted. Generating ahead starts once the store holds
 /// [`LOOKAHEAD_BYTES`] (which changes nothing but speed).
-fn blind(s: &mut Search<'_, '_>, g: &Grounded, init: u32, dfs: bool) -> Result<u32, Option<Limit>> {
+pub(super) fn blind(
+    s: &mut Search<'_, '_>,
+    g: &Grounded,
+    init: u32,
+    dfs: bool,
+) -> Result<u32, Option<Limit>> {
     let mut queue: VecDeque<u32> = VecDeque::from([init]);
     let mut succ = Vec::new();
     // Invariant: `ahead[j]` holds the successors of `queue[j]`.
@@ -671,7 +670,7 @@ fn blind(s: &mut Search<'_, '_>, g: &Grounded, init: u32, dfs: bool) -> Result<u
 }
 
 /// GBFS, A* or weighted A*.
-fn best_first(
+pub(super) fn best_first(
     s: &mut Search<'_, '_>,
     g: &Grounded,
     h: &mut dyn Heuristic,

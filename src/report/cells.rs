@@ -11,9 +11,9 @@
 
 use std::collections::BTreeMap;
 
-use crate::campaign::record::BattleRow;
 use crate::metrics::bootstrap::Resamples;
 use crate::metrics::{paper_rows_aligned, BattleRecord, Campaign, Measure, PaperRows, Rate};
+use crate::results::record::BattleRow;
 
 /// One agent's campaigns in a cell: trial → battles in order.
 pub type Trials = BTreeMap<u32, Vec<BattleRow>>;
@@ -487,7 +487,7 @@ impl Column<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::campaign::record::Status;
+    use crate::results::record::Status;
 
     fn campaign(agent: &str, trial: u32, target_post: bool) -> Vec<BattleRow> {
         (0..4)

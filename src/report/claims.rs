@@ -388,8 +388,8 @@ pub fn evaluate(columns: &Columns) -> Vec<Claim> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::campaign::record::BattleRow;
     use crate::report::cells::cells;
+    use crate::results::record::BattleRow;
     use std::collections::BTreeMap;
 
     fn est(lo: f64, hi: f64) -> Estimate {

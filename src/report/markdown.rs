@@ -19,11 +19,11 @@ use std::path::Path;
 use super::agreement::{self, Agreement};
 use super::cells::{cells, Column, Columns, Estimate};
 use super::claims::{self, Verdict};
-use super::parquet::{self, ParquetError};
 use super::plots::{self, Panel, Series};
 use super::published::{self, Measure, COLUMNS};
-use crate::campaign::record::BattleRow;
 use crate::metrics::{sail_on, BattleRecord, Campaign, Rate};
+use crate::results::parquet::{self, ParquetError};
+use crate::results::record::BattleRow;
 
 /// What the report says about how the results were made (from run.json).
 #[derive(Debug, Clone, Default)]
@@ -63,7 +63,7 @@ pub struct NoveltySetup {
 impl Context {
     /// The context of a results directory: its run.json, or seed 0 and no setup.
     pub fn of_dir(dir: &Path) -> Self {
-        let m = match crate::campaign::run::read_manifest(dir) {
+        let m = match crate::results::manifest::read_manifest(dir) {
             Ok(Some(m)) => m,
             Ok(None) => {
                 return Context {

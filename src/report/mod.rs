@@ -4,6 +4,5 @@ pub mod agreement;
 pub mod cells;
 pub mod claims;
 pub mod markdown;
-pub mod parquet;
 pub mod plots;
 pub mod published;

@@ -11,8 +11,8 @@
 
 use std::path::PathBuf;
 
-use hydra_exp::campaign::record::BattleRow;
-use hydra_exp::report::parquet;
+use hydra_exp::results::parquet;
+use hydra_exp::results::record::BattleRow;
 
 const ONSET: u32 = 5;
 const TRIALS: u32 = 6;

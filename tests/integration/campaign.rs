@@ -6,12 +6,12 @@
 use std::path::{Path, PathBuf};
 
 use hydra_exp::campaign::expand::{expand, Run};
-use hydra_exp::campaign::record::{BattleRow, Status, TimingRow};
 use hydra_exp::campaign::run::{
     merge, run_experiment, run_states, CampaignExecutor, CampaignFailure, CampaignOutput, RunError,
     RunOptions, Shard,
 };
 use hydra_exp::config::{self, Experiment};
+use hydra_exp::results::record::{BattleRow, Status, TimingRow};
 
 /// Flags novelty at t_N, fails the run whose trial is 3 when asked to.
 struct Stand {
@@ -183,8 +183,8 @@ fn a_failed_trial_is_recorded_and_the_campaign_goes_on() {
     let failing = runs.iter().filter(|r| r.trial == 3).count();
     assert_eq!(summary.failed, failing);
     assert_eq!(summary.ran, runs.len());
-    let df = hydra_exp::report::parquet::read(&d.join("battles.parquet")).expect("read");
-    let rows = hydra_exp::report::parquet::battles_from_frame(&df, "battles").expect("rows");
+    let df = hydra_exp::results::parquet::read(&d.join("battles.parquet")).expect("read");
+    let rows = hydra_exp::results::parquet::battles_from_frame(&df, "battles").expect("rows");
     let failed: Vec<&BattleRow> = rows.iter().filter(|r| r.status == Status::Failed).collect();
     assert_eq!(failed.len(), failing);
     assert!(failed

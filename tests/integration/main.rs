@@ -1,6 +1,7 @@
 //! The one integration-test binary (see ../shared/STYLE.md: the suite links once).
 
 mod agent_classes;
+mod architecture;
 mod campaign;
 mod claims_cli;
 mod config;

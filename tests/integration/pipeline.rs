@@ -4,8 +4,8 @@
 
 use std::path::PathBuf;
 
-use hydra_exp::campaign::record::BattleRow;
-use hydra_exp::report::parquet;
+use hydra_exp::results::parquet;
+use hydra_exp::results::record::BattleRow;
 
 /// Runs the command line in-process: (exit code, stdout, stderr).
 pub(crate) fn hydra(args: &[&str]) -> (i32, String, String) {
@@ -233,7 +233,7 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
     let _ = std::fs::remove_dir_all(&kept);
     assert!(all
         .iter()
-        .all(|r| r.status == hydra_exp::campaign::record::Status::Ok));
+        .all(|r| r.status == hydra_exp::results::record::Status::Ok));
     // Pre-novelty battles in MF are consistent by construction: no false positive.
     assert!(all
         .iter()
@@ -521,7 +521,7 @@ fn planner_limits_become_recorded_outcomes() {
     let all = rows(&nodes);
     assert_eq!(all.len(), 80);
     assert!(all.iter().all(|r| {
-        r.status == hydra_exp::campaign::record::Status::Ok
+        r.status == hydra_exp::results::record::Status::Ok
             && r.aborted
             && r.abort_reason.as_deref() == Some("no_plan")
             && !r.target_destroyed
@@ -543,7 +543,7 @@ fn planner_limits_become_recorded_outcomes() {
     let all = rows(&clock);
     assert_eq!(all.len(), 4, "one failed battle per run");
     assert!(all.iter().all(|r| {
-        r.status == hydra_exp::campaign::record::Status::Failed
+        r.status == hydra_exp::results::record::Status::Failed
             && r.error
                 .as_deref()
                 .is_some_and(|e| e.contains("wall-clock limit"))

@@ -10,7 +10,7 @@ use std::path::Path;
 
 use polars::prelude::*;
 
-use crate::campaign::record::{BattleRow, Status, TimingRow};
+use crate::results::record::{BattleRow, Status, TimingRow};
 
 /// Version of the battles.parquet schema; bump when a column changes.
 pub const BATTLES_SCHEMA_VERSION: u32 = 1;

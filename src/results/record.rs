@@ -97,45 +97,6 @@ pub struct BattleRow {
 }
 
 impl BattleRow {
-    /// A row for `battle` of `run` with the run's identity filled in (ids, matrix cell,
-    /// sampled novelty, whether it is active) and an empty outcome: nothing detected,
-    /// destroyed or aborted, status `ok`. Callers set the outcome they observed.
-    pub fn for_run(experiment: &str, run: &super::expand::Run, battle: u32) -> Self {
-        BattleRow {
-            run_id: run.id.0.clone(),
-            experiment: experiment.to_string(),
-            fidelity: run.fidelity.name().into(),
-            agent: run.agent.name().into(),
-            novelty: run.novelty.clone(),
-            novelty_class: run.class.clone(),
-            novelty_strength: run.sampled.as_ref().map(|s| s.strength),
-            novelty_applied: run.sampled.as_ref().map(|s| s.applied),
-            t_n: run.sampled.as_ref().map(|s| s.t_n),
-            trial: run.trial,
-            battle,
-            seed: run.trial_seed,
-            novelty_active: run.sampled.as_ref().is_some_and(|s| battle >= s.t_n),
-            detected: false,
-            inconsistency: None,
-            repaired: false,
-            repair_mmos: None,
-            repair_candidates: 0,
-            repairs_revisited: 0,
-            inconsistency_after_repair: None,
-            target_destroyed: false,
-            aircraft_survived: false,
-            no_fire_entity_destroyed: false,
-            protected_destroyed: 0,
-            target_destroyed_roe: false,
-            aborted: false,
-            abort_reason: None,
-            plan_length: 0,
-            nodes_expanded: 0,
-            status: Status::Ok,
-            error: None,
-        }
-    }
-
     /// A row for tests: battle `battle` of `agent`'s trial `trial` of the high-fidelity
     /// `sam_range` (agent) column, t_N = 2, seed 1, an empty outcome as [`Self::for_run`]'s.
     #[cfg(test)]
