@@ -709,6 +709,19 @@ mod hf_battles {
         moves: &str,
         novelty: &dyn Fn(u32) -> Option<NoveltyInstance>,
     ) -> Vec<HfRun> {
+        hf_battles_with(s, test, n, novelty, &|survey| {
+            ScriptedPlan::strike(survey, moves, "TGT", "A1", 1)
+                .unwrap_or_else(|e| panic!("plan: {e}"))
+        })
+    }
+
+    fn hf_battles_with(
+        s: &Setup,
+        test: u64,
+        n: u32,
+        novelty: &dyn Fn(u32) -> Option<NoveltyInstance>,
+        make_plan: &dyn Fn(&Survey) -> ScriptedPlan,
+    ) -> Vec<HfRun> {
         let mut sim = HighSim::new(high());
         let cell_m = s.scenario.cell_km * 1000.0;
         (0..n)
@@ -721,8 +734,7 @@ mod hf_battles {
                 };
                 let inst = novelty(trial);
                 let survey = sim.reset(key, &s.scenario, inst.as_ref());
-                let plan = ScriptedPlan::strike(&survey, moves, "TGT", "A1", 1)
-                    .unwrap_or_else(|e| panic!("plan: {e}"));
+                let plan = make_plan(&survey);
                 let terminal = {
                     let mut view = AgentView::new(&mut sim);
                     run_scripted_high(&mut view, &survey, &plan, cell_m, &mut |_| {})
@@ -946,6 +958,59 @@ mod hf_battles {
         assert!(a_aborted == 0.0, "avoiding abort {a_aborted}");
         assert!(a_target >= 0.95, "avoiding target {a_target}");
         assert_hf_nominal(&s, 11, 500);
+    }
+
+    /// Not a §7 calibration: each aircraft flies the releases the plan gives it. A target
+    /// hardened to HP 3 with A1 planned for two releases and A2 for one is destroyed; the
+    /// same three releases all given to A1 (two missiles) cannot be (its third attempt times
+    /// out as `FireFailed`), which is how the executor used to fly every plan.
+    #[test]
+    fn hf_releases_are_flown_per_aircraft() {
+        let s = setup();
+        let hard = |t: u32| Some(s.novelty(SEED + 12, t, "target_hardening", 2.0, &|_| {}));
+        let plan = |shooters: [&'static str; 3]| {
+            let p2 = s.route("P2");
+            move |survey: &Survey| {
+                let mut plan = ScriptedPlan::strike(survey, &p2, "TGT", "A1", 1)
+                    .unwrap_or_else(|e| panic!("plan: {e}"));
+                let target = plan.shots[0].target;
+                plan.shots = shooters
+                    .iter()
+                    .map(|id| hydra_exp::sim::medium::route::Shot {
+                        shooter: survey
+                            .aircraft
+                            .iter()
+                            .find(|a| a.id == *id)
+                            .map(|a| a.aircraft)
+                            .unwrap_or_else(|| panic!("{id}")),
+                        target,
+                    })
+                    .collect();
+                plan
+            }
+        };
+        let split = hf_battles_with(&s, 12, 100, &hard, &plan(["A1", "A1", "A2"]));
+        let one = hf_battles_with(&s, 12, 100, &hard, &plan(["A1", "A1", "A1"]));
+        let target = |runs: &[HfRun]| frac(runs, |r| r.outcome.target_destroyed);
+        let fire_failed = |runs: &[HfRun]| {
+            frac(runs, |r| {
+                r.terminal
+                    .aircraft
+                    .iter()
+                    .any(|a| a.abort == Some(ReportedAbort::FireFailed))
+            })
+        };
+        eprintln!(
+            "HF hardening +2, 3 releases: A1 A1 A2 target {:.0} % (fire failed {:.0} %); A1 ×3 target {:.0} % (fire failed {:.0} %)",
+            100.0 * target(&split),
+            100.0 * fire_failed(&split),
+            100.0 * target(&one),
+            100.0 * fire_failed(&one)
+        );
+        assert!(target(&split) >= 0.85, "{}", target(&split));
+        assert!(fire_failed(&split) <= 0.05, "{}", fire_failed(&split));
+        assert_eq!(target(&one), 0.0);
+        assert!(fire_failed(&one) >= 0.95);
     }
 
     /// Not a §7 calibration: the HF novelties without a calibration row act at all and

@@ -38,25 +38,30 @@ pub fn run_scripted_high<S: Simulator<Command = FlightCommand>>(
     on_observation: &mut dyn FnMut(&Observation),
 ) -> TerminalObservation {
     let wps = waypoints(plan, survey, cell_m);
-    let shooter = plan.shots.first().map(|s| s.shooter);
     let target = plan.shots.first().map(|s| s.target);
-    let shots = plan.shots.len() as u32;
+    // Each aircraft releases the plan's shots designated to it (a plan whose releases need
+    // both aircraft flies as two release tasks, not one that outlasts the shooter's
+    // missiles).
+    let planned = |a: AircraftId| plan.shots.iter().filter(|s| s.shooter == a).count() as u32;
+    let mut remaining: Vec<(AircraftId, u32)> = survey
+        .aircraft
+        .iter()
+        .map(|a| (a.aircraft, planned(a.aircraft)))
+        .collect();
     let mut first: Vec<FlightCommand> = survey
         .aircraft
         .iter()
-        .map(|a| FlightCommand::Mission {
-            aircraft: a.aircraft,
-            waypoints: wps.clone(),
-            target: if Some(a.aircraft) == shooter {
-                target
-            } else {
-                None
-            },
-            shots,
+        .map(|a| {
+            let shots = planned(a.aircraft);
+            FlightCommand::Mission {
+                aircraft: a.aircraft,
+                waypoints: wps.clone(),
+                target: if shots > 0 { target } else { None },
+                shots,
+            }
         })
         .collect();
-    let mut released = 0u32;
-    let mut handed = false;
+    let mut handed: Vec<AircraftId> = Vec::new();
     let mut obs = view.observe();
     loop {
         on_observation(&obs);
@@ -67,22 +72,34 @@ pub fn run_scripted_high<S: Simulator<Command = FlightCommand>>(
         let mut cmds = std::mem::take(&mut first);
         for e in &s.events {
             match *e {
-                Event::WeaponReleased { .. } => released += 1,
+                Event::WeaponReleased { aircraft, .. } => {
+                    if let Some(r) = remaining.iter_mut().find(|r| r.0 == aircraft) {
+                        r.1 = r.1.saturating_sub(1);
+                    }
+                }
                 // A shooter lost or turned back by weather before its releases: the
-                // wingman takes the shots (SIMULATION.md §3.2, §4).
+                // wingman takes its shots on top of its own (SIMULATION.md §3.2, §4).
                 Event::AircraftLost { aircraft, .. } | Event::WeatherAbort { aircraft }
-                    if Some(aircraft) == shooter && !handed && released < shots =>
+                    if !handed.contains(&aircraft) =>
                 {
-                    handed = true;
-                    if let (Some(t), Some(w)) = (
-                        target,
-                        survey.aircraft.iter().find(|a| a.aircraft != aircraft),
-                    ) {
+                    handed.push(aircraft);
+                    let left = remaining
+                        .iter()
+                        .find(|r| r.0 == aircraft)
+                        .map_or(0, |r| r.1);
+                    let wingman = remaining
+                        .iter_mut()
+                        .find(|r| r.0 != aircraft && !handed.contains(&r.0));
+                    if let (true, Some(t), Some(w)) = (left > 0, target, wingman) {
+                        w.1 += left;
                         cmds.push(FlightCommand::TakeShot {
-                            aircraft: AircraftId(w.aircraft.0),
+                            aircraft: w.0,
                             target: t,
-                            shots: shots - released,
+                            shots: w.1,
                         });
+                    }
+                    if let Some(r) = remaining.iter_mut().find(|r| r.0 == aircraft) {
+                        r.1 = 0;
                     }
                 }
                 _ => {}
