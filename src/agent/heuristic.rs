@@ -13,6 +13,20 @@
 
 use crate::pddl::ground::{AtomId, FluentId, Grounded, State};
 use crate::planner::heuristic::Heuristic;
+use crate::planner::{PlanError, PlanOptions, Planner, SearchResult};
+
+/// Why a problem cannot take the domain heuristic.
+pub const NOT_BOUND: &str = "the problem lacks the military domain's fluents (x, y, weapon_range of each aircraft; ex, ey of each goal target; home_x, home_y, grid_width, grid_height)";
+
+/// Plans `planner`'s problem with the domain heuristic bound to it (as the agent and
+/// `hydra-exp plan --heuristic domain` both do); `None` when it does not bind ([`NOT_BOUND`]).
+pub fn plan_with_domain_heuristic(
+    planner: &Planner,
+    opts: &PlanOptions,
+) -> Option<Result<SearchResult, PlanError>> {
+    let mut h = MilitaryHeuristic::from_grounded(planner.grounded())?;
+    Some(planner.plan_with(opts, &mut h))
+}
 
 #[derive(Debug, PartialEq)]
 struct Plane {

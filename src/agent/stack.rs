@@ -7,7 +7,7 @@
 //! its learned location threshold; limits are node and candidate counts, never seconds;
 //! it sees the survey and observations only — the caller runs the simulator.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::time::Instant;
 
 use crate::config::domain::{Cell, Mmo};
@@ -22,7 +22,7 @@ use crate::sim::observation::{
 };
 
 use super::expect;
-use super::heuristic::MilitaryHeuristic;
+use super::heuristic::{plan_with_domain_heuristic, NOT_BOUND};
 use super::inconsistency::{
     observed_hp, terminal_score, Breakdown, LocationThreshold, TerminalSummary,
 };
@@ -84,7 +84,7 @@ pub struct Watch {
     /// Per aircraft, the fresh grid telemetry (tick, cell) of grid (MF) battles.
     tracks: BTreeMap<u32, Vec<(u32, Cell)>>,
     /// Aircraft whose weather abort was announced and whose position is still to come.
-    abort_pending: BTreeMap<u32, ()>,
+    abort_pending: BTreeSet<u32>,
     /// The cells of weather aborts, in the order they were seen: the first fresh
     /// telemetry of the aircraft at or after the announcing step (HF: a 1 Hz frame).
     weather_aborts: Vec<Cell>,
@@ -100,13 +100,13 @@ impl Watch {
                         *self.releases.entry(target.0).or_default() += 1.0;
                     }
                     Event::WeatherAbort { aircraft } => {
-                        self.abort_pending.insert(aircraft.0, ());
+                        self.abort_pending.insert(aircraft.0);
                     }
                     _ => {}
                 }
             }
             for a in &s.aircraft {
-                if !a.stale && self.abort_pending.remove(&a.aircraft.0).is_some() {
+                if !a.stale && self.abort_pending.remove(&a.aircraft.0) {
                     self.weather_aborts.push(a.cell);
                 }
                 // Only aircraft in the air: a wreck repeats its loss cell. The scan below
@@ -328,13 +328,9 @@ impl Agent {
         // heuristic, which every problem the model writes binds (a problem it cannot bind
         // is an error, not a silent fall-back to another heuristic).
         let result = if self.planner.heuristic == Heuristic::Domain {
-            let mut h = MilitaryHeuristic::from_grounded(planner.grounded()).ok_or_else(|| {
-                StackError::Problem(
-                    "planner.heuristic `domain`: the problem lacks the military domain's fluents"
-                        .to_string(),
-                )
-            })?;
-            planner.plan_with(&opts, &mut h)
+            plan_with_domain_heuristic(&planner, &opts).ok_or_else(|| {
+                StackError::Problem(format!("planner.heuristic `domain`: {NOT_BOUND}"))
+            })?
         } else {
             planner.plan(&opts)
         }
@@ -502,7 +498,13 @@ impl Agent {
         // Evidence of a zone the model lacks, read from the observation only; each cell
         // becomes a candidate placement inside the search (Algorithm 1), scored by the same
         // inconsistency as every other candidate. Nothing is placed outside the search.
-        let evidence = self.zone_evidence(plan, observed, &exp, watch);
+        let evidence = self.zone_evidence(
+            plan,
+            observed,
+            &exp,
+            watch,
+            breakdown.aircraft_location > 0.0,
+        );
         let mut aspects = repair::placements(&self.mmos, base, ZoneKind::Environment, &evidence);
         aspects.extend(repair::aspects(&self.mmos, base));
         let limits = RepairLimits {
@@ -516,11 +518,7 @@ impl Agent {
         let confirmed = self.obstructions.clone();
         let mut grounding: Option<(Model, Grounded)> = None;
         let mut evaluate = |c: &Model| {
-            let keeps = confirmed.iter().all(|cell| {
-                c.zones.iter().any(|z| {
-                    z.active() && z.kind == ZoneKind::Environment && repair::covers(z, *cell)
-                })
-            });
+            let keeps = confirmed.iter().all(|cell| environment_covers(c, *cell));
             if !keeps {
                 return None;
             }
@@ -533,10 +531,7 @@ impl Agent {
                 .push((self.model.clone(), self.obstructions.clone()));
             // The evidence cells the accepted model's zones cover join the memory.
             for (c, _) in &evidence {
-                let covered = r.model.zones.iter().any(|z| {
-                    z.active() && z.kind == ZoneKind::Environment && repair::covers(z, *c)
-                });
-                if covered && !self.obstructions.contains(c) {
+                if environment_covers(&r.model, *c) && !self.obstructions.contains(c) {
                     self.obstructions.push(*c);
                 }
             }
@@ -564,10 +559,10 @@ impl Agent {
         observed: &TerminalSummary,
         expected: &TerminalSummary,
         watch: &Watch,
+        movement_fault: bool,
     ) -> Vec<(Cell, f64)> {
         let m = &plan.model;
-        let env = |z: &&super::model::Zone| z.active() && z.kind == ZoneKind::Environment;
-        let covered = |c: Cell| m.zones.iter().filter(env).any(|z| repair::covers(z, c));
+        let covered = |c: Cell| environment_covers(m, c);
         let aborts: Vec<Cell> = watch
             .weather_abort_cells()
             .into_iter()
@@ -594,14 +589,11 @@ impl Agent {
                 .route_cells(m)
                 .and_then(|route| watch.route_obstruction(m.home, &route, bar)),
         );
-        let location = terminal_score(
-            observed,
-            expected,
-            &self.inconsistency.weights,
-            self.tau.tau(),
-        )
-        .aircraft_location;
-        if location > 0.0 && !m.zones.iter().any(|z| env(&z)) {
+        let has_zone = m
+            .zones
+            .iter()
+            .any(|z| z.active() && z.kind == ZoneKind::Environment);
+        if movement_fault && !has_zone {
             cells.extend(most_displaced(observed, expected));
         }
         for c in cells {
@@ -688,6 +680,13 @@ fn keep_repairs(standing: &Model, repaired: &Model) -> Model {
     m
 }
 
+/// Whether an active environment zone of `m` covers `c`.
+fn environment_covers(m: &Model, c: Cell) -> bool {
+    m.zones
+        .iter()
+        .any(|z| z.active() && z.kind == ZoneKind::Environment && repair::covers(z, c))
+}
+
 fn most_displaced(obs: &TerminalSummary, exp: &TerminalSummary) -> Option<Cell> {
     obs.aircraft
         .iter()
@@ -723,9 +722,6 @@ mod tests {
         (a, m)
     }
 
-    /// Candidates re-simulated on one grounding with rewritten initial values expect exactly
-    /// what a fresh grounding of each candidate expects, and a candidate of another
-    /// structure (a no-fire entity) is re-grounded.
     /// A battle whose aircraft turned back in weather at one cell: the repair search, and
     /// nothing before it, places the zone. With a budget of no candidate the model stays as
     /// it was although the evidence is there; with the experiment's budget the accepted
@@ -814,6 +810,9 @@ mod tests {
         }
     }
 
+    /// Candidates re-simulated on one grounding with rewritten initial values expect exactly
+    /// what a fresh grounding of each candidate expects, and a candidate of another
+    /// structure (a no-fire entity) is re-grounded.
     #[test]
     fn cached_expectations_equal_fresh_ones() {
         let (agent, m) = agent_and_model();

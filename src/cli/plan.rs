@@ -159,13 +159,11 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
         ..PlanOptions::default()
     };
     let planned = if domain_heuristic {
-        match crate::agent::heuristic::MilitaryHeuristic::from_grounded(planner.grounded()) {
-            Some(mut h) => planner.plan_with(&opts, &mut h),
+        use crate::agent::heuristic::{plan_with_domain_heuristic, NOT_BOUND};
+        match plan_with_domain_heuristic(&planner, &opts) {
+            Some(r) => r,
             None => {
-                let _ = writeln!(
-                    err,
-                    "--heuristic domain: the problem lacks the military domain's fluents (x, y, weapon_range of each aircraft; ex, ey of each goal target; home_x, home_y, grid_width, grid_height)"
-                );
+                let _ = writeln!(err, "--heuristic domain: {NOT_BOUND}");
                 return super::EXIT_BAD_INPUT;
             }
         }
