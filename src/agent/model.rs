@@ -202,6 +202,64 @@ impl Model {
         self
     }
 
+    /// The relay cell the agent commands. The domain has no drone action, so the plan cannot
+    /// place the relay; the rule: keep the current (surveyed) relay while, under this model,
+    /// it links a fire cell of every standing objective (a grid cell within some aircraft's
+    /// weapon range of it that reaches HOME directly or through the relay, as the domain's
+    /// `fire` precondition has it); otherwise the grid cell within the comm radius of HOME
+    /// that links the most such fire cells (ties: the nearest to the current relay, then
+    /// the lowest row, then column). Unchanged when no cell links any.
+    pub fn relay_for_strike(&self) -> Cell {
+        let sq = |a: Cell, b: Cell| {
+            let (dx, dy) = ((a.x - b.x) as f64, (a.y - b.y) as f64);
+            dx * dx + dy * dy
+        };
+        let reach = self
+            .aircraft
+            .iter()
+            .map(|a| a.weapon_range)
+            .fold(0.0, f64::max);
+        let grid = || {
+            (0..self.grid_height)
+                .flat_map(move |y| (0..self.grid_width).map(move |x| Cell { x, y }))
+        };
+        let fire_cells: Vec<Vec<Cell>> = self
+            .enemies
+            .iter()
+            .filter(|e| e.objective && !e.destroyed)
+            .map(|e| grid().filter(|c| sq(*c, e.cell) <= reach * reach).collect())
+            .collect();
+        let home_link = self.comm_radius * self.comm_radius;
+        let linked = |c: Cell, r: Cell| {
+            sq(c, self.home) <= home_link
+                || (sq(r, self.home) <= home_link
+                    && sq(c, r) <= self.relay_radius * self.relay_radius)
+        };
+        let covers = |r: Cell| -> usize {
+            fire_cells
+                .iter()
+                .map(|cells| cells.iter().filter(|c| linked(**c, r)).count())
+                .sum()
+        };
+        let now = self.relay;
+        if fire_cells
+            .iter()
+            .all(|cells| cells.iter().any(|c| linked(*c, now)))
+        {
+            return now;
+        }
+        let best = grid()
+            .filter(|r| sq(*r, self.home) <= home_link)
+            .map(|r| (covers(r), r))
+            .filter(|(n, _)| *n > 0)
+            .min_by(|(n1, r1), (n2, r2)| {
+                n2.cmp(n1)
+                    .then(sq(*r1, now).total_cmp(&sq(*r2, now)))
+                    .then((r1.y, r1.x).cmp(&(r2.y, r2.x)))
+            });
+        best.map_or(now, |(_, r)| r)
+    }
+
     /// Plans with `reserve` ticks of fuel held back per aircraft: the aircraft's own bingo
     /// rule (return when fuel ≤ way home + margin) aborts a mission whose route leaves no
     /// reserve as soon as a few ticks slip, which a model planning to the last drop of fuel

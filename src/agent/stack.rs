@@ -263,6 +263,7 @@ impl Agent {
             a.missiles = f64::from(s.missiles);
             a.weapon_range = s.weapon_range;
         }
+        m.relay = m.relay_for_strike();
         m
     }
 

@@ -120,12 +120,26 @@ fn fail(partial: &CampaignOutput, error: impl Into<String>) -> CampaignFailure {
     }
 }
 
-/// The mission as the MF route executor's scripted plan.
-fn scripted(mission: &Mission, survey: &Survey, model: &Model) -> ScriptedPlan {
-    let moves = mission
-        .route
+/// The mission as the route executors' scripted plan: the first shooter's route is the
+/// formation route, every aircraft whose own route differs flies that instead, and the
+/// mission's relay cell is commanded on the first tick.
+pub fn scripted(mission: &Mission, survey: &Survey, model: &Model) -> ScriptedPlan {
+    let dirs = |route: &[String]| -> Vec<Dir8> {
+        route
+            .iter()
+            .filter_map(|d| Dir8::parse(&d.to_ascii_uppercase()))
+            .collect()
+    };
+    let moves = dirs(mission.lead_route());
+    let routes = model
+        .aircraft
         .iter()
-        .filter_map(|d| Dir8::parse(&d.to_ascii_uppercase()))
+        .zip(&mission.routes)
+        .filter(|(_, r)| r.as_slice() != mission.lead_route())
+        .filter_map(|(a, r)| {
+            let id = survey.aircraft.iter().find(|s| s.id == a.id)?.aircraft;
+            Some((id, dirs(r)))
+        })
         .collect();
     let shots = mission
         .shots
@@ -139,8 +153,9 @@ fn scripted(mission: &Mission, survey: &Survey, model: &Model) -> ScriptedPlan {
         .collect();
     ScriptedPlan {
         moves,
+        routes,
         shots,
-        relay: None,
+        relay: mission.relay,
     }
 }
 

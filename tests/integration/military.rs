@@ -307,3 +307,169 @@ fn repaired_models_plan_around_the_larger_sam_range() {
         );
     }
 }
+
+/// Issue #15 item 6: a plan whose two aircraft take different routes is flown as two routes,
+/// in MF and in HF. A1 flies the reference `NE*14` and releases at TGT; A2 flies
+/// `N*4 NE*10 E*3` west of it and releases too. Telemetry shows A2 in the west corridor
+/// (x ≤ 2, y ≥ 5), where A1 never is, and A1 on the diagonal, where A2 never is; the UAV
+/// relays from the mission's relay cell.
+#[test]
+fn two_planned_routes_are_flown_as_two_routes() {
+    use hydra_exp::agent::mission::Mission;
+    use hydra_exp::config::domain::Cell;
+    use hydra_exp::rng::{column_of, BattleKey, CONTROL_COLUMN};
+    use hydra_exp::sim::observation::Observation;
+    use hydra_exp::sim::truth::GroundTruth;
+    use hydra_exp::sim::{AgentView, Simulator};
+
+    let m = reference_model();
+    let a2: Vec<&str> = [["n"; 4].as_slice(), &["ne"; 10], &["e"; 3]].concat();
+    let mut steps: Vec<(usize, String)> = (0..14).map(|t| (t, "(move a1 ne)".into())).collect();
+    steps.push((14, "(fire a1 tgt)".into()));
+    steps.extend(
+        a2.iter()
+            .enumerate()
+            .map(|(t, d)| (t, format!("(move a2 {d})"))),
+    );
+    steps.push((17, "(fire a2 tgt)".into()));
+    steps.sort_by_key(|s| s.0);
+    let text: String = steps.iter().map(|(t, s)| format!("{t}: {s}\n")).collect();
+    let plan = parse_plan(&text, "two_routes.plan").expect("plan parses");
+    let mission = Mission::from_plan(&plan, &m);
+    assert_eq!(mission.routes[0], vec!["ne".to_string(); 14]);
+    assert_eq!(mission.routes[1], a2);
+    assert_eq!(mission.shots.len(), 2);
+    assert_eq!(mission.relay, Some(m.relay));
+    // A relay cell other than the scenario's is flown to in both fidelities.
+    let mut mission = mission;
+    let relay = Cell { x: 10, y: 10 };
+    mission.relay = Some(relay);
+
+    let scenario = hydra_exp::config::load_scenario(
+        std::path::Path::new("domains/military/scenario.yaml"),
+        None,
+    )
+    .expect("scenario");
+    let key = BattleKey {
+        seed: 20241215,
+        trial: 0,
+        battle: 0,
+        column: column_of(CONTROL_COLUMN),
+    };
+    // Per aircraft, the cells its fresh telemetry reported.
+    let record = |seen: &mut Vec<Vec<Cell>>, uav: &mut Cell, o: &Observation| {
+        if let Observation::Step(s) = o {
+            *uav = s.uav;
+            for r in s.aircraft.iter().filter(|r| !r.stale) {
+                let i = r.aircraft.0 as usize;
+                if seen.len() <= i {
+                    seen.resize(i + 1, Vec::new());
+                }
+                seen[i].push(r.cell);
+            }
+        }
+    };
+    let check = |name: &str, seen: &[Vec<Cell>]| {
+        let west = |c: &Cell| c.x <= 2 && c.y >= 5;
+        let diagonal = |c: &Cell| (c.x - c.y).abs() <= 1 && (4..=12).contains(&c.x);
+        assert!(
+            seen[1].iter().any(west),
+            "{name}: A2 never in the west corridor"
+        );
+        assert!(!seen[0].iter().any(west), "{name}: A1 flew A2's route");
+        assert!(
+            seen[0].iter().any(diagonal),
+            "{name}: A1 never on the diagonal"
+        );
+        assert!(!seen[1].iter().any(diagonal), "{name}: A2 flew A1's route");
+    };
+
+    let medium = hydra_exp::config::load_medium(
+        std::path::Path::new("domains/military/fidelity/medium.yaml"),
+        None,
+    )
+    .expect("medium preset");
+    let retry = medium.fire.retry_ticks;
+    let mut sim = hydra_exp::sim::medium::MediumSim::new(medium);
+    let survey = sim.reset(key, &scenario, None);
+    let script = hydra_exp::campaign::battle::scripted(&mission, &survey, &m);
+    assert_eq!(script.routes.len(), 1, "A2 flies a route of its own");
+    let (mut seen, mut uav) = (Vec::new(), survey.home);
+    let t = hydra_exp::sim::medium::route::run_scripted(
+        &mut AgentView::new(&mut sim),
+        &survey,
+        &script,
+        retry,
+        &mut |o| record(&mut seen, &mut uav, o),
+    );
+    check("MF", &seen);
+    assert_eq!(uav, relay, "MF: the UAV relays from the commanded cell");
+    assert!(sim.outcome().target_destroyed, "MF: {t:?}");
+
+    let high = hydra_exp::config::load_high(
+        std::path::Path::new("domains/military/fidelity/high.yaml"),
+        None,
+    )
+    .expect("high preset");
+    let mut sim = hydra_exp::sim::high::HighSim::new(high);
+    let survey = sim.reset(key, &scenario, None);
+    let script = hydra_exp::campaign::battle::scripted(&mission, &survey, &m);
+    let (mut seen, mut uav) = (Vec::new(), survey.home);
+    hydra_exp::sim::high::route::run_scripted_high(
+        &mut AgentView::new(&mut sim),
+        &survey,
+        &script,
+        scenario.cell_km * 1000.0,
+        &mut |o| record(&mut seen, &mut uav, o),
+    );
+    check("HF", &seen);
+    assert!(
+        uav.chebyshev(relay) <= 1,
+        "HF: the UAV orbits the commanded relay, seen at {uav}"
+    );
+}
+
+/// An aircraft the plan gives no release escorts the first shooter (the one rule the plan
+/// does not decide: the domain has no escort action), so a wingman is at the fire cell to
+/// take over the releases.
+#[test]
+fn an_aircraft_without_releases_escorts_the_first_shooter() {
+    use hydra_exp::agent::mission::Mission;
+    let m = reference_model();
+    let mut text = String::from("0: (move a1 n)\n0: (land a2)\n");
+    for t in 1..14 {
+        text.push_str(&format!("{t}: (move a1 ne)\n"));
+    }
+    text.push_str("14: (fire a1 tgt)\n15: (move a1 s)\n");
+    let plan = parse_plan(&text, "escort.plan").expect("plan parses");
+    let mission = Mission::from_plan(&plan, &m);
+    assert_eq!(mission.routes[0].len(), 14);
+    assert_eq!(mission.routes[0][0], "n");
+    assert_eq!(mission.routes[1], mission.routes[0]);
+    assert_eq!(mission.lead_route(), mission.routes[0].as_slice());
+}
+
+/// The relay rule (the domain has no drone action): the surveyed relay stays while the model
+/// links a fire cell through it; a model whose HOME radius no longer reaches it moves the
+/// relay to a cell that does and that links fire cells of the target.
+#[test]
+fn the_relay_moves_only_when_the_model_cannot_link_a_fire_cell() {
+    let m = reference_model();
+    assert_eq!(
+        m.relay_for_strike(),
+        m.relay,
+        "the reference relay links (14,15)"
+    );
+    let shrunk = reference_model().with_comms(11.2, 8.5);
+    let r = shrunk.relay_for_strike();
+    assert_ne!(r, m.relay, "(9,9) is 11.3 cells from HOME");
+    assert!(r.dist(m.home) <= 11.2, "{r}");
+    let tgt = m.enemies.iter().find(|e| e.objective).expect("target").cell;
+    let linked_fire_cell = (0..m.grid_width)
+        .flat_map(|x| (0..m.grid_height).map(move |y| hydra_exp::config::domain::Cell { x, y }))
+        .any(|c| c.dist(tgt) <= 2.0 && c.dist(r) <= 8.5);
+    assert!(linked_fire_cell, "{r} links no fire cell");
+    // Out of reach (11 + 8 < 19.1 cells from HOME to the nearest fire cell): unchanged.
+    let cut_off = reference_model().with_comms(11.0, 8.0);
+    assert_eq!(cut_off.relay_for_strike(), m.relay);
+}

@@ -59,14 +59,22 @@ pub enum FlightCommand {
         /// Which aircraft.
         aircraft: AircraftId,
     },
+    /// Send the UAV to relay from this point (m) instead of the scenario's relay cell. It
+    /// takes effect at once, without an actuation delay (the UAV's route is planned from
+    /// take-off, so the command is meant for the first step).
+    Relay {
+        /// The relay point in metres.
+        point: [f64; 2],
+    },
 }
 
 impl FlightCommand {
-    fn aircraft(&self) -> usize {
+    fn aircraft(&self) -> Option<usize> {
         match self {
             FlightCommand::Mission { aircraft, .. }
             | FlightCommand::TakeShot { aircraft, .. }
-            | FlightCommand::ReturnHome { aircraft } => aircraft.0 as usize,
+            | FlightCommand::ReturnHome { aircraft } => Some(aircraft.0 as usize),
+            FlightCommand::Relay { .. } => None,
         }
     }
 }
@@ -765,6 +773,10 @@ impl Simulator for HighSim {
 
         // Dispatch: each command acts after Gamma(k=2, θ) plus the clock offset.
         for c in commands {
+            if let FlightCommand::Relay { point } = c {
+                b.relay = V2::new(point[0], point[1]);
+                continue;
+            }
             let delay = b.actuation.gamma2(h.timing.delay_scale_s) + b.clock_offset;
             b.pending.push((t0 + delay.max(0.0), c.clone()));
         }
@@ -901,7 +913,9 @@ impl Simulator for HighSim {
 }
 
 fn apply_command(b: &mut Battle, h: &HighPreset, c: FlightCommand, now: f64) {
-    let i = c.aircraft();
+    let Some(i) = c.aircraft() else {
+        return;
+    };
     let trail = h.timing.trail_s * i as f64;
     let Some(j) = b.jets.get_mut(i) else {
         return;
@@ -936,6 +950,7 @@ fn apply_command(b: &mut Battle, h: &HighPreset, c: FlightCommand, now: f64) {
                 j.start_return();
             }
         }
+        FlightCommand::Relay { .. } => {}
     }
 }
 

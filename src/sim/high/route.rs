@@ -7,20 +7,20 @@
 //!
 //! Must not know: ground truth, the novelty, RNG state.
 
-use crate::sim::grid::route_cells;
+use crate::sim::grid::{route_cells, Dir8};
 use crate::sim::medium::route::ScriptedPlan;
 use crate::sim::observation::{AircraftId, Event, Observation, Survey, TerminalObservation};
 use crate::sim::{AgentView, Simulator};
 
 use super::FlightCommand;
 
-/// The waypoints (m) of a scripted route: the centres of the cells where runs of equal
-/// moves end.
-pub fn waypoints(plan: &ScriptedPlan, survey: &Survey, cell_m: f64) -> Vec<[f64; 2]> {
-    let cells = route_cells(survey.home, &plan.moves);
+/// The waypoints (m) of a scripted route (`moves` from HOME): the centres of the cells
+/// where runs of equal moves end.
+pub fn waypoints(moves: &[Dir8], survey: &Survey, cell_m: f64) -> Vec<[f64; 2]> {
+    let cells = route_cells(survey.home, moves);
     let mut out = Vec::new();
     for (k, c) in cells.iter().enumerate().skip(1) {
-        let run_ends = k == plan.moves.len() || plan.moves[k] != plan.moves[k - 1];
+        let run_ends = k == moves.len() || moves[k] != moves[k - 1];
         if run_ends {
             out.push([(c.x as f64 + 0.5) * cell_m, (c.y as f64 + 0.5) * cell_m]);
         }
@@ -37,7 +37,6 @@ pub fn run_scripted_high<S: Simulator<Command = FlightCommand>>(
     cell_m: f64,
     on_observation: &mut dyn FnMut(&Observation),
 ) -> TerminalObservation {
-    let wps = waypoints(plan, survey, cell_m);
     let target = plan.shots.first().map(|s| s.target);
     // Each aircraft releases the plan's shots designated to it (a plan whose releases need
     // both aircraft flies as two release tasks, not one that outlasts the shooter's
@@ -55,12 +54,17 @@ pub fn run_scripted_high<S: Simulator<Command = FlightCommand>>(
             let shots = planned(a.aircraft);
             FlightCommand::Mission {
                 aircraft: a.aircraft,
-                waypoints: wps.clone(),
+                waypoints: waypoints(plan.moves_of(a.aircraft), survey, cell_m),
                 target: if shots > 0 { target } else { None },
                 shots,
             }
         })
         .collect();
+    if let Some(c) = plan.relay {
+        first.push(FlightCommand::Relay {
+            point: [(c.x as f64 + 0.5) * cell_m, (c.y as f64 + 0.5) * cell_m],
+        });
+    }
     let mut handed: Vec<AircraftId> = Vec::new();
     let mut obs = view.observe();
     loop {

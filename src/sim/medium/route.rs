@@ -1,6 +1,7 @@
 //! The MF execution back-end for scripted routes (SIMULATION.md §3.2): a route in move
-//! notation flown by every aircraft in formation, the planned shots at the route's end
-//! (the other aircraft holding), then `ReturnHome`. It drives a battle through an
+//! notation flown by every aircraft in formation (or, per aircraft, a route of its own),
+//! the planned shots in order, each once its shooter is at its route's end (the other
+//! aircraft holding at theirs), then `ReturnHome`. It drives a battle through an
 //! [`AgentView`] from observations alone, so the agent's executor can build on it.
 //!
 //! Rules: each tick every aircraft is commanded one greedy step toward its next planned
@@ -32,11 +33,14 @@ pub struct Shot {
     pub target: EntityId,
 }
 
-/// A scripted route plan: formation moves, shots at the end, optional relay cell.
+/// A scripted route plan: formation moves (or an aircraft's own), shots at the routes'
+/// ends, optional relay cell.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScriptedPlan {
-    /// Moves from HOME to the fire cell, flown by every aircraft.
+    /// Moves from HOME to the fire cell, flown by every aircraft not in `routes`.
     pub moves: Vec<Dir8>,
+    /// Aircraft that fly a route of their own instead of `moves`.
+    pub routes: Vec<(AircraftId, Vec<Dir8>)>,
     /// Shots at the fire cell, in order.
     pub shots: Vec<Shot>,
     /// A relay cell commanded on the first tick, if any.
@@ -83,7 +87,16 @@ impl ScriptedPlan {
             moves: parse_moves(moves)?,
             shots: vec![Shot { shooter, target }; shots],
             relay: None,
+            routes: Vec::new(),
         })
+    }
+
+    /// The moves aircraft `a` flies from HOME to its fire cell.
+    pub fn moves_of(&self, a: AircraftId) -> &[Dir8] {
+        self.routes
+            .iter()
+            .find(|(x, _)| *x == a)
+            .map_or(&self.moves, |(_, m)| m)
     }
 }
 
@@ -96,6 +109,8 @@ enum Phase {
 
 #[derive(Debug, Clone)]
 struct Flight {
+    /// HOME, then the cells of this aircraft's route.
+    cells: Vec<Cell>,
     belief: Cell,
     next: usize,
     phase: Phase,
@@ -107,7 +122,6 @@ struct Flight {
 /// Executes a [`ScriptedPlan`] tick by tick from observations.
 #[derive(Debug, Clone)]
 pub struct ScriptedExecutor {
-    cells: Vec<Cell>,
     shots: Vec<Shot>,
     shot: usize,
     failures: u32,
@@ -121,7 +135,6 @@ impl ScriptedExecutor {
     /// An executor for `plan` from the battle's survey; `retry_ticks` from the MF preset.
     pub fn new(plan: &ScriptedPlan, survey: &Survey, retry_ticks: u32) -> Self {
         ScriptedExecutor {
-            cells: route_cells(survey.home, &plan.moves),
             shots: plan.shots.clone(),
             shot: 0,
             failures: 0,
@@ -132,6 +145,7 @@ impl ScriptedExecutor {
                 .aircraft
                 .iter()
                 .map(|a| Flight {
+                    cells: route_cells(survey.home, plan.moves_of(a.aircraft)),
                     belief: a.cell,
                     next: 1,
                     phase: Phase::Outbound,
@@ -242,22 +256,22 @@ impl ScriptedExecutor {
     }
 
     fn action_for(&mut self, i: usize) -> Option<Action> {
-        let last = self.cells.len() - 1;
         let current = self.shots.get(self.shot).copied();
         let f = &mut self.flights[i];
+        let last = f.cells.len() - 1;
         match f.status {
             AircraftStatus::Airborne => {}
             _ => return None,
         }
         if f.phase == Phase::Outbound {
-            if let Some(j) = (f.next..=last).find(|&j| self.cells[j] == f.belief) {
+            if let Some(j) = (f.next..=last).find(|&j| f.cells[j] == f.belief) {
                 f.next = j + 1;
             }
             if f.next > last {
                 f.phase = Phase::AtFire;
             } else {
                 return Some(
-                    Dir8::toward(f.belief, self.cells[f.next]).map_or(Action::Hold, Action::Move),
+                    Dir8::toward(f.belief, f.cells[f.next]).map_or(Action::Hold, Action::Move),
                 );
             }
         }
