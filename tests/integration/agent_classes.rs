@@ -308,3 +308,115 @@ fn environment_novelty_is_repaired_with_zones_within_3_battles() {
         100.0 * b.target
     );
 }
+
+/// Issue #15: every strength a novelty file may declare is accommodated, not only the common
+/// ones. experiments/top-strength.yaml puts each novelty at the top of its declared range;
+/// here 4 trials of it run, baseline and HYDRA, in both fidelities. In every cell:
+/// - no HYDRA campaign ends staying home for want of a plan (its last three battles all
+///   `no_plan`): a model under which no plan exists is revisited;
+/// - HYDRA is no worse than the baseline after the novelty, within 10 points, on what the
+///   novelty harms (the target for hardening, the no-fire zone, weather and the comm cut; the
+///   protected entities for the object novelty; the aircraft for the rest);
+/// - a target hardened by +3 HP is destroyed in at least half the post-novelty battles
+///   (it once was in none in HF: failed releases were read as HP until no plan existed).
+#[test]
+fn top_strengths_are_accommodated() {
+    let trials = 4;
+    let out = std::env::temp_dir().join(format!("hydra-exp-top-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let argv: Vec<String> = [
+        "hydra-exp",
+        "run",
+        "experiments/top-strength.yaml",
+        "--quiet",
+        "--set",
+        &format!("trials={trials}"),
+        "--set",
+        "agents=[baseline, hydra]",
+        "--jobs",
+        "2",
+        "--out",
+        &out.display().to_string(),
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let (mut o, mut e) = (Vec::new(), Vec::new());
+    let code = hydra_exp::cli::run(&argv, &mut o, &mut e);
+    assert_eq!(code, 0, "{}", String::from_utf8_lossy(&e));
+    let df = parquet::read(&out.join("battles.parquet")).expect("battles.parquet");
+    let rows = parquet::battles_from_frame(&df, "battles").expect("rows");
+    let _ = std::fs::remove_dir_all(&out);
+
+    let mut cells: Vec<(String, String)> = rows
+        .iter()
+        .map(|r| (r.novelty.clone(), r.fidelity.clone()))
+        .collect();
+    cells.sort();
+    cells.dedup();
+    assert_eq!(cells.len(), 20, "ten novelties in two fidelities");
+    let mut failures = Vec::new();
+    for (novelty, fidelity) in &cells {
+        let of = |agent: &str| -> Vec<&BattleRow> {
+            rows.iter()
+                .filter(|r| {
+                    &r.novelty == novelty
+                        && &r.fidelity == fidelity
+                        && r.agent == agent
+                        && r.novelty_active
+                })
+                .collect()
+        };
+        let (base, hydra) = (of("baseline"), of("hydra"));
+        let rate = |rs: &[&BattleRow], f: &dyn Fn(&BattleRow) -> f64| {
+            rs.iter().map(|r| f(r)).sum::<f64>() / rs.len().max(1) as f64
+        };
+        let (measure, better): (&str, &dyn Fn(&BattleRow) -> f64) = match novelty.as_str() {
+            "target_hardening" | "no_fire_zone" | "weather_zone" | "comm_shrink" => {
+                ("target destroyed", &|r| {
+                    f64::from(u8::from(r.target_destroyed))
+                })
+            }
+            "no_fire_entity" => ("protected entities destroyed, negated", &|r| {
+                -f64::from(r.protected_destroyed)
+            }),
+            _ => ("aircraft survived", &|r| {
+                f64::from(u8::from(r.aircraft_survived))
+            }),
+        };
+        let (b, h) = (rate(&base, better), rate(&hydra, better));
+        eprintln!("{novelty} {fidelity}: {measure} baseline {b:.2}, HYDRA {h:.2}");
+        if h < b - 0.10 {
+            failures.push(format!(
+                "{novelty} {fidelity}: {measure} HYDRA {h:.2} < baseline {b:.2}"
+            ));
+        }
+        if novelty == "target_hardening" && h < 0.5 {
+            failures.push(format!(
+                "{novelty} {fidelity}: target destroyed only {h:.2}"
+            ));
+        }
+        for t in 0..trials {
+            let campaign: Vec<&BattleRow> = rows
+                .iter()
+                .filter(|r| {
+                    &r.novelty == novelty
+                        && &r.fidelity == fidelity
+                        && r.agent == "hydra"
+                        && r.trial == t
+                })
+                .collect();
+            let tail = &campaign[campaign.len().saturating_sub(3)..];
+            if tail.len() == 3
+                && tail
+                    .iter()
+                    .all(|r| r.abort_reason.as_deref() == Some("no_plan"))
+            {
+                failures.push(format!(
+                    "{novelty} {fidelity} trial {t}: ends staying home (no_plan)"
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
