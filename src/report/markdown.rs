@@ -1,7 +1,8 @@
 //! report.md from battles.parquet (and run.json for what was run): what was run, how many
 //! of the paper's cells ours agree with, the paper's Tables 1–3 with the published values
 //! ([`super::published`]) beside ours, the paper's claims judged ([`super::claims`]), the
-//! sensitivity to the novelty-strength truncation when its results are given, SVG plots of
+//! sensitivity to the novelty-strength truncation when its results are given, the false
+//! alarms before the novelty ([`super::false_alarms`]), SVG plots of
 //! every battle around t_N, every paper cell by id ([`super::agreement`]), then every cell
 //! (fidelity × novelty × agent) with the paper's rows, HYDRA's repairs and the SAIL-ON
 //! metrics; measured times go to timings.md, never into report.md.
@@ -569,6 +570,7 @@ pub fn report(
     if let Some((s, seed)) = sensitivity {
         sensitivity_section(&mut o, &columns, s, seed);
     }
+    super::false_alarms::section(&mut o, rows);
     let fids = columns.fidelities();
     let svgs = plots(rows, title);
     if !fids.is_empty() {

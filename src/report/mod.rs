@@ -3,6 +3,7 @@
 pub mod agreement;
 pub mod cells;
 pub mod claims;
+pub mod false_alarms;
 pub mod markdown;
 pub mod plots;
 pub mod published;
