@@ -149,6 +149,7 @@ pub fn terminal_summary(
         enemy_hp,
         protected_destroyed: g.value_of(s, "protected_destroyed", &[]).unwrap_or(0.0),
         neutrals_destroyed: Vec::new(),
+        releases: Vec::new(),
     }
 }
 

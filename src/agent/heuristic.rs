@@ -5,7 +5,9 @@
 //! standing objective still needs (its HP) go to the aircraft with the cheapest detour to a
 //! cell within weapon range, as many per aircraft as it has missiles. A goal aircraft that
 //! is no longer alive, or an objective that the missiles left cannot destroy, makes the
-//! state a dead end.
+//! state a dead end. A tie-break far below one step prefers, among states of equal
+//! estimate, the one nearer in a straight line to where each aircraft flies next, so routes
+//! run as straight as the grid allows.
 //!
 //! Invariants: reads only the grounded problem (its initial values and goal), so a problem
 //! file alone gives the same heuristic as the agent's model; never allocates per call;
@@ -57,6 +59,17 @@ pub struct MilitaryHeuristic {
 fn cheb(ax: f64, ay: f64, bx: f64, by: f64) -> f64 {
     (ax - bx).abs().max((ay - by).abs())
 }
+
+fn euclid(ax: f64, ay: f64, bx: f64, by: f64) -> f64 {
+    libm::sqrt((ax - bx) * (ax - bx) + (ay - by) * (ay - by))
+}
+
+/// Weight of the straightness tie-break: the Euclidean distance still to fly (to the
+/// assigned fire cell, or home), in cells, times this. Far below one step (a battle's
+/// distances sum to well under 100 cells), so it only orders states of equal step count:
+/// on an 8-connected grid many routes have the shortest length, and without it the search
+/// may fly a dog-leg far off the straight line into what the model does not know.
+const STRAIGHTNESS: f64 = 1e-3;
 
 impl MilitaryHeuristic {
     /// Binds the heuristic to a grounded problem of domains/military/domain.pddl, reading
@@ -163,6 +176,9 @@ impl Heuristic for MilitaryHeuristic {
             usable[i] = true;
         }
         let n = self.planes.len().min(MAX_PLANES);
+        // Per aircraft: the Euclidean distance to where it flies next (a fire cell it is
+        // assigned, else HOME), for the straightness tie-break.
+        let mut ahead = [f64::NAN; MAX_PLANES];
         for o in &self.objectives {
             if o.destroyed.is_some_and(|a| s.atom(a)) {
                 continue;
@@ -170,26 +186,39 @@ impl Heuristic for MilitaryHeuristic {
             // Releases still needed; the cheapest detours take them, each aircraft as many
             // as its missiles allow (a hardened target may need both aircraft).
             let mut need = o.hp.map_or(1.0, |f| s.fluent(f)).ceil().max(1.0);
-            let mut order: [(f64, usize); MAX_PLANES] = [(f64::INFINITY, usize::MAX); MAX_PLANES];
+            let mut order: [(f64, usize, f64); MAX_PLANES] =
+                [(f64::INFINITY, usize::MAX, 0.0); MAX_PLANES];
             for (i, slot) in order.iter_mut().enumerate().take(n) {
                 if usable[i] && missiles[i] > 0.0 {
                     let (x, y) = pos[i];
                     let home = cheb(x, y, hx, hy);
-                    // The cheapest way home through a fire cell, over going straight home.
-                    let via = o
+                    // The cheapest way home through a fire cell, over going straight home;
+                    // among equally cheap fire cells the nearest in a straight line.
+                    let (via, straight) = o
                         .fire_cells
                         .get(i)
                         .into_iter()
                         .flatten()
-                        .map(|&(cx, cy)| cheb(x, y, cx, cy) + cheb(cx, cy, hx, hy))
-                        .fold(f64::INFINITY, f64::min);
+                        .map(|&(cx, cy)| {
+                            (
+                                cheb(x, y, cx, cy) + cheb(cx, cy, hx, hy),
+                                euclid(x, y, cx, cy),
+                            )
+                        })
+                        .fold((f64::INFINITY, f64::INFINITY), |a, b| {
+                            if b.0 < a.0 || (b.0 == a.0 && b.1 < a.1) {
+                                b
+                            } else {
+                                a
+                            }
+                        });
                     if via.is_finite() {
-                        *slot = ((via - home).max(0.0), i);
+                        *slot = ((via - home).max(0.0), i, straight);
                     }
                 }
             }
             order[..n].sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            for &(detour, i) in &order[..n] {
+            for &(detour, i, straight) in &order[..n] {
                 if need <= 0.0 || i == usize::MAX {
                     break;
                 }
@@ -198,13 +227,25 @@ impl Heuristic for MilitaryHeuristic {
                 need -= take;
                 actions += detour + take;
                 ticks[i] += detour + take;
+                if ahead[i].is_nan() {
+                    ahead[i] = straight;
+                }
             }
             if need > 0.0 {
                 return None;
             }
         }
         let longest = ticks[..n].iter().copied().fold(0.0, f64::max);
-        Some(longest + actions)
+        let mut straight = 0.0;
+        for i in (0..n).filter(|&i| usable[i]) {
+            let (x, y) = pos[i];
+            straight += if ahead[i].is_nan() {
+                euclid(x, y, hx, hy)
+            } else {
+                ahead[i]
+            };
+        }
+        Some(longest + actions + STRAIGHTNESS * straight)
     }
 }
 

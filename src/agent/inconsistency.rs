@@ -20,6 +20,28 @@ pub struct TerminalSummary {
     pub protected_destroyed: f64,
     /// Per known neutral: destroyed.
     pub neutrals_destroyed: Vec<bool>,
+    /// Observed summaries: per surveyed enemy (the order of `enemy_hp`), the weapon
+    /// releases seen at it; empty for expected summaries.
+    pub releases: Vec<f64>,
+}
+
+impl TerminalSummary {
+    /// This observation read against another model's hit points (a repair candidate's):
+    /// each enemy not destroyed has `max(1, HP_model − releases at it)` left under `m`, as
+    /// the checker reads BDA (SIMULATION.md §6). So a candidate with one more HP does not
+    /// explain a target that no weapon reached (a failed or never flown release): its
+    /// expected remaining HP is one less than what it reads. Unchanged without releases.
+    pub fn read_with(&self, m: &super::model::Model) -> TerminalSummary {
+        let mut out = self.clone();
+        if self.releases.len() == self.enemy_hp.len() {
+            for ((hp, e), r) in out.enemy_hp.iter_mut().zip(&m.enemies).zip(&self.releases) {
+                if *hp > 0.0 {
+                    *hp = observed_hp(false, e.hp, *r);
+                }
+            }
+        }
+        out
+    }
 }
 
 /// The components of one score, for records and reports.
@@ -198,6 +220,7 @@ mod tests {
             enemy_hp: vec![0.0, 1.0],
             protected_destroyed: 0.0,
             neutrals_destroyed: vec![false, false],
+            releases: Vec::new(),
         }
     }
 

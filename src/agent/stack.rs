@@ -442,7 +442,7 @@ impl Agent {
                 }
             })
             .collect();
-        let enemy_hp = m
+        let (enemy_hp, releases) = m
             .enemies
             .iter()
             .map(|e| {
@@ -459,14 +459,15 @@ impl Agent {
                 let releases = sid
                     .and_then(|id| watch.releases.get(&id.0).copied())
                     .unwrap_or(0.0);
-                observed_hp(destroyed, e.hp, releases)
+                (observed_hp(destroyed, e.hp, releases), releases)
             })
-            .collect();
+            .unzip();
         TerminalSummary {
             aircraft,
             enemy_hp,
             protected_destroyed: f64::from(t.news.protected_destroyed()),
             neutrals_destroyed: Vec::new(),
+            releases,
         }
     }
 
@@ -524,7 +525,7 @@ impl Agent {
                 return None;
             }
             let exp = self.expected_cached(&mut grounding, c, &mission).ok()?;
-            Some(terminal_score(observed, &exp, &w, tau).score)
+            Some(terminal_score(&observed.read_with(c), &exp, &w, tau).score)
         };
         let r = repair::search(base, &aspects, breakdown.score, limits, &mut evaluate);
         if r.accepted {

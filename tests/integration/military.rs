@@ -119,6 +119,7 @@ fn observed(
             .collect(),
         protected_destroyed: news,
         neutrals_destroyed: vec![],
+        releases: vec![],
     }
 }
 
