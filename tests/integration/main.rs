@@ -6,6 +6,7 @@ mod campaign;
 mod claims_cli;
 mod config;
 mod durability;
+mod layouts;
 mod military;
 mod pddl;
 mod pipeline;
