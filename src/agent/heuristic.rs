@@ -54,6 +54,8 @@ pub struct MilitaryHeuristic {
     planes: Vec<Plane>,
     objectives: Vec<Objective>,
     home: (f64, f64),
+    /// Zones of the problem with a positive radius: (x, y, radius), cells.
+    zones: Vec<(f64, f64, f64)>,
 }
 
 fn cheb(ax: f64, ay: f64, bx: f64, by: f64) -> f64 {
@@ -64,12 +66,18 @@ fn euclid(ax: f64, ay: f64, bx: f64, by: f64) -> f64 {
     libm::sqrt((ax - bx) * (ax - bx) + (ay - by) * (ay - by))
 }
 
-/// Weight of the straightness tie-break: the Euclidean distance still to fly (to the
-/// assigned fire cell, or home), in cells, times this. Far below one step (a battle's
-/// distances sum to well under 100 cells), so it only orders states of equal step count:
-/// on an 8-connected grid many routes have the shortest length, and without it the search
-/// may fly a dog-leg far off the straight line into what the model does not know.
+/// Weight of the tie-break between states of equal step count: per aircraft, the
+/// Euclidean distance still to fly (to the assigned fire cell, or home), minus its
+/// clearance from the nearest zone (distance beyond the zone's radius, capped at
+/// [`CLEARANCE_CAP`] cells), in cells, times this. Far below one step (a battle's distances
+/// sum to well under 100 cells). On an 8-connected grid many routes have the shortest
+/// length: without the tie-break the search may fly a dog-leg far off the straight line
+/// into what the model does not know; with straightness alone it hugs the edge of a zone
+/// whose true extent the model has only guessed.
 const STRAIGHTNESS: f64 = 1e-3;
+
+/// Clearance from a zone beyond which the tie-break prefers only the straighter route.
+const CLEARANCE_CAP: f64 = 2.0;
 
 impl MilitaryHeuristic {
     /// Binds the heuristic to a grounded problem of domains/military/domain.pddl, reading
@@ -125,11 +133,33 @@ impl MilitaryHeuristic {
                     .collect(),
             });
         }
+        // Zone positions are folded constants unless repair kept them as fluents.
+        let zones = g
+            .fluents
+            .iter()
+            .chain(g.static_fluents.keys())
+            .filter(|f| f.symbol == "zx" && f.args.len() == 1)
+            .filter_map(|f| {
+                let z = f.args[0].as_str();
+                let r = value("zone_radius", &[z])?;
+                (r > 0.0).then_some((value("zx", &[z])?, value("zy", &[z])?, r))
+            })
+            .collect();
         Some(MilitaryHeuristic {
             planes,
             objectives,
             home,
+            zones,
         })
+    }
+
+    /// How far `(x, y)` is outside the nearest zone, capped at [`CLEARANCE_CAP`].
+    fn clearance(&self, x: f64, y: f64) -> f64 {
+        self.zones
+            .iter()
+            .map(|&(zx, zy, r)| euclid(x, y, zx, zy) - r)
+            .fold(CLEARANCE_CAP, f64::min)
+            .max(0.0)
     }
 }
 
@@ -243,7 +273,7 @@ impl Heuristic for MilitaryHeuristic {
                 euclid(x, y, hx, hy)
             } else {
                 ahead[i]
-            };
+            } - self.clearance(x, y);
         }
         Some(longest + actions + STRAIGHTNESS * straight)
     }
@@ -294,6 +324,12 @@ mod tests {
             planes,
             objectives,
             home: (m.home.x as f64, m.home.y as f64),
+            zones: m
+                .zones
+                .iter()
+                .filter(|z| z.radius > 0.0)
+                .map(|z| (z.x, z.y, z.radius))
+                .collect(),
         })
     }
 

@@ -1,4 +1,5 @@
-# The reference scenario mirrored across the diagonal, with the SAM and the target moved:
+# The reference scenario mirrored across the diagonal, with the target moved (the SAM sits
+# 2.24 cells off the straight route, as on the reference, so SAM range +1 bites):
 # a layout nothing in the code was tuned on.
 # The reference scenario of ../shared/SIMULATION.md §2. Cells are [x, y], x east, y north,
 # 0-based; ranges are Euclidean between cell centres, in cells. HF: 1 cell = cell_km km.
@@ -14,7 +15,7 @@ enemy:
   - {id: TGT, kind: target_radar_station, cell: [14, 15], hp: 1, objective: true}
   - id: SAM
     kind: sam_site
-    cell: [5, 10]
+    cell: [7, 10]
     hp: 1
     # pk = 1 - sqrt(0.5): a two-missile salvo kills with probability exactly 0.5.
     engager: {range: 2.0, magazine: 2, salvo: 2, pk: 0.2928932188134524}
