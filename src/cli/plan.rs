@@ -8,6 +8,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::pddl::check::{check_domain, check_problem, has_errors, CheckOptions};
+use crate::pddl::durative;
 use crate::pddl::error::render_all;
 use crate::pddl::parse::load_file;
 use crate::pddl::plan::parse_plan;
@@ -170,13 +171,19 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
     } else {
         planner.plan(&opts)
     };
-    let result = match planned {
+    let mut result = match planned {
         Ok(r) => r,
         Err(e) => {
             let _ = writeln!(err, "{e}");
             return super::EXIT_BAD_INPUT;
         }
     };
+    // The search ran on the compiled model: print `a@start`/`a@end` pairs as `t: (a) [d]`.
+    if durative::needs_compilation(&domain, &problem) {
+        if let Outcome::Solved(p) = &mut result.outcome {
+            p.plan = durative::collapse_plan(&domain, &p.plan);
+        }
+    }
     if a.json {
         let _ = writeln!(out, "{}", json(&result, &opts));
     } else {

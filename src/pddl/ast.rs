@@ -50,11 +50,11 @@ pub enum Requirement {
     ContinuousEffects,
     Adl,
     ActionCosts,
-    /// Parsed, but durative actions are not supported by grounding or validation.
+    /// Durative actions (compiled by `durative`).
     DurativeActions,
-    /// Parsed, unsupported.
+    /// Duration constraints other than `=`.
     DurationInequalities,
-    /// Parsed, unsupported.
+    /// `(at t literal)` in `:init` (compiled by `durative`).
     TimedInitialLiterals,
     /// Parsed, unsupported.
     DerivedPredicates,
@@ -122,10 +122,7 @@ impl Requirement {
     pub fn is_supported(self) -> bool {
         !matches!(
             self,
-            Requirement::DurativeActions
-                | Requirement::DurationInequalities
-                | Requirement::TimedInitialLiterals
-                | Requirement::DerivedPredicates
+            Requirement::DerivedPredicates
                 | Requirement::Preferences
                 | Requirement::Constraints
                 | Requirement::ObjectFluents
@@ -275,13 +272,19 @@ pub enum Expr {
     TimeDelta(Span),
     /// `total-time` (only meaningful in a metric).
     TotalTime(Span),
+    /// `?duration`: the duration of the durative action it appears in.
+    Duration(Span),
 }
 
 impl Expr {
     /// Where the expression was written.
     pub fn span(&self) -> &Span {
         match self {
-            Expr::Number(_, s) | Expr::Op(_, _, s) | Expr::TimeDelta(s) | Expr::TotalTime(s) => s,
+            Expr::Number(_, s)
+            | Expr::Op(_, _, s)
+            | Expr::TimeDelta(s)
+            | Expr::TotalTime(s)
+            | Expr::Duration(s) => s,
             Expr::Fluent(a) => &a.span,
         }
     }
@@ -426,6 +429,89 @@ pub struct Operator {
     pub span: Span,
 }
 
+/// When a condition of a durative action must hold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum TimeSpec {
+    /// `(at start F)`: in the state before the start happening.
+    AtStart,
+    /// `(over all F)`: while the action runs.
+    OverAll,
+    /// `(at end F)`: in the state before the end happening.
+    AtEnd,
+}
+
+impl TimeSpec {
+    /// PDDL spelling (`at start`, `over all`, `at end`).
+    pub fn keyword(self) -> &'static str {
+        match self {
+            TimeSpec::AtStart => "at start",
+            TimeSpec::OverAll => "over all",
+            TimeSpec::AtEnd => "at end",
+        }
+    }
+}
+
+/// One timed condition of a durative action.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedCondition {
+    /// When it must hold.
+    pub when: TimeSpec,
+    /// What must hold.
+    pub formula: Formula,
+    /// The whole `(at start ...)` form.
+    pub span: Span,
+}
+
+/// When an effect of a durative action happens.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum EffectTime {
+    /// `(at start E)`.
+    AtStart,
+    /// `(at end E)`.
+    AtEnd,
+    /// A continuous `increase`/`decrease` with `#t`, active while the action runs.
+    Continuous,
+}
+
+/// One timed effect of a durative action.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedEffect {
+    /// When it happens.
+    pub when: EffectTime,
+    /// The effect (for [`EffectTime::Continuous`], one `increase`/`decrease`).
+    pub effect: Effect,
+    /// The whole form as written.
+    pub span: Span,
+}
+
+/// A duration constraint `(op ?duration expr)`; `expr` is evaluated at the start.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DurationConstraint {
+    /// `=`, `<=`, `<`, `>=` or `>`.
+    pub op: CmpOp,
+    /// The bound.
+    pub value: Expr,
+    /// The whole constraint.
+    pub span: Span,
+}
+
+/// A `:durative-action` (PDDL 2.1 level 3-4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DurativeAction {
+    /// Name.
+    pub name: Name,
+    /// Parameters.
+    pub params: Vec<Typed>,
+    /// Conjunction of duration constraints (empty: any duration ≥ 0).
+    pub duration: Vec<DurationConstraint>,
+    /// Conjunction of timed conditions.
+    pub condition: Vec<TimedCondition>,
+    /// Conjunction of timed and continuous effects.
+    pub effect: Vec<TimedEffect>,
+    /// Whole definition.
+    pub span: Span,
+}
+
 /// A PDDL+ domain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Domain {
@@ -443,6 +529,8 @@ pub struct Domain {
     pub functions: Vec<FunctionDecl>,
     /// Actions, processes and events in file order.
     pub operators: Vec<Operator>,
+    /// Durative actions in file order (they share the operators' namespace).
+    pub durative_actions: Vec<DurativeAction>,
     /// Whole file.
     pub span: Span,
 }
@@ -469,6 +557,11 @@ pub enum InitItem {
     Fact(Application),
     /// `(= (f o...) v)`.
     Value(Application, f64, Span),
+    /// `(not (p o...))`: a DiNo convenience, redundant under the closed-world assumption
+    /// (`check` warns; grounding ignores it).
+    NegatedFact(Application, Span),
+    /// A timed initial literal `(at t (p o...))` or `(at t (not (p o...)))`: `true` adds.
+    Timed(f64, Application, bool, Span),
 }
 
 /// Optimisation direction of a metric.

@@ -98,6 +98,8 @@ impl TypeTable {
 enum Ctx {
     Condition,
     Effect { process: bool },
+    /// The rate of a durative action's continuous effect (`#t` expected).
+    Continuous,
     Metric,
 }
 
@@ -110,6 +112,8 @@ struct Checker<'a> {
     objects: HashMap<&'a str, &'a TypeRef>,
     opts: CheckOptions,
     out: Vec<Diagnostic>,
+    /// Whether `?duration` may appear here (inside a durative action, where it is known).
+    duration_allowed: bool,
 }
 
 fn type_name(t: &TypeRef) -> String {
@@ -133,6 +137,7 @@ impl<'a> Checker<'a> {
             objects: HashMap::new(),
             opts,
             out: Vec::new(),
+            duration_allowed: false,
         };
         for p in &domain.predicates {
             c.predicates.entry(p.name.text.as_str()).or_insert(p);
@@ -323,8 +328,18 @@ impl<'a> Checker<'a> {
                 }
             }
         }
-        // Operators.
+        // Operators (durative actions share their namespace).
         let mut seen: HashMap<&str, ()> = HashMap::new();
+        for da in &d.durative_actions {
+            if seen.insert(&da.name.text, ()).is_some() {
+                self.error(
+                    ErrorKind::Duplicate,
+                    &da.name.span,
+                    format!("duplicate durative action `{}`", da.name.text),
+                );
+            }
+            self.check_durative(da);
+        }
         for op in &d.operators {
             if seen.insert(&op.name.text, ()).is_some() {
                 self.error(
@@ -356,6 +371,71 @@ impl<'a> Checker<'a> {
             self.formula(&op.precondition, &scope, Ctx::Condition);
             self.effect(&op.effect, &scope, op.kind == OperatorKind::Process);
         }
+    }
+
+    /// A durative action: requirements, `?duration` placement, continuous effects.
+    fn check_durative(&mut self, da: &DurativeAction) {
+        use Requirement as Q;
+        self.need(
+            &da.name.span,
+            "a durative action",
+            &[Q::DurativeActions],
+            false,
+        );
+        self.check_params(&da.params);
+        let scope: Vec<&Typed> = da.params.iter().collect();
+        let fixed = da.duration.iter().any(|c| c.op == CmpOp::Eq);
+        for c in &da.duration {
+            if c.op != CmpOp::Eq {
+                self.need(
+                    &c.span,
+                    "a duration inequality",
+                    &[Q::DurationInequalities],
+                    true,
+                );
+            }
+            self.expr(&c.value, &scope, Ctx::Condition);
+        }
+        for c in &da.condition {
+            self.duration_allowed = fixed || c.when == TimeSpec::AtEnd;
+            self.formula(&c.formula, &scope, Ctx::Condition);
+        }
+        for e in &da.effect {
+            self.duration_allowed = fixed || e.when == EffectTime::AtEnd;
+            match (e.when, &e.effect) {
+                (EffectTime::Continuous, Effect::Numeric(op, target, value, s)) => {
+                    self.need(
+                        s,
+                        "a continuous effect",
+                        &[Q::ContinuousEffects, Q::Time, Q::DurativeActions],
+                        true,
+                    );
+                    if !matches!(op, AssignOp::Increase | AssignOp::Decrease) {
+                        self.error(
+                            ErrorKind::Misplaced,
+                            s,
+                            "a continuous effect must be `increase` or `decrease`",
+                        );
+                    }
+                    if !super::durative::mentions_time_delta(value) {
+                        self.error(
+                            ErrorKind::Misplaced,
+                            value.span(),
+                            "a continuous effect's rate must be proportional to `#t`, as in `(* #t 2)`",
+                        );
+                    }
+                    self.fluent(target, &scope);
+                    self.expr(value, &scope, Ctx::Continuous);
+                }
+                (EffectTime::Continuous, other) => self.error(
+                    ErrorKind::Misplaced,
+                    other.span(),
+                    "expected `(at start E)`, `(at end E)` or a continuous `increase`/`decrease`",
+                ),
+                (_, eff) => self.effect(eff, &scope, false),
+            }
+        }
+        self.duration_allowed = false;
     }
 
     fn check_args(
@@ -546,6 +626,7 @@ impl<'a> Checker<'a> {
             Expr::Fluent(a) => self.fluent(a, scope),
             Expr::Op(_, args, _) => args.iter().for_each(|x| self.expr(x, scope, ctx)),
             Expr::TimeDelta(s) => match ctx {
+                Ctx::Continuous => {}
                 Ctx::Effect { process: true } => self.need(
                     s,
                     "`#t`",
@@ -559,9 +640,18 @@ impl<'a> Checker<'a> {
                 _ => self.error(
                     ErrorKind::Misplaced,
                     s,
-                    "`#t` may only appear in the effect of a process",
+                    "`#t` may only appear in the effect of a process or a continuous effect of a durative action",
                 ),
             },
+            Expr::Duration(s) => {
+                if !self.duration_allowed {
+                    self.error(
+                        ErrorKind::Misplaced,
+                        s,
+                        "`?duration` may only appear in a durative action's conditions and effects (outside `at end`, only when the duration is fixed by `(= ?duration EXPR)`)",
+                    );
+                }
+            }
             Expr::TotalTime(s) => {
                 if ctx != Ctx::Metric {
                     self.error(
@@ -620,6 +710,29 @@ impl<'a> Checker<'a> {
         for it in &p.init {
             match it {
                 InitItem::Fact(a) => self.atom(a, &[]),
+                InitItem::NegatedFact(a, s) => {
+                    self.atom(a, &[]);
+                    self.out.push(Diagnostic::warning(
+                        ErrorKind::Unsupported,
+                        s,
+                        "a negated literal in `:init` is redundant (closed world: what is not listed is false) and is ignored",
+                    ));
+                }
+                InitItem::Timed(_, a, _, s) => {
+                    self.atom(a, &[]);
+                    if let Some(flags) = &self.domain.requirements {
+                        if !flags
+                            .iter()
+                            .any(|f| f.requirement == Requirement::TimedInitialLiterals)
+                        {
+                            self.out.push(Diagnostic::warning(
+                                ErrorKind::Requirement,
+                                s,
+                                "a timed initial literal needs requirement :timed-initial-literals (not declared in `:requirements`)",
+                            ));
+                        }
+                    }
+                }
                 InitItem::Value(a, _, _) => {
                     self.fluent(a, &[]);
                     let key = super::print::application(a);

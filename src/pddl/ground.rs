@@ -1004,6 +1004,9 @@ impl<'a> Grounder<'a> {
             Expr::Number(v, _) => GE::Const(*v),
             Expr::TimeDelta(_) => GE::Delta,
             Expr::TotalTime(s) => return gerr(s, "`total-time` cannot be grounded here"),
+            Expr::Duration(s) => {
+                return gerr(s, "`?duration` outside a durative action cannot be grounded")
+            }
             Expr::Fluent(a) => {
                 if !self.functions.contains_key(a.name.text.as_str()) {
                     return gerr(
@@ -1405,6 +1408,11 @@ pub fn ground(
     problem: &Problem,
     opts: &GroundOptions,
 ) -> Result<Grounded, Diagnostic> {
+    // Durative actions and timed initial literals become actions, processes and events.
+    if super::durative::needs_compilation(domain, problem) {
+        let (d, p) = super::durative::compile(domain, problem);
+        return ground(&d, &p, opts);
+    }
     let mut objects: Vec<(String, TypeRef)> = Vec::new();
     let mut object_index = HashMap::new();
     for o in domain.constants.iter().chain(&problem.objects) {
@@ -1465,6 +1473,11 @@ pub fn ground(
                     init_atoms.push(i);
                 }
                 g.init_facts.insert(key);
+            }
+            // Compiled away before grounding (`durative::compile`).
+            InitItem::NegatedFact(..) => {}
+            InitItem::Timed(_, a, _, _) => {
+                return gerr(&a.span, "timed initial literal not compiled")
             }
             InitItem::Value(a, v, _) => {
                 if !g.functions.contains_key(a.name.text.as_str()) {

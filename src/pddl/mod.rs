@@ -12,6 +12,7 @@
 pub mod ast;
 pub mod bench;
 pub mod check;
+pub mod durative;
 pub mod error;
 pub mod ground;
 pub mod parse;

@@ -294,6 +294,136 @@ fn parse_operator(kind: OperatorKind, items: &[SExpr], span: &Span) -> R<Operato
     })
 }
 
+/// The parts of a conjunction: `(and a b ...)` → `[a, b, ...]`, `()` → `[]`, else `[e]`.
+fn conjuncts(e: &SExpr) -> &[SExpr] {
+    match e.list() {
+        Some([]) => &[],
+        Some([_, rest @ ..]) if e.head() == Some("and") => rest,
+        _ => std::slice::from_ref(e),
+    }
+}
+
+/// `(at start X)`, `(at end X)` or `(over all X)`: the time keyword and `X`.
+fn timed_form(e: &SExpr) -> Option<(TimeSpec, &SExpr)> {
+    match e.list()? {
+        [a, b, x] => match (a.symbol()?, b.symbol()?) {
+            ("at", "start") => Some((TimeSpec::AtStart, x)),
+            ("at", "end") => Some((TimeSpec::AtEnd, x)),
+            ("over", "all") => Some((TimeSpec::OverAll, x)),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+fn parse_durative_action(items: &[SExpr], span: &Span) -> R<DurativeAction> {
+    let Some(name) = items.first() else {
+        return err(span, "`:durative-action` needs a name");
+    };
+    let mut da = DurativeAction {
+        name: symbol_name(name)?,
+        params: Vec::new(),
+        duration: Vec::new(),
+        condition: Vec::new(),
+        effect: Vec::new(),
+        span: span.clone(),
+    };
+    let mut i = 1;
+    while i < items.len() {
+        let key = &items[i];
+        let Some(value) = items.get(i + 1) else {
+            return err(&key.span, "keyword without a value");
+        };
+        match key.symbol() {
+            Some(":parameters") => da.params = parse_parameters(value)?,
+            Some(":duration") => {
+                for c in conjuncts(value) {
+                    da.duration.push(parse_duration_constraint(c)?);
+                }
+            }
+            Some(":condition") => {
+                for c in conjuncts(value) {
+                    let Some((when, f)) = timed_form(c) else {
+                        return err(
+                            &c.span,
+                            "expected `(at start F)`, `(over all F)` or `(at end F)` in a durative action's condition",
+                        );
+                    };
+                    da.condition.push(TimedCondition {
+                        when,
+                        formula: parse_formula(f, 1)?,
+                        span: c.span.clone(),
+                    });
+                }
+            }
+            Some(":effect") => {
+                for c in conjuncts(value) {
+                    da.effect.push(parse_timed_effect(c)?);
+                }
+            }
+            _ => {
+                return err(
+                    &key.span,
+                    "expected `:parameters`, `:duration`, `:condition` or `:effect`",
+                )
+            }
+        }
+        i += 2;
+    }
+    Ok(da)
+}
+
+fn parse_duration_constraint(e: &SExpr) -> R<DurationConstraint> {
+    let shape = "expected a duration constraint `(= ?duration EXPR)` (or `<=`, `<`, `>=`, `>`)";
+    match e.list() {
+        Some([op, var, value]) => {
+            let Some(op) = op.symbol().and_then(cmp_op) else {
+                return err(&op.span, shape);
+            };
+            if var.symbol() != Some("?duration") {
+                return err(&var.span, "expected `?duration` as the constrained term");
+            }
+            Ok(DurationConstraint {
+                op,
+                value: parse_expr(value, 1)?,
+                span: e.span.clone(),
+            })
+        }
+        _ => err(&e.span, shape),
+    }
+}
+
+fn parse_timed_effect(e: &SExpr) -> R<TimedEffect> {
+    if let Some((when, x)) = timed_form(e) {
+        let when = match when {
+            TimeSpec::AtStart => EffectTime::AtStart,
+            TimeSpec::AtEnd => EffectTime::AtEnd,
+            TimeSpec::OverAll => {
+                return err(
+                    &e.span,
+                    "`over all` is for conditions; a continuous effect is written `(increase (f) (* #t EXPR))` without a time keyword",
+                )
+            }
+        };
+        return Ok(TimedEffect {
+            when,
+            effect: parse_effect(x, 1)?,
+            span: e.span.clone(),
+        });
+    }
+    if matches!(e.head(), Some("increase" | "decrease")) {
+        return Ok(TimedEffect {
+            when: EffectTime::Continuous,
+            effect: parse_effect(e, 1)?,
+            span: e.span.clone(),
+        });
+    }
+    err(
+        &e.span,
+        "expected `(at start E)`, `(at end E)` or a continuous `(increase|decrease (f) (* #t EXPR))` in a durative action's effect",
+    )
+}
+
 fn parse_domain_body(name: Name, sections: &[SExpr], span: &Span) -> R<Domain> {
     let mut d = Domain {
         name,
@@ -303,6 +433,7 @@ fn parse_domain_body(name: Name, sections: &[SExpr], span: &Span) -> R<Domain> {
         predicates: Vec::new(),
         functions: Vec::new(),
         operators: Vec::new(),
+        durative_actions: Vec::new(),
         span: span.clone(),
     };
     for s in sections {
@@ -329,12 +460,15 @@ fn parse_domain_body(name: Name, sections: &[SExpr], span: &Span) -> R<Domain> {
             ":event" => d
                 .operators
                 .push(parse_operator(OperatorKind::Event, items, &s.span)?),
-            ":durative-action" | ":derived" | ":constraints" => {
+            ":durative-action" => d
+                .durative_actions
+                .push(parse_durative_action(items, &s.span)?),
+            ":derived" | ":constraints" => {
                 return Err(Diagnostic::error(
                     ErrorKind::Unsupported,
                     &s.span,
                     format!(
-                    "`{head}` is not supported (PDDL+ here means actions, processes and events)"
+                    "`{head}` is not supported (PDDL+ here means actions, durative actions, processes and events)"
                 ),
                 ))
             }
@@ -421,23 +555,59 @@ fn parse_ground_application(e: &SExpr) -> R<Application> {
     }
 }
 
+/// A ground application, or a bare name `f` for the 0-ary `(f)` (DiNo writes
+/// `(= d_final 100)`).
+fn parse_ground_fluent(e: &SExpr) -> R<Application> {
+    if e.symbol().is_some() {
+        return Ok(Application {
+            name: symbol_name(e)?,
+            args: Vec::new(),
+            span: e.span.clone(),
+        });
+    }
+    parse_ground_application(e)
+}
+
 fn parse_init_item(e: &SExpr) -> R<InitItem> {
-    if e.head() == Some("=") {
-        return match e.list() {
+    match e.head() {
+        Some("=") => match e.list() {
             Some([_, f, v]) => {
                 let Some(value) = v.number() else {
                     return err(&v.span, "expected a number as initial value");
                 };
                 Ok(InitItem::Value(
-                    parse_ground_application(f)?,
+                    parse_ground_fluent(f)?,
                     value,
                     e.span.clone(),
                 ))
             }
             _ => err(&e.span, "expected `(= (function object ...) NUMBER)`"),
-        };
+        },
+        Some("not") => match e.list() {
+            Some([_, a]) => Ok(InitItem::NegatedFact(
+                parse_ground_application(a)?,
+                e.span.clone(),
+            )),
+            _ => err(&e.span, "expected `(not (predicate object ...))`"),
+        },
+        Some("at") => match e.list() {
+            Some([_, t, lit]) => {
+                let Some(time) = t.number().filter(|v| *v >= 0.0) else {
+                    return err(&t.span, "expected a time ≥ 0 in a timed initial literal");
+                };
+                let (atom, positive) = match (lit.head(), lit.list()) {
+                    (Some("not"), Some([_, a])) => (parse_ground_application(a)?, false),
+                    _ => (parse_ground_application(lit)?, true),
+                };
+                Ok(InitItem::Timed(time, atom, positive, e.span.clone()))
+            }
+            _ => err(
+                &e.span,
+                "expected a timed initial literal `(at TIME (predicate object ...))`",
+            ),
+        },
+        _ => Ok(InitItem::Fact(parse_ground_application(e)?)),
     }
-    Ok(InitItem::Fact(parse_ground_application(e)?))
 }
 
 fn too_deep<T>(span: &Span) -> R<T> {
@@ -652,9 +822,18 @@ pub fn parse_expr(e: &SExpr, depth: usize) -> R<Expr> {
         SExprKind::Number(v) => Ok(Expr::Number(*v, span.clone())),
         SExprKind::Symbol(s) if s == "#t" => Ok(Expr::TimeDelta(span.clone())),
         SExprKind::Symbol(s) if s == "total-time" => Ok(Expr::TotalTime(span.clone())),
+        SExprKind::Symbol(s) if s == "?duration" => Ok(Expr::Duration(span.clone())),
+        // A bare name is the 0-ary fluent `(f)` (DiNo's descent writes `(/ ... q)`).
+        SExprKind::Symbol(s) if !s.starts_with('?') && !s.starts_with(':') => {
+            Ok(Expr::Fluent(Application {
+                name: symbol_name(e)?,
+                args: Vec::new(),
+                span: span.clone(),
+            }))
+        }
         SExprKind::Symbol(s) => err(
             span,
-            format!("expected a number, `#t` or `(function ...)`, found `{s}`"),
+            format!("expected a number, `#t`, `?duration` or `(function ...)`, found `{s}`"),
         ),
         SExprKind::List(items) => {
             let Some(first) = items.first() else {

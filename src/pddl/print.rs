@@ -55,7 +55,34 @@ pub fn print_domain(d: &Domain) -> String {
         let _ = writeln!(o, "    :precondition {}", formula(&op.precondition));
         let _ = writeln!(o, "    :effect {})", effect(&op.effect));
     }
+    for da in &d.durative_actions {
+        o.push_str(&durative_action(da));
+    }
     o.push_str(")\n");
+    o
+}
+
+/// Print a durative action (every part as an `(and ...)`, so it re-parses to the same lists).
+pub fn durative_action(da: &DurativeAction) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "  (:durative-action {}", da.name.text);
+    let _ = writeln!(o, "    :parameters ({})", typed_list(&da.params));
+    let duration = da
+        .duration
+        .iter()
+        .map(|c| format!("({} ?duration {})", c.op.symbol(), expr(&c.value)));
+    let _ = writeln!(o, "    :duration {}", nary("and", duration));
+    let condition = da
+        .condition
+        .iter()
+        .map(|c| format!("({} {})", c.when.keyword(), formula(&c.formula)));
+    let _ = writeln!(o, "    :condition {}", nary("and", condition));
+    let effects = da.effect.iter().map(|e| match e.when {
+        EffectTime::AtStart => format!("(at start {})", effect(&e.effect)),
+        EffectTime::AtEnd => format!("(at end {})", effect(&e.effect)),
+        EffectTime::Continuous => effect(&e.effect),
+    });
+    let _ = writeln!(o, "    :effect {})", nary("and", effects));
     o
 }
 
@@ -80,6 +107,17 @@ pub fn print_problem(p: &Problem) -> String {
             }
             InitItem::Value(a, v, _) => {
                 let _ = write!(o, "\n    (= {} {})", application(a), number(*v));
+            }
+            InitItem::NegatedFact(a, _) => {
+                let _ = write!(o, "\n    (not {})", application(a));
+            }
+            InitItem::Timed(t, a, positive, _) => {
+                let lit = if *positive {
+                    application(a)
+                } else {
+                    format!("(not {})", application(a))
+                };
+                let _ = write!(o, "\n    (at {} {lit})", number(*t));
             }
         }
     }
@@ -186,5 +224,6 @@ pub fn expr(e: &Expr) -> String {
         Expr::Op(op, args, _) => nary(op.symbol(), args.iter().map(expr)),
         Expr::TimeDelta(_) => "#t".to_string(),
         Expr::TotalTime(_) => "(total-time)".to_string(),
+        Expr::Duration(_) => "?duration".to_string(),
     }
 }

@@ -18,6 +18,7 @@
 use super::ast::{CmpOp, Domain, Problem};
 use super::check::{check_domain, check_problem, has_errors, CheckOptions};
 use super::ground::{ground, Condition, ExprId, ExprNode, GroundOptions, Grounded, Scratch, State};
+use super::durative;
 use super::plan::Plan;
 
 /// Options for validation.
@@ -131,11 +132,114 @@ pub fn validate_plan_with(
         let msgs: Vec<String> = diags.iter().map(|d| d.to_string()).collect();
         return ValidationReport::setup_error(format!("model errors:\n{}", msgs.join("\n")));
     }
+    if durative::needs_compilation(domain, problem) {
+        return validate_durative(domain, problem, plan, delta, opts);
+    }
     let g = match ground(domain, problem, &opts.ground) {
         Ok(g) => g,
         Err(d) => return ValidationReport::setup_error(format!("grounding failed: {d}")),
     };
     let mut report = validate_grounded(&g, plan, delta, opts);
+    report.grounded = Some(g);
+    report
+}
+
+/// A plan with durative steps `t: (a args) [d]`, on the compiled model
+/// ([`durative::compile`]): each step becomes its start and end happenings; failures name
+/// the durative step, and a broken `over all` condition or an overrun duration (recorded
+/// by the compiled events) is reported as a failure at the first time it is seen.
+fn validate_durative(
+    domain: &Domain,
+    problem: &Problem,
+    plan: &Plan,
+    delta: f64,
+    opts: &ValidateOptions,
+) -> ValidationReport {
+    let (expanded, origin) = match durative::expand_plan(domain, plan) {
+        Ok(x) => x,
+        Err(i) => {
+            let s = &plan.steps[i];
+            let mut r = ValidationReport::setup_error(String::new());
+            r.error = None;
+            r.failure = Some(Failure {
+                step: Some(i),
+                time: s.time,
+                reason: format!(
+                    "durative action `({}{})` needs a duration `[d]`",
+                    s.name,
+                    s.args.iter().map(|a| format!(" {a}")).collect::<String>()
+                ),
+            });
+            return r;
+        }
+    };
+    let (cd, cp) = durative::compile(domain, problem);
+    let g = match ground(&cd, &cp, &opts.ground) {
+        Ok(g) => g,
+        Err(d) => return ValidationReport::setup_error(format!("grounding failed: {d}")),
+    };
+    let mut run_opts = opts.clone();
+    run_opts.record_trajectory = true;
+    let mut report = validate_grounded(&g, &expanded, delta, &run_opts);
+    if let Some(f) = &mut report.failure {
+        if let Some(&(i, part)) = f.step.and_then(|k| origin.get(k)) {
+            let s = &plan.steps[i];
+            let label = format!(
+                "({}{})",
+                s.name,
+                s.args.iter().map(|a| format!(" {a}")).collect::<String>()
+            );
+            f.step = Some(i);
+            f.reason = match part {
+                durative::Part::Instant => f.reason.clone(),
+                durative::Part::Start => format!("at the start of `{label}`: {}", f.reason),
+                durative::Part::End => format!(
+                    "at the end of `{label}` (started at {}, duration {}): {}",
+                    s.time,
+                    s.duration.unwrap_or(0.0),
+                    f.reason
+                ),
+            };
+        }
+    }
+    if report.failure.is_none() {
+        // The first recorded state with a violation flag set.
+        let flags: Vec<(String, super::ground::AtomId)> = domain
+            .durative_actions
+            .iter()
+            .flat_map(|da| {
+                let n = &da.name.text;
+                [
+                    (
+                        format!("an `over all` condition of `{n}` does not hold"),
+                        durative::invariant_broken_name(n),
+                    ),
+                    (
+                        format!("`{n}` runs longer than its `:duration` allows"),
+                        durative::overran_name(n),
+                    ),
+                ]
+            })
+            .filter_map(|(why, atom)| g.atom_id(&atom, &[]).map(|id| (why, id)))
+            .collect();
+        let broken = report.trajectory.iter().find_map(|p| {
+            flags
+                .iter()
+                .find(|(_, id)| p.state.atom(*id))
+                .map(|(why, _)| (p.time, why.clone()))
+        });
+        if let Some((time, reason)) = broken {
+            report.failure = Some(Failure {
+                step: None,
+                time,
+                reason,
+            });
+            report.goal_satisfied = false;
+        }
+    }
+    if !opts.record_trajectory {
+        report.trajectory.clear();
+    }
     report.grounded = Some(g);
     report
 }
