@@ -54,6 +54,16 @@ pub fn overran_name(a: &str) -> String {
     format!("{a}@overran")
 }
 
+/// The 0-ary atom true from an instantaneous action or a start until time next passes: an
+/// end may not follow them at the same time point (ends come first, see [`expand_plan`]).
+pub const ACTED_NOW: &str = "happening@now";
+
+/// The 0-ary atom true from an end until time next passes, when the model is compiled for
+/// planning ([`compile`]): then at most one durative action ends per time point, so that
+/// no plan depends on the order of simultaneous ends (Kairos and VAL treat simultaneous
+/// happenings differently from a discretised sequence; docs/pddl.md).
+pub const ENDED_NOW: &str = "ending@now";
+
 /// Whether the model uses anything this module compiles away.
 pub fn needs_compilation(domain: &Domain, problem: &Problem) -> bool {
     !domain.durative_actions.is_empty()
@@ -193,7 +203,12 @@ fn operator(kind: OperatorKind, name: String, da: &DurativeAction, pre: Formula,
 }
 
 /// Compile one durative action into `d`; returns the goal conjuncts it needs.
-fn compile_action(da: &DurativeAction, changed: &BTreeSet<String>, d: &mut Domain) -> Vec<Formula> {
+fn compile_action(
+    da: &DurativeAction,
+    changed: &BTreeSet<String>,
+    exclusive_ends: bool,
+    d: &mut Domain,
+) -> Vec<Formula> {
     let n = &da.name.text;
     let args: Vec<Term> = da.params.iter().map(|p| Term::Var(p.name.clone())).collect();
     let running = app(format!("{n}@running"), args.clone());
@@ -244,6 +259,7 @@ fn compile_action(da: &DurativeAction, changed: &BTreeSet<String>, d: &mut Domai
     pre.push(not(Formula::Atom(running.clone())));
     let mut eff = effects(da, EffectTime::AtStart, &fixed_at_start);
     eff.push(Effect::Add(running.clone()));
+    eff.push(Effect::Add(app(ACTED_NOW, Vec::new())));
     eff.push(numeric(AssignOp::Assign, clock_app.clone(), Expr::Number(0.0, Span::synthetic())));
     eff.extend(start_eff);
     d.operators.push(operator(OperatorKind::Action, start_name(n), da, and(pre), eff));
@@ -262,10 +278,25 @@ fn compile_action(da: &DurativeAction, changed: &BTreeSet<String>, d: &mut Domai
         eff,
     ));
 
-    let mut pre = vec![Formula::Atom(running.clone())];
+    // Ends come before the other happenings of their time point, unless the action started
+    // at this very time point (zero duration), so that `t: (a) [d]` lines mean one order.
+    let mut pre = vec![
+        Formula::Atom(running.clone()),
+        Formula::Or(
+            vec![
+                not(Formula::Atom(app(ACTED_NOW, Vec::new()))),
+                cmp(CmpOp::Eq, clock.clone(), Expr::Number(0.0, Span::synthetic())),
+            ],
+            Span::synthetic(),
+        ),
+    ];
     pre.extend(bounds.iter().map(|(op, b)| cmp(*op, clock.clone(), b.clone())));
     pre.extend(conditions(da, TimeSpec::AtEnd, &clock));
     let mut eff = effects(da, EffectTime::AtEnd, &clock);
+    if exclusive_ends {
+        pre.push(not(Formula::Atom(app(ENDED_NOW, Vec::new()))));
+        eff.push(Effect::Add(app(ENDED_NOW, Vec::new())));
+    }
     eff.push(Effect::Delete(running.clone(), Span::synthetic()));
     eff.push(numeric(AssignOp::Assign, clock_app, Expr::Number(0.0, Span::synthetic())));
     d.operators.push(operator(OperatorKind::Action, end_name(n), da, and(pre), eff));
@@ -326,9 +357,16 @@ fn compile_action(da: &DurativeAction, changed: &BTreeSet<String>, d: &mut Domai
     goal
 }
 
-/// Compile durative actions, timed and negated initial literals away (see the module
-/// documentation). The result has no `:requirements` block (every feature allowed).
+/// Compile durative actions, timed and negated initial literals away for planning (see the
+/// module documentation): at most one durative action ends per time point.
 pub fn compile(domain: &Domain, problem: &Problem) -> (Domain, Problem) {
+    compile_with(domain, problem, true)
+}
+
+/// [`compile`], with `exclusive_ends` choosing whether several durative actions may end
+/// at one time point (the validator allows it, ordering them as [`expand_plan`] does).
+/// The result has no `:requirements` block (every feature allowed).
+pub fn compile_with(domain: &Domain, problem: &Problem, exclusive_ends: bool) -> (Domain, Problem) {
     let mut d = domain.clone();
     d.requirements = None;
     d.durative_actions = Vec::new();
@@ -344,8 +382,42 @@ pub fn compile(domain: &Domain, problem: &Problem) -> (Domain, Problem) {
         }
     }
     let mut goal = vec![problem.goal.clone()];
+    if !domain.durative_actions.is_empty() {
+        let flag = app(ACTED_NOW, Vec::new());
+        d.predicates.push(PredicateDecl {
+            name: syn(ACTED_NOW),
+            params: Vec::new(),
+            span: Span::synthetic(),
+        });
+        for op in &mut d.operators {
+            if op.kind == OperatorKind::Action {
+                let eff = std::mem::replace(&mut op.effect, Effect::And(Vec::new(), Span::synthetic()));
+                op.effect = Effect::And(vec![eff, Effect::Add(flag.clone())], Span::synthetic());
+            }
+        }
+        let mut flags = vec![ACTED_NOW];
+        if exclusive_ends {
+            flags.push(ENDED_NOW);
+            d.predicates.push(PredicateDecl {
+                name: syn(ENDED_NOW),
+                params: Vec::new(),
+                span: Span::synthetic(),
+            });
+        }
+        for f in flags {
+            let atom = app(f, Vec::new());
+            d.operators.push(Operator {
+                kind: OperatorKind::Process,
+                name: syn(f.replace("@now", "@clear")),
+                params: Vec::new(),
+                precondition: Formula::Atom(atom.clone()),
+                effect: Effect::Delete(atom, Span::synthetic()),
+                span: Span::synthetic(),
+            });
+        }
+    }
     for da in &domain.durative_actions {
-        goal.extend(compile_action(da, &changed, &mut d));
+        goal.extend(compile_action(da, &changed, exclusive_ends, &mut d));
     }
     p.goal = and(goal);
 
@@ -421,14 +493,17 @@ pub enum Part {
 /// A durative plan step `t: (a args) [d]` split into `a@start` at `t` and `a@end` at
 /// `t + d`; other steps are kept. Happenings are ordered by time; at one time point, ends
 /// of actions started earlier come first, then starts and instantaneous actions in file
-/// order, then ends of zero-length actions. Returns the expanded plan and, per happening,
+/// order, then ends of zero-length actions; ends of earlier actions among themselves go
+/// last-started first. Returns the expanded plan and, per happening,
 /// the index of the step it came from and which part it is; or the index of a durative step
 /// without a duration.
 pub fn expand_plan(domain: &Domain, plan: &Plan) -> Result<(Plan, Vec<(usize, Part)>), usize> {
-    let mut items: Vec<(f64, u8, usize, PlanStep, Part)> = Vec::new();
+    // (time, rank, tie-break, step index, happening, part); ends of earlier actions are
+    // ordered last-started first (nested actions end inside out).
+    let mut items: Vec<(f64, u8, f64, usize, PlanStep, Part)> = Vec::new();
     for (i, s) in plan.steps.iter().enumerate() {
         if !domain.durative_actions.iter().any(|da| da.name.text == s.name) {
-            items.push((s.time, 1, i, s.clone(), Part::Instant));
+            items.push((s.time, 1, i as f64, i, s.clone(), Part::Instant));
             continue;
         }
         let Some(d) = s.duration else {
@@ -440,12 +515,20 @@ pub fn expand_plan(domain: &Domain, plan: &Plan) -> Result<(Plan, Vec<(usize, Pa
         let mut end = start.clone();
         end.name = end_name(&s.name);
         end.time = s.time + d;
-        items.push((s.time, 1, i, start, Part::Start));
-        items.push((end.time, if d > 0.0 { 0 } else { 2 }, i, end, Part::End));
+        items.push((s.time, 1, i as f64, i, start, Part::Start));
+        if d > 0.0 {
+            items.push((end.time, 0, -(i as f64), i, end, Part::End));
+        } else {
+            items.push((end.time, 2, i as f64, i, end, Part::End));
+        }
     }
-    items.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-    let origin = items.iter().map(|x| (x.2, x.4)).collect();
-    let steps = items.into_iter().map(|x| x.3).collect();
+    items.sort_by(|a, b| {
+        a.0.total_cmp(&b.0)
+            .then(a.1.cmp(&b.1))
+            .then(a.2.total_cmp(&b.2))
+    });
+    let origin = items.iter().map(|x| (x.3, x.5)).collect();
+    let steps = items.into_iter().map(|x| x.4).collect();
     Ok((
         Plan {
             steps,

@@ -590,22 +590,20 @@ fn parse_init_item(e: &SExpr) -> R<InitItem> {
             )),
             _ => err(&e.span, "expected `(not (predicate object ...))`"),
         },
-        Some("at") => match e.list() {
-            Some([_, t, lit]) => {
-                let Some(time) = t.number().filter(|v| *v >= 0.0) else {
-                    return err(&t.span, "expected a time ≥ 0 in a timed initial literal");
-                };
-                let (atom, positive) = match (lit.head(), lit.list()) {
-                    (Some("not"), Some([_, a])) => (parse_ground_application(a)?, false),
-                    _ => (parse_ground_application(lit)?, true),
-                };
-                Ok(InitItem::Timed(time, atom, positive, e.span.clone()))
-            }
-            _ => err(
-                &e.span,
-                "expected a timed initial literal `(at TIME (predicate object ...))`",
-            ),
-        },
+        // `(at TIME LITERAL)`; a predicate named `at` (`(at truck depot)`) stays a fact.
+        Some("at") if e.list().is_some_and(|l| l.len() == 3 && l[1].number().is_some()) => {
+            let Some([_, t, lit]) = e.list() else {
+                return err(&e.span, "expected `(at TIME (predicate object ...))`");
+            };
+            let Some(time) = t.number().filter(|v| *v >= 0.0) else {
+                return err(&t.span, "expected a time ≥ 0 in a timed initial literal");
+            };
+            let (atom, positive) = match (lit.head(), lit.list()) {
+                (Some("not"), Some([_, a])) => (parse_ground_application(a)?, false),
+                _ => (parse_ground_application(lit)?, true),
+            };
+            Ok(InitItem::Timed(time, atom, positive, e.span.clone()))
+        }
         _ => Ok(InitItem::Fact(parse_ground_application(e)?)),
     }
 }

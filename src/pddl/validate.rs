@@ -173,7 +173,7 @@ fn validate_durative(
             return r;
         }
     };
-    let (cd, cp) = durative::compile(domain, problem);
+    let (cd, cp) = durative::compile_with(domain, problem, false);
     let g = match ground(&cd, &cp, &opts.ground) {
         Ok(g) => g,
         Err(d) => return ValidationReport::setup_error(format!("grounding failed: {d}")),
@@ -182,6 +182,9 @@ fn validate_durative(
     run_opts.record_trajectory = true;
     let mut report = validate_grounded(&g, &expanded, delta, &run_opts);
     if let Some(f) = &mut report.failure {
+        for da in &domain.durative_actions {
+            f.reason = clock_as_duration(&f.reason, &da.name.text);
+        }
         if let Some(&(i, part)) = f.step.and_then(|k| origin.get(k)) {
             let s = &plan.steps[i];
             let label = format!(
@@ -242,6 +245,22 @@ fn validate_durative(
     }
     report.grounded = Some(g);
     report
+}
+
+/// `(a@clock args)` in a failure message is the running action's `?duration` so far.
+fn clock_as_duration(reason: &str, action: &str) -> String {
+    let needle = format!("({action}@clock");
+    let mut out = String::new();
+    let mut rest = reason;
+    while let Some(pos) = rest.find(&needle) {
+        out.push_str(&rest[..pos]);
+        let tail = &rest[pos..];
+        let close = tail.find(')').map_or(tail.len(), |c| c + 1);
+        out.push_str("?duration");
+        rest = &tail[close..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// Validate against an already grounded model (does not store it in the report).

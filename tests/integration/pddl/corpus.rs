@@ -1,7 +1,7 @@
 //! Every `.pddl` file of the shared benchmarks and of `domains/` parses, passes the checks
 //! and round-trips through the printer.
 
-use super::{benchmarks_dir, pddl_files, repo_root};
+use super::{benchmarks_dir, dino_dir, pddl_files, repo_root};
 use hydra_exp::pddl::check::{check_domain, check_problem, has_errors, CheckOptions};
 use hydra_exp::pddl::error::render_all;
 use hydra_exp::pddl::print::{print_domain, print_problem};
@@ -69,7 +69,9 @@ fn is_domain_text(t: &str) -> bool {
 
 fn all_files() -> Vec<PathBuf> {
     let mut files = pddl_files(&benchmarks_dir());
+    files.extend(pddl_files(&dino_dir()));
     files.extend(pddl_files(&repo_root().join("domains")));
+    files.extend(pddl_files(&repo_root().join("tests/data/pddl/durative")));
     files
 }
 

@@ -4,6 +4,8 @@
 mod bad;
 mod bench;
 mod corpus;
+mod durative;
+mod independent;
 mod plans;
 mod search;
 mod semantics;
@@ -27,6 +29,11 @@ pub fn repo_root() -> PathBuf {
 /// The shared PDDL+ benchmark folder.
 pub fn benchmarks_dir() -> PathBuf {
     repo_root().join("../shared/benchmarks/pddlplus")
+}
+
+/// DiNo's durative PDDL+ suite (../shared/benchmarks/pddlplus-dino/PROVENANCE.md).
+pub fn dino_dir() -> PathBuf {
+    repo_root().join("../shared/benchmarks/pddlplus-dino")
 }
 
 /// All `.pddl` files under `dir` (recursively), sorted.
