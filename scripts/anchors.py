@@ -6,9 +6,10 @@ Installs the anchors from PyPI into a cache outside the clone (`$HYDRA_ANCHORS`,
 `java` on the PATH), then runs, on the same problems with the same wall-clock and memory
 limits, one after the other:
 
-- ours: `hydra-exp plan` with weighted A* (w = 2) and h_add (the CLI default) for at most
-  `--first` seconds, then GBFS with h_max for the rest of the limit (a fixed portfolio;
-  the whole-process time counts both);
+- ours: `hydra-exp plan` as a fixed portfolio, the same on every problem: GBFS with h_add
+  for at most `--first` seconds, then weighted A* (w = 2) with h_add (the CLI default)
+  for at most `--first` seconds, then GBFS with h_max for the rest of the limit (the
+  whole-process time counts every stage);
 - ENHSP `-planner sat-aibr` and ENHSP `-h blind`, at the problem's Δt (`-d`);
 - Kairos `solve --no-anytime --threads 1` (adaptive time steps: it has no Δt).
 
@@ -106,7 +107,7 @@ def plan_lines(text):
 
 def ours(bin_, d, p, delta, limit, first, memory):
     total, search, out = 0.0, None, ""
-    stages = [("wastar", "hadd", min(first, limit)), ("gbfs", "hmax", None)]
+    stages = [("gbfs", "hadd", first), ("wastar", "hadd", first), ("gbfs", "hmax", None)]
     for search_kind, h, budget in stages:
         left = limit - total
         if left <= 0.05:
@@ -175,7 +176,7 @@ def cell(r):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--limit", type=float, default=60.0, help="seconds per planner run")
-    ap.add_argument("--first", type=float, default=5.0, help="seconds for our first stage")
+    ap.add_argument("--first", type=float, default=1.0, help="seconds for each of our first two stages")
     ap.add_argument("--memory", type=int, default=2048, help="MiB per planner run")
     ap.add_argument("--folder", action="append", choices=["pddlplus", "pddlplus-dino"])
     ap.add_argument("--bin", default=os.environ.get("HYDRA_BIN", str(ROOT / "target/release/hydra-exp")))

@@ -97,7 +97,9 @@ impl TypeTable {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Ctx {
     Condition,
-    Effect { process: bool },
+    Effect {
+        process: bool,
+    },
     /// The rate of a durative action's continuous effect (`#t` expected).
     Continuous,
     Metric,

@@ -126,8 +126,12 @@ fn subst_expr(e: &Expr, d: &Expr) -> Expr {
 fn subst_formula(f: &Formula, d: &Expr) -> Formula {
     let sub = |g: &Formula| Box::new(subst_formula(g, d));
     match f {
-        Formula::And(fs, s) => Formula::And(fs.iter().map(|g| subst_formula(g, d)).collect(), s.clone()),
-        Formula::Or(fs, s) => Formula::Or(fs.iter().map(|g| subst_formula(g, d)).collect(), s.clone()),
+        Formula::And(fs, s) => {
+            Formula::And(fs.iter().map(|g| subst_formula(g, d)).collect(), s.clone())
+        }
+        Formula::Or(fs, s) => {
+            Formula::Or(fs.iter().map(|g| subst_formula(g, d)).collect(), s.clone())
+        }
         Formula::Not(g, s) => Formula::Not(sub(g), s.clone()),
         Formula::Imply(a, b, s) => Formula::Imply(sub(a), sub(b), s.clone()),
         Formula::Exists(v, b, s) => Formula::Exists(v.clone(), sub(b), s.clone()),
@@ -141,14 +145,18 @@ fn subst_formula(f: &Formula, d: &Expr) -> Formula {
 
 fn subst_effect(e: &Effect, d: &Expr) -> Effect {
     match e {
-        Effect::And(es, s) => Effect::And(es.iter().map(|x| subst_effect(x, d)).collect(), s.clone()),
-        Effect::Forall(v, b, s) => Effect::Forall(v.clone(), Box::new(subst_effect(b, d)), s.clone()),
-        Effect::When(c, b, s) => Effect::When(
-            subst_formula(c, d),
-            Box::new(subst_effect(b, d)),
-            s.clone(),
-        ),
-        Effect::Numeric(op, t, v, s) => Effect::Numeric(*op, t.clone(), subst_expr(v, d), s.clone()),
+        Effect::And(es, s) => {
+            Effect::And(es.iter().map(|x| subst_effect(x, d)).collect(), s.clone())
+        }
+        Effect::Forall(v, b, s) => {
+            Effect::Forall(v.clone(), Box::new(subst_effect(b, d)), s.clone())
+        }
+        Effect::When(c, b, s) => {
+            Effect::When(subst_formula(c, d), Box::new(subst_effect(b, d)), s.clone())
+        }
+        Effect::Numeric(op, t, v, s) => {
+            Effect::Numeric(*op, t.clone(), subst_expr(v, d), s.clone())
+        }
         Effect::Add(_) | Effect::Delete(..) => e.clone(),
     }
 }
@@ -191,7 +199,13 @@ fn effects(da: &DurativeAction, when: EffectTime, d: &Expr) -> Vec<Effect> {
 }
 
 /// Operator with the durative action's parameters.
-fn operator(kind: OperatorKind, name: String, da: &DurativeAction, pre: Formula, eff: Vec<Effect>) -> Operator {
+fn operator(
+    kind: OperatorKind,
+    name: String,
+    da: &DurativeAction,
+    pre: Formula,
+    eff: Vec<Effect>,
+) -> Operator {
     Operator {
         kind,
         name: syn(name),
@@ -202,6 +216,37 @@ fn operator(kind: OperatorKind, name: String, da: &DurativeAction, pre: Formula,
     }
 }
 
+/// Declare the 0-ary predicate `name`.
+fn declare_flag(d: &mut Domain, name: &str) {
+    d.predicates.push(PredicateDecl {
+        name: syn(name),
+        params: Vec::new(),
+        span: Span::synthetic(),
+    });
+}
+
+/// Event `a@<suffix> P`: while `a` runs and `violated` holds, set the 0-ary `flag`.
+/// Returns the goal conjunct ¬`flag`.
+fn violation_event(
+    d: &mut Domain,
+    da: &DurativeAction,
+    running: &Application,
+    suffix: &str,
+    flag: &str,
+    violated: Formula,
+) -> Formula {
+    declare_flag(d, flag);
+    let pre = and(vec![Formula::Atom(running.clone()), violated]);
+    d.operators.push(operator(
+        OperatorKind::Event,
+        format!("{}@{suffix}", da.name.text),
+        da,
+        pre,
+        vec![Effect::Add(app(flag, Vec::new()))],
+    ));
+    not(Formula::Atom(app(flag, Vec::new())))
+}
+
 /// Compile one durative action into `d`; returns the goal conjuncts it needs.
 fn compile_action(
     da: &DurativeAction,
@@ -210,7 +255,11 @@ fn compile_action(
     d: &mut Domain,
 ) -> Vec<Formula> {
     let n = &da.name.text;
-    let args: Vec<Term> = da.params.iter().map(|p| Term::Var(p.name.clone())).collect();
+    let args: Vec<Term> = da
+        .params
+        .iter()
+        .map(|p| Term::Var(p.name.clone()))
+        .collect();
     let running = app(format!("{n}@running"), args.clone());
     let clock_app = app(format!("{n}@clock"), args.clone());
     let clock = Expr::Fluent(clock_app.clone());
@@ -260,9 +309,19 @@ fn compile_action(
     let mut eff = effects(da, EffectTime::AtStart, &fixed_at_start);
     eff.push(Effect::Add(running.clone()));
     eff.push(Effect::Add(app(ACTED_NOW, Vec::new())));
-    eff.push(numeric(AssignOp::Assign, clock_app.clone(), Expr::Number(0.0, Span::synthetic())));
+    eff.push(numeric(
+        AssignOp::Assign,
+        clock_app.clone(),
+        Expr::Number(0.0, Span::synthetic()),
+    ));
     eff.extend(start_eff);
-    d.operators.push(operator(OperatorKind::Action, start_name(n), da, and(pre), eff));
+    d.operators.push(operator(
+        OperatorKind::Action,
+        start_name(n),
+        da,
+        and(pre),
+        eff,
+    ));
 
     let mut eff = vec![numeric(
         AssignOp::Increase,
@@ -285,12 +344,20 @@ fn compile_action(
         Formula::Or(
             vec![
                 not(Formula::Atom(app(ACTED_NOW, Vec::new()))),
-                cmp(CmpOp::Eq, clock.clone(), Expr::Number(0.0, Span::synthetic())),
+                cmp(
+                    CmpOp::Eq,
+                    clock.clone(),
+                    Expr::Number(0.0, Span::synthetic()),
+                ),
             ],
             Span::synthetic(),
         ),
     ];
-    pre.extend(bounds.iter().map(|(op, b)| cmp(*op, clock.clone(), b.clone())));
+    pre.extend(
+        bounds
+            .iter()
+            .map(|(op, b)| cmp(*op, clock.clone(), b.clone())),
+    );
     pre.extend(conditions(da, TimeSpec::AtEnd, &clock));
     let mut eff = effects(da, EffectTime::AtEnd, &clock);
     if exclusive_ends {
@@ -298,27 +365,31 @@ fn compile_action(
         eff.push(Effect::Add(app(ENDED_NOW, Vec::new())));
     }
     eff.push(Effect::Delete(running.clone(), Span::synthetic()));
-    eff.push(numeric(AssignOp::Assign, clock_app, Expr::Number(0.0, Span::synthetic())));
-    d.operators.push(operator(OperatorKind::Action, end_name(n), da, and(pre), eff));
+    eff.push(numeric(
+        AssignOp::Assign,
+        clock_app,
+        Expr::Number(0.0, Span::synthetic()),
+    ));
+    d.operators.push(operator(
+        OperatorKind::Action,
+        end_name(n),
+        da,
+        and(pre),
+        eff,
+    ));
 
     let mut goal = Vec::new();
     let invariants = conditions(da, TimeSpec::OverAll, &fixed_running);
     if !invariants.is_empty() {
-        let flag = invariant_broken_name(n);
-        d.predicates.push(PredicateDecl {
-            name: syn(flag.clone()),
-            params: Vec::new(),
-            span: Span::synthetic(),
-        });
-        let pre = and(vec![Formula::Atom(running.clone()), not(and(invariants))]);
-        d.operators.push(operator(
-            OperatorKind::Event,
-            format!("{n}@invariant"),
+        let broken = not(and(invariants));
+        goal.push(violation_event(
+            d,
             da,
-            pre,
-            vec![Effect::Add(app(flag.clone(), Vec::new()))],
+            &running,
+            "invariant",
+            &invariant_broken_name(n),
+            broken,
         ));
-        goal.push(not(Formula::Atom(app(flag, Vec::new()))));
     }
     let late: Vec<Formula> = bounds
         .iter()
@@ -329,24 +400,15 @@ fn compile_action(
         })
         .collect();
     if !late.is_empty() {
-        let flag = overran_name(n);
-        d.predicates.push(PredicateDecl {
-            name: syn(flag.clone()),
-            params: Vec::new(),
-            span: Span::synthetic(),
-        });
-        let pre = and(vec![
-            Formula::Atom(running.clone()),
-            Formula::Or(late, Span::synthetic()),
-        ]);
-        d.operators.push(operator(
-            OperatorKind::Event,
-            format!("{n}@overrun"),
+        let late = Formula::Or(late, Span::synthetic());
+        goal.push(violation_event(
+            d,
             da,
-            pre,
-            vec![Effect::Add(app(flag.clone(), Vec::new()))],
+            &running,
+            "overrun",
+            &overran_name(n),
+            late,
         ));
-        goal.push(not(Formula::Atom(app(flag, Vec::new()))));
     }
     let idle = not(Formula::Atom(running));
     goal.push(if da.params.is_empty() {
@@ -384,25 +446,18 @@ pub fn compile_with(domain: &Domain, problem: &Problem, exclusive_ends: bool) ->
     let mut goal = vec![problem.goal.clone()];
     if !domain.durative_actions.is_empty() {
         let flag = app(ACTED_NOW, Vec::new());
-        d.predicates.push(PredicateDecl {
-            name: syn(ACTED_NOW),
-            params: Vec::new(),
-            span: Span::synthetic(),
-        });
+        declare_flag(&mut d, ACTED_NOW);
         for op in &mut d.operators {
             if op.kind == OperatorKind::Action {
-                let eff = std::mem::replace(&mut op.effect, Effect::And(Vec::new(), Span::synthetic()));
+                let eff =
+                    std::mem::replace(&mut op.effect, Effect::And(Vec::new(), Span::synthetic()));
                 op.effect = Effect::And(vec![eff, Effect::Add(flag.clone())], Span::synthetic());
             }
         }
         let mut flags = vec![ACTED_NOW];
         if exclusive_ends {
             flags.push(ENDED_NOW);
-            d.predicates.push(PredicateDecl {
-                name: syn(ENDED_NOW),
-                params: Vec::new(),
-                span: Span::synthetic(),
-            });
+            declare_flag(&mut d, ENDED_NOW);
         }
         for f in flags {
             let atom = app(f, Vec::new());
@@ -446,17 +501,21 @@ pub fn compile_with(domain: &Domain, problem: &Problem, exclusive_ends: bool) ->
             kind: OperatorKind::Process,
             name: syn("til@tick"),
             params: Vec::new(),
-            precondition: cmp(CmpOp::Lt, clock.clone(), Expr::Number(last, Span::synthetic())),
-            effect: numeric(AssignOp::Increase, clock_app, Expr::TimeDelta(Span::synthetic())),
+            precondition: cmp(
+                CmpOp::Lt,
+                clock.clone(),
+                Expr::Number(last, Span::synthetic()),
+            ),
+            effect: numeric(
+                AssignOp::Increase,
+                clock_app,
+                Expr::TimeDelta(Span::synthetic()),
+            ),
             span: Span::synthetic(),
         });
         for (k, (t, a, positive)) in timed.into_iter().enumerate() {
             let done = app(format!("til@{k}-done"), Vec::new());
-            d.predicates.push(PredicateDecl {
-                name: syn(format!("til@{k}-done")),
-                params: Vec::new(),
-                span: Span::synthetic(),
-            });
+            declare_flag(&mut d, &format!("til@{k}-done"));
             let lit = if positive {
                 Effect::Add(a)
             } else {
@@ -502,7 +561,11 @@ pub fn expand_plan(domain: &Domain, plan: &Plan) -> Result<(Plan, Vec<(usize, Pa
     // ordered last-started first (nested actions end inside out).
     let mut items: Vec<(f64, u8, f64, usize, PlanStep, Part)> = Vec::new();
     for (i, s) in plan.steps.iter().enumerate() {
-        if !domain.durative_actions.iter().any(|da| da.name.text == s.name) {
+        if !domain
+            .durative_actions
+            .iter()
+            .any(|da| da.name.text == s.name)
+        {
             items.push((s.time, 1, i as f64, i, s.clone(), Part::Instant));
             continue;
         }

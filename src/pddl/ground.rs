@@ -1005,7 +1005,10 @@ impl<'a> Grounder<'a> {
             Expr::TimeDelta(_) => GE::Delta,
             Expr::TotalTime(s) => return gerr(s, "`total-time` cannot be grounded here"),
             Expr::Duration(s) => {
-                return gerr(s, "`?duration` outside a durative action cannot be grounded")
+                return gerr(
+                    s,
+                    "`?duration` outside a durative action cannot be grounded",
+                )
             }
             Expr::Fluent(a) => {
                 if !self.functions.contains_key(a.name.text.as_str()) {

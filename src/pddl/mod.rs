@@ -1,8 +1,9 @@
 //! A general PDDL+ library: reader, typed model, checks, printer, grounding, validator.
 //!
 //! Pipeline: [`sexpr`] (text → spanned s-expressions) → [`parse`] (→ [`ast`] model) →
-//! [`check`] (names, arities, types, requirements) → [`ground`](mod@ground) (indexed form for a
-//! planner) → [`validate`] (timed plans under discretised time, plans read by [`plan`]).
+//! [`check`] (names, arities, types, requirements) → [`durative`] (durative actions and
+//! timed literals compiled to PDDL+, inside grounding and validation) →
+//! [`ground`](mod@ground) (indexed form for a planner) → [`validate`] (timed plans under discretised time, plans read by [`plan`]).
 //! [`print`](mod@print) turns the model back into PDDL text. Errors are [`error::Diagnostic`] values
 //! with file:line:column and a caret excerpt.
 //!

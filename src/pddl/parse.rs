@@ -257,6 +257,19 @@ fn parse_functions(items: &[SExpr]) -> R<Vec<FunctionDecl>> {
     Ok(out)
 }
 
+/// `:key value :key value ...` as pairs; a key without a value is an error at the key.
+fn keyword_values(items: &[SExpr]) -> R<Vec<(&SExpr, &SExpr)>> {
+    let mut out = Vec::with_capacity(items.len() / 2);
+    for pair in items.chunks(2) {
+        match pair {
+            [key, value] => out.push((key, value)),
+            [key] => return err(&key.span, "keyword without a value"),
+            _ => {}
+        }
+    }
+    Ok(out)
+}
+
 fn parse_operator(kind: OperatorKind, items: &[SExpr], span: &Span) -> R<Operator> {
     let Some(name) = items.first() else {
         return err(span, format!("`:{}` needs a name", kind.keyword()));
@@ -265,12 +278,7 @@ fn parse_operator(kind: OperatorKind, items: &[SExpr], span: &Span) -> R<Operato
     let mut params = Vec::new();
     let mut precondition = None;
     let mut effect = None;
-    let mut i = 1;
-    while i < items.len() {
-        let key = &items[i];
-        let Some(value) = items.get(i + 1) else {
-            return err(&key.span, "keyword without a value");
-        };
+    for (key, value) in keyword_values(&items[1..])? {
         match key.symbol() {
             Some(":parameters") => params = parse_parameters(value)?,
             Some(":precondition") => precondition = Some(parse_formula(value, 0)?),
@@ -282,7 +290,6 @@ fn parse_operator(kind: OperatorKind, items: &[SExpr], span: &Span) -> R<Operato
                 )
             }
         }
-        i += 2;
     }
     Ok(Operator {
         kind,
@@ -328,12 +335,7 @@ fn parse_durative_action(items: &[SExpr], span: &Span) -> R<DurativeAction> {
         effect: Vec::new(),
         span: span.clone(),
     };
-    let mut i = 1;
-    while i < items.len() {
-        let key = &items[i];
-        let Some(value) = items.get(i + 1) else {
-            return err(&key.span, "keyword without a value");
-        };
+    for (key, value) in keyword_values(&items[1..])? {
         match key.symbol() {
             Some(":parameters") => da.params = parse_parameters(value)?,
             Some(":duration") => {
@@ -368,7 +370,6 @@ fn parse_durative_action(items: &[SExpr], span: &Span) -> R<DurativeAction> {
                 )
             }
         }
-        i += 2;
     }
     Ok(da)
 }
@@ -591,7 +592,10 @@ fn parse_init_item(e: &SExpr) -> R<InitItem> {
             _ => err(&e.span, "expected `(not (predicate object ...))`"),
         },
         // `(at TIME LITERAL)`; a predicate named `at` (`(at truck depot)`) stays a fact.
-        Some("at") if e.list().is_some_and(|l| l.len() == 3 && l[1].number().is_some()) => {
+        Some("at")
+            if e.list()
+                .is_some_and(|l| l.len() == 3 && l[1].number().is_some()) =>
+        {
             let Some([_, t, lit]) = e.list() else {
                 return err(&e.span, "expected `(at TIME (predicate object ...))`");
             };

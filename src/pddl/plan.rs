@@ -1,8 +1,9 @@
 //! Timed plans: the `time: (action args) [duration]` text format printed by Nyx and ENHSP.
 //!
 //! Owns reading and printing plans; it knows no domain (names are not resolved here).
-//! Format, one happening per line: `0.5: (move a b)`, optionally followed by `[d]` (a
-//! duration, kept but unused: actions are instantaneous). `;` starts a comment. A line
+//! Format, one happening per line: `0.5: (move a b)`, optionally followed by `[d]` (the
+//! duration of a durative action, see `durative::expand_plan`; ignored on instantaneous
+//! actions). `;` starts a comment. A line
 //! `t: @planend` (also `@end`, case-insensitive) marks the plan's end time, after which
 //! the goal is checked; without it the plan ends at its last happening. Lines such as
 //! ENHSP's `t: -----waiting---- [d]` are accepted and ignored. Happenings must be sorted
@@ -20,7 +21,8 @@ pub struct PlanStep {
     pub name: String,
     /// Object arguments (lower-case).
     pub args: Vec<String>,
-    /// `[d]` suffix, if present (ignored by validation).
+    /// `[d]` suffix, if present (a durative action's duration; ignored on instantaneous
+    /// actions).
     pub duration: Option<f64>,
     /// Where the step was written.
     pub span: Span,

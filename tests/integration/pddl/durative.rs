@@ -45,7 +45,10 @@ fn every_construct_round_trips_and_checks() {
     let (d, p) = workshop("problem.pddl");
     assert_eq!(d.durative_actions.len(), 2);
     let bake = &d.durative_actions[0];
-    assert_eq!((bake.duration.len(), bake.condition.len(), bake.effect.len()), (1, 5, 6));
+    assert_eq!(
+        (bake.duration.len(), bake.condition.len(), bake.effect.len()),
+        (1, 5, 6)
+    );
     let again = parse_domain(&print_domain(&d), "printed").expect("printed domain parses");
     assert_eq!(d, again);
     let again = parse_problem(&print_problem(&p), "printed").expect("printed problem parses");
@@ -81,13 +84,22 @@ fn one_invalid_plan_per_construct_is_refused() {
     let cases: &[(&str, &str)] = &[
         ("at-start-condition", "at the start of `(bake m1)`"),
         ("timed-literal", "(open) is false"),
-        ("over-all-condition", "an `over all` condition of `bake` does not hold"),
+        (
+            "over-all-condition",
+            "an `over all` condition of `bake` does not hold",
+        ),
         ("at-end-condition", "at the end of `(cool m1)`"),
         ("duration-equality", "(= ?duration 4) is false: 3 vs 4"),
         ("duration-upper-bound", "(<= ?duration 3) is false: 4 vs 3"),
         ("duration-lower-bound", "(>= ?duration 1) is false: 0 vs 1"),
-        ("at-start-effect", "precondition of `(polish m1)` does not hold"),
-        ("at-end-effect", "precondition of `(polish m1)` does not hold"),
+        (
+            "at-start-effect",
+            "precondition of `(polish m1)` does not hold",
+        ),
+        (
+            "at-end-effect",
+            "precondition of `(polish m1)` does not hold",
+        ),
         ("duration-in-effect", "(>= (work) 20) is false"),
         ("missing-duration", "needs a duration `[d]`"),
     ];
@@ -97,15 +109,26 @@ fn one_invalid_plan_per_construct_is_refused() {
         let plan = parse_plan(&read(&path), name).expect("plan parses");
         let r = validate_plan(&d, &p, &plan, 1.0);
         assert!(!r.is_valid(), "{name}: accepted");
-        let reason = r.failure.as_ref().map(|f| f.reason.clone()).unwrap_or_default();
-        assert!(reason.contains(why), "{name}: refused for `{reason}`, expected `{why}`");
+        let reason = r
+            .failure
+            .as_ref()
+            .map(|f| f.reason.clone())
+            .unwrap_or_default();
+        assert!(
+            reason.contains(why),
+            "{name}: refused for `{reason}`, expected `{why}`"
+        );
     }
     // The continuous effect heats past a lower limit: the numeric `over all` breaks.
     let (d, p) = workshop("problem-hot.pddl");
     let plan = parse_plan(&read(&data().join("valid.plan")), "valid.plan").expect("parses");
     let r = validate_plan(&d, &p, &plan, 1.0);
     let f = r.failure.expect("refused");
-    assert!(f.reason.contains("`over all` condition of `bake`"), "{}", f.reason);
+    assert!(
+        f.reason.contains("`over all` condition of `bake`"),
+        "{}",
+        f.reason
+    );
     assert_eq!(f.time, 6.0);
 }
 
@@ -118,9 +141,17 @@ fn the_planner_solves_the_workshop_and_its_plan_validates() {
         panic!("not solved: {:?}", r.outcome);
     };
     let plan = hydra_exp::pddl::durative::collapse_plan(&d, &found.plan);
-    assert!(plan.steps.iter().any(|s| s.name == "bake" && s.duration == Some(4.0)));
+    assert!(plan
+        .steps
+        .iter()
+        .any(|s| s.name == "bake" && s.duration == Some(4.0)));
     let v = validate_plan(&d, &p, &plan, 1.0);
-    assert!(v.is_valid(), "{:?}\n{}", v.failure, hydra_exp::pddl::plan::print_plan(&plan));
+    assert!(
+        v.is_valid(),
+        "{:?}\n{}",
+        v.failure,
+        hydra_exp::pddl::plan::print_plan(&plan)
+    );
 }
 
 /// Misplaced durative constructs are located errors.
@@ -160,9 +191,17 @@ fn misplaced_durative_constructs_are_errors() {
         assert!(e.span.line > 1);
     }
     let parse_cases = [
-        ("(at start (idle ?m))", "(idle ?m)", "expected `(at start F)`"),
+        (
+            "(at start (idle ?m))",
+            "(idle ?m)",
+            "expected `(at start F)`",
+        ),
         ("(= ?duration 4)", "(= ?d 4)", "expected `?duration`"),
-        ("(at start (busy ?m))", "(over all (busy ?m))", "`over all` is for conditions"),
+        (
+            "(at start (busy ?m))",
+            "(over all (busy ?m))",
+            "`over all` is for conditions",
+        ),
     ];
     for (from, to, why) in parse_cases {
         let text = base.replacen(from, to, 1);

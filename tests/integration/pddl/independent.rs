@@ -77,7 +77,11 @@ fn kairos_validate_accepts_our_plans() {
         }
     };
     let cases = [
-        (dino_dir().join("car/car.pddl"), dino_dir().join("car/prob01.pddl"), 1.0),
+        (
+            dino_dir().join("car/car.pddl"),
+            dino_dir().join("car/prob01.pddl"),
+            1.0,
+        ),
         (
             dino_dir().join("linear-generator/generator.pddl"),
             dino_dir().join("linear-generator/prob02.pddl"),
