@@ -64,6 +64,12 @@ pub const ACTED_NOW: &str = "happening@now";
 /// happenings differently from a discretised sequence; docs/pddl.md).
 pub const ENDED_NOW: &str = "ending@now";
 
+/// The 0-ary atom true from a timed initial literal until time next passes, when the model
+/// is compiled for planning: no action may happen at a literal's time point, as a plan that
+/// needs one there depends on how simultaneous happenings are ordered (VAL requires them
+/// non-interfering; Kairos applies the literal's consequences after the action).
+pub const TIMED_NOW: &str = "til@now";
+
 /// Whether the model uses anything this module compiles away.
 pub fn needs_compilation(domain: &Domain, problem: &Problem) -> bool {
     !domain.durative_actions.is_empty()
@@ -426,7 +432,9 @@ pub fn compile(domain: &Domain, problem: &Problem) -> (Domain, Problem) {
 }
 
 /// [`compile`], with `exclusive_ends` choosing whether several durative actions may end
-/// at one time point (the validator allows it, ordering them as [`expand_plan`] does).
+/// at one time point and whether actions are kept off the time points of timed initial
+/// literals (the planner's conservative choices; the validator allows both, ordering
+/// happenings as [`expand_plan`] does).
 /// The result has no `:requirements` block (every feature allowed).
 pub fn compile_with(domain: &Domain, problem: &Problem, exclusive_ends: bool) -> (Domain, Problem) {
     let mut d = domain.clone();
@@ -513,6 +521,24 @@ pub fn compile_with(domain: &Domain, problem: &Problem, exclusive_ends: bool) ->
             ),
             span: Span::synthetic(),
         });
+        if exclusive_ends {
+            declare_flag(&mut d, TIMED_NOW);
+            let atom = app(TIMED_NOW, Vec::new());
+            for op in &mut d.operators {
+                if op.kind == OperatorKind::Action {
+                    let pre = std::mem::replace(&mut op.precondition, Formula::truth());
+                    op.precondition = and(vec![pre, not(Formula::Atom(atom.clone()))]);
+                }
+            }
+            d.operators.push(Operator {
+                kind: OperatorKind::Process,
+                name: syn("til@clear"),
+                params: Vec::new(),
+                precondition: Formula::Atom(atom.clone()),
+                effect: Effect::Delete(atom, Span::synthetic()),
+                span: Span::synthetic(),
+            });
+        }
         for (k, (t, a, positive)) in timed.into_iter().enumerate() {
             let done = app(format!("til@{k}-done"), Vec::new());
             declare_flag(&mut d, &format!("til@{k}-done"));
@@ -529,7 +555,18 @@ pub fn compile_with(domain: &Domain, problem: &Problem, exclusive_ends: bool) ->
                     cmp(CmpOp::Ge, clock.clone(), Expr::Number(t, Span::synthetic())),
                     not(Formula::Atom(done.clone())),
                 ]),
-                effect: Effect::And(vec![lit, Effect::Add(done)], Span::synthetic()),
+                effect: Effect::And(
+                    if exclusive_ends {
+                        vec![
+                            lit,
+                            Effect::Add(done),
+                            Effect::Add(app(TIMED_NOW, Vec::new())),
+                        ]
+                    } else {
+                        vec![lit, Effect::Add(done)]
+                    },
+                    Span::synthetic(),
+                ),
                 span: Span::synthetic(),
             });
         }
