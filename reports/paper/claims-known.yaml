@@ -4,10 +4,10 @@
 # here starts to hold. Details: reports/paper/DIFFERENCES.md.
 high.beats_baseline.environment: >-
   Contradicted on the letter of METRICS.md §2c's rule, not on the effect: HYDRA destroys the
-  target within the rules of engagement in 60.1 % of post-novelty battles against the
-  baseline's 0.2 % (paired difference +60.0 [+53.8, +65.5] points; the paper's +71), but it
-  loses an aircraft in 5 of 1231 battles where the baseline loses none (all aircraft
-  survived -0.4 [-0.8, -0.1] points), each in a battle where the storm turned an aircraft
-  back on a route re-planned around a zone placed the battle before. The rule counts any
-  paired difference wholly below 0 as worse, however small; METRICS.md sets no minimum
-  effect size.
+  target within the rules of engagement in 84.1 % of post-novelty battles against the
+  baseline's 0.3 % (paired difference +83.8 [+79.9, +86.7] points; the paper's +71), but it
+  loses an aircraft in 4 of 1231 battles where the baseline loses none (all aircraft
+  survived -0.3 [-0.7, -0.1] points), each on a route re-planned around a placed zone that
+  passes the SAM, in a battle that ends in a bingo abort. The rule counts any paired
+  difference wholly below 0 as worse, however small; METRICS.md sets no minimum effect
+  size.

@@ -28,3 +28,7 @@ medium.repair.environment: >-
   (inconclusive). In the other two the detection battle showed only a displaced aircraft
   (C = 10), which no candidate explained better, so no repair was accepted in it; the zone
   came a battle later. The full run (96 campaigns, reports/paper/) shows it.
+medium.battles_to_repair.environment: >-
+  Sample size: with 10 detected campaigns the bootstrap interval of the median battles from the detection to a consistent model is 2 [1-4], which reaches past Table 1's 3 (inconclusive). The full run (96 campaigns, reports/paper/) shows it.
+high.false_positive.agent: >-
+  Sample size: 3 false alarms in 60 pre-novelty battles (5.0 %, campaign bootstrap [0.0-14.3]); the interval reaches 0, so "present" cannot be shown (inconclusive). The full run (96 campaigns, reports/paper/) shows it.
