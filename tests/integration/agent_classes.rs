@@ -9,10 +9,9 @@
 //! them at t_N itself in every campaign; the test asks for detection at the first battle
 //! from t_N with a loss, a missed target or a destroyed protected entity.
 
-use std::path::PathBuf;
-
-use hydra_exp::results::parquet;
 use hydra_exp::results::record::BattleRow;
+
+use crate::common::run_battles;
 
 const ONSET: u32 = 5;
 const TRIALS: u32 = 6;
@@ -22,42 +21,20 @@ fn run_class(novelty: &str) -> Vec<BattleRow> {
 }
 
 fn run_class_trials(novelty: &str, trials: u32) -> Vec<BattleRow> {
-    let out = std::env::temp_dir().join(format!(
-        "hydra-exp-classes-{}-{novelty}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&out);
     let novelty_set = format!(
         "novelties=[{{extends: novelties/{novelty}.yaml, onset: {{min: {ONSET}, max: {ONSET}}}}}]"
     );
-    let argv: Vec<String> = [
-        "hydra-exp",
-        "run",
+    let args = [
+        "--set".into(),
+        novelty_set,
+        "--set".into(),
+        format!("trials={trials}"),
+    ];
+    run_battles(
+        &format!("classes-{novelty}"),
         "experiments/smoke.yaml",
-        "--quiet",
-        "--set",
-        &novelty_set,
-        "--set",
-        &format!("trials={trials}"),
-        "--out",
-        &out.display().to_string(),
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    let (mut o, mut e) = (Vec::new(), Vec::new());
-    let code = hydra_exp::cli::run(&argv, &mut o, &mut e);
-    assert_eq!(
-        code,
-        0,
-        "{}\n{}",
-        String::from_utf8_lossy(&o),
-        String::from_utf8_lossy(&e)
-    );
-    let df = parquet::read(&out.join("battles.parquet")).expect("battles.parquet");
-    let rows = parquet::battles_from_frame(&df, "battles").expect("rows");
-    let _ = std::fs::remove_dir_all(PathBuf::from(&out));
-    rows
+        &args,
+    )
 }
 
 /// The campaigns of `agent`, by trial, battles in order.
@@ -324,31 +301,15 @@ fn environment_novelty_is_repaired_with_zones_within_3_battles() {
 #[test]
 fn top_strengths_are_accommodated() {
     let trials = 4;
-    let out = std::env::temp_dir().join(format!("hydra-exp-top-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let argv: Vec<String> = [
-        "hydra-exp",
-        "run",
-        "experiments/top-strength.yaml",
-        "--quiet",
-        "--set",
-        &format!("trials={trials}"),
-        "--set",
-        "agents=[baseline, hydra]",
-        "--jobs",
-        "2",
-        "--out",
-        &out.display().to_string(),
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    let (mut o, mut e) = (Vec::new(), Vec::new());
-    let code = hydra_exp::cli::run(&argv, &mut o, &mut e);
-    assert_eq!(code, 0, "{}", String::from_utf8_lossy(&e));
-    let df = parquet::read(&out.join("battles.parquet")).expect("battles.parquet");
-    let rows = parquet::battles_from_frame(&df, "battles").expect("rows");
-    let _ = std::fs::remove_dir_all(&out);
+    let args = [
+        "--set".into(),
+        format!("trials={trials}"),
+        "--set".into(),
+        "agents=[baseline, hydra]".into(),
+        "--jobs".into(),
+        "2".into(),
+    ];
+    let rows = run_battles("top", "experiments/top-strength.yaml", &args);
 
     let mut cells: Vec<(String, String)> = rows
         .iter()

@@ -3,11 +3,12 @@
 //! battlefield of domains/layouts (routes in every direction; four whose shortest route ends
 //! with the fire cell exactly at weapon range). On each: the pre-novelty target is destroyed
 //! in ≥ 99 % of MF and ≥ 95 % of HF battles, and HYDRA's MF post-novelty target rate is
-//! within 10 points of the reference's or better. 12 trials here; docs/agent.md has the
-//! 24-trial run (the layouts.yaml default) and the command for it.
+//! within 10 points of the reference's or better. 24 trials (the layouts.yaml default), as
+//! docs/agent.md's table.
 
-use hydra_exp::results::parquet;
 use hydra_exp::results::record::BattleRow;
+
+use crate::common::run_battles;
 
 const LAYOUTS: [&str; 7] = [
     "north-west",
@@ -20,31 +21,17 @@ const LAYOUTS: [&str; 7] = [
 ];
 
 fn run(layout: Option<&str>, trials: u32) -> Vec<BattleRow> {
-    let name = layout.unwrap_or("reference");
-    let out = std::env::temp_dir().join(format!("hydra-exp-layout-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let mut argv: Vec<String> = vec![
-        "hydra-exp".into(),
-        "run".into(),
-        "experiments/layouts.yaml".into(),
-        "--quiet".into(),
+    let mut args = vec![
         "--jobs".into(),
         "2".into(),
         "--set".into(),
         format!("trials={trials}"),
-        "--out".into(),
-        out.display().to_string(),
     ];
     if let Some(l) = layout {
-        argv.extend(["--set".into(), format!("domain=domains/layouts/{l}")]);
+        args.extend(["--set".into(), format!("domain=domains/layouts/{l}")]);
     }
-    let (mut o, mut e) = (Vec::new(), Vec::new());
-    let code = hydra_exp::cli::run(&argv, &mut o, &mut e);
-    assert_eq!(code, 0, "{name}: {}", String::from_utf8_lossy(&e));
-    let df = parquet::read(&out.join("battles.parquet")).expect("battles.parquet");
-    let rows = parquet::battles_from_frame(&df, "battles").expect("rows");
-    let _ = std::fs::remove_dir_all(&out);
-    rows
+    let tag = format!("layout-{}", layout.unwrap_or("reference"));
+    run_battles(&tag, "experiments/layouts.yaml", &args)
 }
 
 fn target_rate(rows: &[BattleRow], fidelity: &str, agent: &str, active: bool) -> f64 {
@@ -58,7 +45,9 @@ fn target_rate(rows: &[BattleRow], fidelity: &str, agent: &str, active: bool) ->
 
 #[test]
 fn unseen_layouts_work_in_both_fidelities() {
-    let trials = 12;
+    // The file's 24 trials: at 12 the post-novelty rates scatter by more than the 10 points
+    // compared (north-west measured 67 % against the reference's 83 %; 76 against 82 at 24).
+    let trials = 24;
     let reference = run(None, trials);
     let bar = target_rate(&reference, "medium", "hydra", true) - 0.10;
     let mut failures = Vec::new();
