@@ -13,7 +13,10 @@
 //! file alone gives the same heuristic as the agent's model; never allocates per call;
 //! knows nothing of simulators.
 
+use crate::config::domain::Cell;
 use crate::pddl::ground::{AtomId, FluentId, Grounded, State};
+
+use super::model::fire_cells_of;
 use crate::planner::heuristic::Heuristic;
 use crate::planner::{PlanError, PlanOptions, Planner, SearchResult};
 
@@ -163,21 +166,16 @@ impl MilitaryHeuristic {
     }
 }
 
-/// The cells of a `width` × `height` grid within Euclidean `range` of `target` (cell
-/// centres), from which the domain's `fire` precondition allows a release.
+/// The fire cells of [`fire_cells_of`] as coordinates.
 fn fire_cells(target: (i64, i64), range: f64, width: i64, height: i64) -> Vec<(f64, f64)> {
-    let k = range.floor() as i64;
-    let mut cells = Vec::new();
-    for dx in -k..=k {
-        for dy in -k..=k {
-            let (x, y) = (target.0 + dx, target.1 + dy);
-            let inside = (0..width).contains(&x) && (0..height).contains(&y);
-            if inside && ((dx * dx + dy * dy) as f64) <= range * range + 1e-9 {
-                cells.push((x as f64, y as f64));
-            }
-        }
-    }
-    cells
+    let target = Cell {
+        x: target.0,
+        y: target.1,
+    };
+    fire_cells_of(target, range, width, height)
+        .into_iter()
+        .map(|c| (c.x as f64, c.y as f64))
+        .collect()
 }
 
 impl Heuristic for MilitaryHeuristic {
@@ -208,7 +206,7 @@ impl Heuristic for MilitaryHeuristic {
         let n = self.planes.len().min(MAX_PLANES);
         // Per aircraft: the Euclidean distance to where it flies next (a fire cell it is
         // assigned, else HOME), for the straightness tie-break.
-        let mut ahead = [f64::NAN; MAX_PLANES];
+        let mut ahead: [Option<f64>; MAX_PLANES] = [None; MAX_PLANES];
         for o in &self.objectives {
             if o.destroyed.is_some_and(|a| s.atom(a)) {
                 continue;
@@ -257,9 +255,7 @@ impl Heuristic for MilitaryHeuristic {
                 need -= take;
                 actions += detour + take;
                 ticks[i] += detour + take;
-                if ahead[i].is_nan() {
-                    ahead[i] = straight;
-                }
+                ahead[i].get_or_insert(straight);
             }
             if need > 0.0 {
                 return None;
@@ -269,11 +265,7 @@ impl Heuristic for MilitaryHeuristic {
         let mut straight = 0.0;
         for i in (0..n).filter(|&i| usable[i]) {
             let (x, y) = pos[i];
-            straight += if ahead[i].is_nan() {
-                euclid(x, y, hx, hy)
-            } else {
-                ahead[i]
-            } - self.clearance(x, y);
+            straight += ahead[i].unwrap_or_else(|| euclid(x, y, hx, hy)) - self.clearance(x, y);
         }
         Some(longest + actions + STRAIGHTNESS * straight)
     }

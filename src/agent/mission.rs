@@ -83,9 +83,7 @@ impl Mission {
                 .iter()
                 .filter(|s| s.0 == a)
                 .map(|s| s.2)
-                .fold(None, |acc: Option<f64>, t| {
-                    Some(acc.map_or(t, |x| x.max(t)))
-                })
+                .reduce(f64::max)
         };
         let own_route = |a: usize, until: f64| -> Vec<String> {
             plan.steps

@@ -131,6 +131,27 @@ pub const DIRECTIONS: [(&str, i64, i64); 8] = [
     ("nw", -1, 1),
 ];
 
+/// The cells of a `width` × `height` grid within Euclidean `range` of `target` (cell
+/// centres), from which the domain's `fire` precondition allows a release, ordered by x,
+/// then y.
+pub fn fire_cells_of(target: Cell, range: f64, width: i64, height: i64) -> Vec<Cell> {
+    let k = range.floor() as i64;
+    let mut cells = Vec::new();
+    for dx in -k..=k {
+        for dy in -k..=k {
+            let c = Cell {
+                x: target.x + dx,
+                y: target.y + dy,
+            };
+            let inside = (0..width).contains(&c.x) && (0..height).contains(&c.y);
+            if inside && ((dx * dx + dy * dy) as f64) <= range * range + 1e-9 {
+                cells.push(c);
+            }
+        }
+    }
+    cells
+}
+
 /// Formats a number for PDDL: integers without a fraction, others by shortest round-trip.
 fn num(x: f64) -> String {
     if x.fract() == 0.0 && x.abs() < 1e15 {
@@ -227,7 +248,7 @@ impl Model {
             .enemies
             .iter()
             .filter(|e| e.objective && !e.destroyed)
-            .map(|e| grid().filter(|c| sq(*c, e.cell) <= reach * reach).collect())
+            .map(|e| fire_cells_of(e.cell, reach, self.grid_width, self.grid_height))
             .collect();
         let home_link = self.comm_radius * self.comm_radius;
         let linked = |c: Cell, r: Cell| {

@@ -12,7 +12,7 @@
 
 use super::ast::*;
 use super::error::{Diagnostic, ErrorKind, Severity, Span};
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 /// Options for the checks.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -157,6 +157,24 @@ impl<'a> Checker<'a> {
         self.out.push(Diagnostic::error(kind, span, msg));
     }
 
+    /// Records `name` in `seen`; a name seen before is a `Duplicate` error at its span:
+    /// "duplicate {what} `name`{note}".
+    fn first_use<'n>(
+        &mut self,
+        seen: &mut BTreeSet<&'n str>,
+        name: &'n Name,
+        what: &str,
+        note: &str,
+    ) {
+        if !seen.insert(&name.text) {
+            self.error(
+                ErrorKind::Duplicate,
+                &name.span,
+                format!("duplicate {what} `{}`{note}", name.text),
+            );
+        }
+    }
+
     /// Require one of `any_of` when a `:requirements` block exists.
     fn need(&mut self, span: &Span, what: &str, any_of: &[Requirement], lenient: bool) {
         let Some(flags) = &self.domain.requirements else {
@@ -278,38 +296,20 @@ impl<'a> Checker<'a> {
             }
         }
         // Constants.
-        let mut seen: HashMap<&str, ()> = HashMap::new();
+        let mut seen = BTreeSet::new();
         for k in &d.constants {
-            if seen.insert(&k.name.text, ()).is_some() {
-                self.error(
-                    ErrorKind::Duplicate,
-                    &k.name.span,
-                    format!("duplicate constant `{}`", k.name.text),
-                );
-            }
+            self.first_use(&mut seen, &k.name, "constant", "");
             self.check_type_ref(&k.ty);
         }
         // Predicates and functions.
-        let mut seen: HashMap<&str, ()> = HashMap::new();
+        let mut seen = BTreeSet::new();
         for p in &d.predicates {
-            if seen.insert(&p.name.text, ()).is_some() {
-                self.error(
-                    ErrorKind::Duplicate,
-                    &p.name.span,
-                    format!("duplicate predicate `{}`", p.name.text),
-                );
-            }
+            self.first_use(&mut seen, &p.name, "predicate", "");
             self.check_params(&p.params);
         }
-        let mut seen: HashMap<&str, ()> = HashMap::new();
+        let mut seen = BTreeSet::new();
         for f in &d.functions {
-            if seen.insert(&f.name.text, ()).is_some() {
-                self.error(
-                    ErrorKind::Duplicate,
-                    &f.name.span,
-                    format!("duplicate function `{}`", f.name.text),
-                );
-            }
+            self.first_use(&mut seen, &f.name, "function", "");
             self.need(
                 &f.name.span,
                 "a numeric function",
@@ -331,28 +331,18 @@ impl<'a> Checker<'a> {
             }
         }
         // Operators (durative actions share their namespace).
-        let mut seen: HashMap<&str, ()> = HashMap::new();
+        let mut seen = BTreeSet::new();
         for da in &d.durative_actions {
-            if seen.insert(&da.name.text, ()).is_some() {
-                self.error(
-                    ErrorKind::Duplicate,
-                    &da.name.span,
-                    format!("duplicate durative action `{}`", da.name.text),
-                );
-            }
+            self.first_use(&mut seen, &da.name, "durative action", "");
             self.check_durative(da);
         }
         for op in &d.operators {
-            if seen.insert(&op.name.text, ()).is_some() {
-                self.error(
-                    ErrorKind::Duplicate,
-                    &op.name.span,
-                    format!(
-                        "duplicate operator name `{}` (actions, processes and events share one namespace)",
-                        op.name.text
-                    ),
-                );
-            }
+            self.first_use(
+                &mut seen,
+                &op.name,
+                "operator name",
+                " (actions, processes and events share one namespace)",
+            );
             match op.kind {
                 OperatorKind::Action => {}
                 OperatorKind::Process => self.need(

@@ -12,8 +12,10 @@ use std::fmt::Write as _;
 
 use crate::results::record::BattleRow;
 
-/// The key pairing a HYDRA battle with the baseline's.
-type Key<'a> = (&'a str, &'a str, u32, u32);
+/// The key pairing a HYDRA battle with the baseline's: fidelity, novelty, trial, battle.
+fn key(r: &BattleRow) -> (&str, &str, u32, u32) {
+    (&r.fidelity, &r.novelty, r.trial, r.battle)
+}
 
 #[derive(Default)]
 struct Tally {
@@ -28,9 +30,6 @@ struct Tally {
 
 /// Appends the section for `rows` (nothing when no HYDRA and baseline battles pair up).
 pub fn section(o: &mut String, rows: &[BattleRow]) {
-    let key = |r: &'_ BattleRow| -> (String, String, u32, u32) {
-        (r.fidelity.clone(), r.novelty.clone(), r.trial, r.battle)
-    };
     let baseline: BTreeMap<_, &BattleRow> = rows
         .iter()
         .filter(|r| r.agent == "baseline" && !r.novelty_active)
@@ -40,10 +39,7 @@ pub fn section(o: &mut String, rows: &[BattleRow]) {
         .iter()
         .filter(|r| r.agent == "hydra" && !r.novelty_active)
         .collect();
-    hydra.sort_by_key(|r| {
-        let k: Key<'_> = (&r.fidelity, &r.novelty, r.trial, r.battle);
-        k
-    });
+    hydra.sort_by_key(|r| key(r));
     let mut by_fidelity: BTreeMap<&str, Tally> = BTreeMap::new();
     let mut repaired_in: Option<(&str, &str, u32)> = None;
     for r in &hydra {

@@ -7,6 +7,7 @@
 //!
 //! Must not know: ground truth, the novelty, RNG state.
 
+use crate::config::domain::Cell;
 use crate::sim::grid::{route_cells, Dir8};
 use crate::sim::medium::route::ScriptedPlan;
 use crate::sim::observation::{AircraftId, Event, Observation, Survey, TerminalObservation};
@@ -22,10 +23,15 @@ pub fn waypoints(moves: &[Dir8], survey: &Survey, cell_m: f64) -> Vec<[f64; 2]> 
     for (k, c) in cells.iter().enumerate().skip(1) {
         let run_ends = k == moves.len() || moves[k] != moves[k - 1];
         if run_ends {
-            out.push([(c.x as f64 + 0.5) * cell_m, (c.y as f64 + 0.5) * cell_m]);
+            out.push(centre_m(*c, cell_m));
         }
     }
     out
+}
+
+/// The centre of cell `c` in metres.
+fn centre_m(c: Cell, cell_m: f64) -> [f64; 2] {
+    [(c.x as f64 + 0.5) * cell_m, (c.y as f64 + 0.5) * cell_m]
 }
 
 /// Runs a reset HF battle to its end under `plan`; every observation goes to
@@ -62,7 +68,7 @@ pub fn run_scripted_high<S: Simulator<Command = FlightCommand>>(
         .collect();
     if let Some(c) = plan.relay {
         first.push(FlightCommand::Relay {
-            point: [(c.x as f64 + 0.5) * cell_m, (c.y as f64 + 0.5) * cell_m],
+            point: centre_m(c, cell_m),
         });
     }
     let mut handed: Vec<AircraftId> = Vec::new();
@@ -88,9 +94,9 @@ pub fn run_scripted_high<S: Simulator<Command = FlightCommand>>(
                 {
                     handed.push(aircraft);
                     let left = remaining
-                        .iter()
+                        .iter_mut()
                         .find(|r| r.0 == aircraft)
-                        .map_or(0, |r| r.1);
+                        .map_or(0, |r| std::mem::take(&mut r.1));
                     let wingman = remaining
                         .iter_mut()
                         .find(|r| r.0 != aircraft && !handed.contains(&r.0));
@@ -101,9 +107,6 @@ pub fn run_scripted_high<S: Simulator<Command = FlightCommand>>(
                             target: t,
                             shots: w.1,
                         });
-                    }
-                    if let Some(r) = remaining.iter_mut().find(|r| r.0 == aircraft) {
-                        r.1 = 0;
                     }
                 }
                 _ => {}
