@@ -14,3 +14,4 @@ pub mod report;
 pub mod results;
 pub mod rng;
 pub mod sim;
+pub mod world;

@@ -114,7 +114,7 @@ pub fn terminal_summary(
     m: &super::model::Model,
 ) -> super::inconsistency::TerminalSummary {
     use super::model::object;
-    use crate::config::domain::Cell;
+    use crate::world::Cell;
     let aircraft = m
         .aircraft
         .iter()

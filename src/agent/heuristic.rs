@@ -13,8 +13,8 @@
 //! file alone gives the same heuristic as the agent's model; never allocates per call;
 //! knows nothing of simulators.
 
-use crate::config::domain::Cell;
 use crate::pddl::ground::{AtomId, FluentId, Grounded, State};
+use crate::world::Cell;
 
 use super::model::fire_cells_of;
 use crate::planner::heuristic::Heuristic;
@@ -333,7 +333,8 @@ mod tests {
         let text =
             std::fs::read_to_string(root.join("domains/military/domain.pddl")).expect("domain");
         let d = crate::pddl::parse_domain(&text, "domain.pddl").expect("domain");
-        let reference = Model::from_scenario(&s, 1, 2).with_comms(14.0, 10.0);
+        let reference =
+            Model::from_briefing(&crate::world::Briefing::of(&s), 1, 2).with_comms(14.0, 10.0);
         let mut hardened = reference.clone();
         let mut no_fire = reference.clone();
         let mut far = reference.clone();

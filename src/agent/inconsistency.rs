@@ -6,8 +6,8 @@
 //! experiment file; the weak-fault location threshold τ_xy is learned only from battles the
 //! agent itself judged consistent (it never learns which battles were pre-novelty).
 
-use crate::config::domain::Cell;
 use crate::config::experiment::{MovementThreshold, Weights};
+use crate::world::Cell;
 
 /// The terminal state of a battle as compared by the checker (observed or expected).
 #[derive(Debug, Clone, PartialEq)]

@@ -14,9 +14,9 @@
 //! Invariant: pure; knows the plan's action names of domains/military/domain.pddl (`move`,
 //! `fire`, `land`) and nothing of the simulator's internals.
 
-use crate::config::domain::Cell;
 use crate::pddl::plan::PlanStep;
 use crate::pddl::{Plan, Span};
+use crate::world::Cell;
 
 use super::model::{object, Model, DIRECTIONS};
 

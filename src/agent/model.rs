@@ -12,7 +12,7 @@
 
 use std::fmt::Write as _;
 
-use crate::config::domain::{Cell, EnemyKind, Scenario};
+use crate::world::{Briefing, Cell, EnemyKind};
 
 /// The kind of a modelled zone.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -162,12 +162,12 @@ fn num(x: f64) -> String {
 }
 
 impl Model {
-    /// The default model of a scenario: what the agent's designers knew before any novelty —
-    /// the surveyed ground entities with their nominal HP, ranges and salvos, the aircraft
-    /// at HOME, the relay, and `zone_slots` inactive zones of each kind. Hidden entities
-    /// (enemy aircraft) are not part of it. An entity with a known neutral within
-    /// `collateral` (Chebyshev) cells gets `no_fire_near`.
-    pub fn from_scenario(s: &Scenario, collateral: i64, zone_slots: usize) -> Self {
+    /// The default model of a battlefield: what the agent's designers knew before any
+    /// novelty — the surveyed ground entities with their nominal HP, ranges and salvos, the
+    /// aircraft at HOME, the relay, and `zone_slots` inactive zones of each kind. A
+    /// [`Briefing`] cannot hold hidden entities or enemy aircraft. An entity with a known
+    /// neutral within `collateral` (Chebyshev) cells gets `no_fire_near`.
+    pub fn from_briefing(s: &Briefing, collateral: i64, zone_slots: usize) -> Self {
         let enemies = s
             .enemy
             .iter()
@@ -196,8 +196,8 @@ impl Model {
         Model {
             grid_width: s.grid.width,
             grid_height: s.grid.height,
-            home: s.home.cell,
-            relay: s.drone.relay,
+            home: s.home,
+            relay: s.relay,
             comm_radius: 0.0,
             relay_radius: 0.0,
             aircraft: s
@@ -205,7 +205,7 @@ impl Model {
                 .iter()
                 .map(|a| ModelAircraft {
                     id: a.id.clone(),
-                    cell: s.home.cell,
+                    cell: s.home,
                     fuel: f64::from(a.fuel),
                     missiles: f64::from(a.missiles),
                     weapon_range: a.weapon_range,
@@ -441,7 +441,7 @@ mod tests {
         let path =
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/military/scenario.yaml");
         let s = crate::config::load_scenario(&path, None).expect("scenario");
-        Model::from_scenario(&s, 1, 1).with_comms(14.0, 10.0)
+        Model::from_briefing(&crate::world::Briefing::of(&s), 1, 1).with_comms(14.0, 10.0)
     }
 
     #[test]

@@ -228,7 +228,7 @@ impl Aspect {
 }
 
 /// Whether zone `z` covers cell `c` (centre within its radius).
-pub fn covers(z: &Zone, c: crate::config::domain::Cell) -> bool {
+pub fn covers(z: &Zone, c: crate::world::Cell) -> bool {
     let dx = z.x - c.x as f64;
     let dy = z.y - c.y as f64;
     dx * dx + dy * dy <= z.radius * z.radius
@@ -334,7 +334,7 @@ pub fn placements(
     mmos: &[Mmo],
     m: &Model,
     kind: ZoneKind,
-    cells: &[(crate::config::domain::Cell, f64)],
+    cells: &[(crate::world::Cell, f64)],
 ) -> Vec<Aspect> {
     let mut out = Vec::new();
     let Some(slot) = m.zones.iter().position(|z| z.kind == kind && !z.active()) else {
@@ -579,7 +579,7 @@ mod tests {
         let path =
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/military/scenario.yaml");
         let s = crate::config::load_scenario(&path, None).expect("scenario");
-        Model::from_scenario(&s, 1, 1).with_comms(14.0, 10.0)
+        Model::from_briefing(&crate::world::Briefing::of(&s), 1, 1).with_comms(14.0, 10.0)
     }
 
     fn mmos() -> Vec<Mmo> {
@@ -692,7 +692,7 @@ mod tests {
             radius_step: Some(0.5),
         };
         let home = m.home;
-        let at = |dx: i64, dy: i64| crate::config::domain::Cell {
+        let at = |dx: i64, dy: i64| crate::world::Cell {
             x: home.x + dx,
             y: home.y + dy,
         };

@@ -10,7 +10,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::time::Instant;
 
-use crate::config::domain::{Cell, Mmo};
+use crate::config::domain::Mmo;
 use crate::config::experiment::{
     AgentKind, Heuristic, InconsistencySettings, MovementThreshold, PlannerSettings,
     RepairSettings, Search,
@@ -20,6 +20,7 @@ use crate::planner::{HeuristicKind, Limit, Outcome, PlanOptions, Planner, Search
 use crate::sim::observation::{
     AircraftStatus, EntityStatus, Event, Observation, Survey, TerminalObservation,
 };
+use crate::world::Cell;
 
 use super::expect;
 use super::heuristic::{plan_with_domain_heuristic, NOT_BOUND};
@@ -707,7 +708,7 @@ mod tests {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
         let s = crate::config::load_scenario(&root.join("domains/military/scenario.yaml"), None)
             .expect("scenario");
-        let m = Model::from_scenario(&s, 1, 2).with_comms(14.0, 10.0);
+        let m = Model::from_briefing(&crate::world::Briefing::of(&s), 1, 2).with_comms(14.0, 10.0);
         let text =
             std::fs::read_to_string(root.join("domains/military/domain.pddl")).expect("domain");
         let a = Agent::new(
@@ -736,7 +737,8 @@ mod tests {
             crate::config::load_domain(&root.join("domains/military"), None).expect("domain");
         let text = std::fs::read_to_string(root.join("domains/military/domain.pddl"))
             .expect("domain.pddl");
-        let m = Model::from_scenario(&domain.scenario, 1, 3).with_comms(14.0, 10.0);
+        let m = Model::from_briefing(&crate::world::Briefing::of(&domain.scenario), 1, 3)
+            .with_comms(14.0, 10.0);
         let evidence = Cell { x: 5, y: 5 };
         for (budget, repaired) in [(0, false), (200, true)] {
             let mut agent = Agent::new(

@@ -14,11 +14,10 @@ use super::run::{CampaignExecutor, CampaignFailure, CampaignOutput};
 use crate::agent::mission::Mission;
 use crate::agent::model::Model;
 use crate::agent::stack::{Agent, Watch};
-use crate::config::experiment::{AgentKind, Fidelity};
+use crate::config::experiment::AgentKind;
 use crate::config::Experiment;
 use crate::results::record::{BattleRow, Status, TimingRow};
 use crate::rng::BattleKey;
-use crate::sim::grid::Dir8;
 use crate::sim::high::route::run_scripted_high;
 use crate::sim::high::HighSim;
 use crate::sim::medium::route::{run_scripted, ScriptedPlan, Shot};
@@ -26,6 +25,8 @@ use crate::sim::medium::MediumSim;
 use crate::sim::observation::{Survey, TerminalObservation};
 use crate::sim::truth::{AbortReason, Fate, GroundTruth, NoveltyEffect, NoveltyInstance};
 use crate::sim::{AgentView, Simulator};
+use crate::world::Dir8;
+use crate::world::Fidelity;
 
 /// Fuel ticks the agent's model holds back for actuation slips, beyond the bingo margin:
 /// with 3, a mission flies at most 17 ticks out (2·17 + 1 release + 4 ≤ 40 fuel), which
@@ -43,7 +44,7 @@ impl Sims {
     fn reset(
         &mut self,
         key: BattleKey,
-        scenario: &crate::config::domain::Scenario,
+        scenario: &crate::world::Scenario,
         n: Option<&NoveltyInstance>,
     ) -> Survey {
         match self {
@@ -225,9 +226,13 @@ impl CampaignExecutor for StackExecutor {
         };
         // The designers know their aircraft's bingo rule: plan with its margin plus a
         // few ticks for slips held back (docs/agent.md).
-        let prior = Model::from_scenario(scenario, preset.fire.collateral_chebyshev, 3)
-            .with_comms(preset.comms.home_radius, preset.comms.relay_radius)
-            .with_fuel_reserve(f64::from(preset.fuel.bingo_margin + SLIP_RESERVE_TICKS));
+        let prior = Model::from_briefing(
+            &crate::world::Briefing::of(scenario),
+            preset.fire.collateral_chebyshev,
+            3,
+        )
+        .with_comms(preset.comms.home_radius, preset.comms.relay_radius)
+        .with_fuel_reserve(f64::from(preset.fuel.bingo_margin + SLIP_RESERVE_TICKS));
         let mut agent = Agent::new(
             run.agent,
             &self.domain_text,

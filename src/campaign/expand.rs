@@ -11,14 +11,16 @@
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 
-use crate::config::domain::{Mmo, ObservationMapping, Scenario};
+use crate::config::domain::{Mmo, ObservationMapping};
 use crate::config::experiment::{
-    AgentKind, Fidelity, InconsistencySettings, PlannerSettings, RepairSettings,
+    AgentKind, InconsistencySettings, PlannerSettings, RepairSettings,
 };
-use crate::config::fidelity::{HighPreset, MediumPreset};
 use crate::config::novelty::Novelty;
 use crate::config::Experiment;
 use crate::rng::trial_seed;
+use crate::world::preset::{HighPreset, MediumPreset};
+use crate::world::Fidelity;
+use crate::world::Scenario;
 
 /// Version of the run-config canonical form; bump when its meaning changes. 2: the battle
 /// key takes the novelty column (SIMULATION.md §1 decision 3), so every outcome moved.
@@ -200,9 +202,8 @@ fn run_id(config: &RunConfig) -> RunId {
 mod tests {
     use super::*;
     use crate::config::experiment::Onset;
-    use crate::config::novelty::{
-        NoveltyClass, NoveltyParams, NoveltyVariant, SamRangeParams, Strength,
-    };
+    use crate::config::novelty::{NoveltyParams, SamRangeParams, Strength};
+    use crate::world::{NoveltyClass, NoveltyVariant};
 
     fn novelty(fixed: Option<f64>) -> Novelty {
         Novelty {

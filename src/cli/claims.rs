@@ -7,6 +7,7 @@
 //! also requires every far (or not compared) cell of the paper's tables to be named in FILE
 //! by its id ([`crate::report::agreement`]).
 
+use super::exit;
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
@@ -95,7 +96,7 @@ pub(super) fn claims(
         Ok(r) => r,
         Err(e) => {
             let _ = writeln!(err, "error: {e}");
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     let differences = match differences.map(|p| (p, std::fs::read_to_string(p))) {
@@ -103,7 +104,7 @@ pub(super) fn claims(
         Some((_, Ok(text))) => Some(text),
         Some((p, Err(e))) => {
             let _ = writeln!(err, "error: cannot read {}: {e}", p.display());
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     let seed = crate::report::markdown::Context::of_dir(dir).seed;
@@ -116,7 +117,7 @@ pub(super) fn claims(
         Some(Ok(k)) => k,
         Some(Err(d)) => {
             let _ = write!(err, "{d}");
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     let mut bad = 0;
@@ -175,8 +176,8 @@ pub(super) fn claims(
         bad += missing.len();
     }
     if bad == 0 {
-        super::EXIT_OK
+        exit::OK
     } else {
-        super::EXIT_FAILED
+        exit::FAILED
     }
 }

@@ -1,5 +1,6 @@
 //! `hydra-exp expand`: print the runs an experiment expands to.
 
+use super::exit;
 use std::io::Write;
 use std::path::Path;
 
@@ -19,14 +20,14 @@ pub(super) fn expand(
         Ok(e) => e,
         Err(d) => {
             let _ = write!(err, "{}", diag::render_all(&d));
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     let runs = match expand_runs(&exp) {
         Ok(r) => r,
         Err(e) => {
             let _ = writeln!(err, "error: {}: {e}", exp.display);
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     let states = match results.map(|d| crate::campaign::run::run_states(d, &runs)) {
@@ -34,7 +35,7 @@ pub(super) fn expand(
         Some(Ok(s)) => Some(s),
         Some(Err(e)) => {
             let _ = writeln!(err, "error: {e}");
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     if count {
@@ -59,7 +60,7 @@ pub(super) fn expand(
             }
             Err(e) => {
                 let _ = writeln!(err, "error: cannot encode runs as JSON: {e}");
-                return super::EXIT_FAILED;
+                return exit::FAILED;
             }
         }
     } else {
@@ -80,7 +81,7 @@ pub(super) fn expand(
             let _ = writeln!(out, "in {}: {} done, {} failed, {} new; --resume would run the {} new ones (a failed run keeps its record: delete its runs/<id>.json to rerun it)", results.map(|p| p.display().to_string()).unwrap_or_default(), n("done"), n("failed"), n("new"), n("new"));
         }
     }
-    super::EXIT_OK
+    exit::OK
 }
 
 /// A fixed-width table of runs.

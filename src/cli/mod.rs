@@ -4,6 +4,7 @@
 //! 0 success, 1 a run failed, 2 bad input (configuration, arguments).
 
 mod claims;
+mod exit;
 mod expand;
 mod plan;
 mod run;
@@ -14,13 +15,6 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
-
-/// Success.
-pub const EXIT_OK: i32 = 0;
-/// A run or trial failed.
-pub const EXIT_FAILED: i32 = 1;
-/// Bad input: configuration or arguments.
-pub const EXIT_BAD_INPUT: i32 = 2;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -227,9 +221,9 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
         Ok(c) => c,
         Err(e) => {
             let code = if e.use_stderr() {
-                EXIT_BAD_INPUT
+                exit::BAD_INPUT
             } else {
-                EXIT_OK
+                exit::OK
             };
             let text = e.render().to_string();
             let _ = if e.use_stderr() {
@@ -288,11 +282,11 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             match crate::report::markdown::write_report(&dir, &title, sensitivity.as_deref()) {
                 Ok(()) => {
                     let _ = writeln!(out, "wrote {}", dir.join("report.md").display());
-                    EXIT_OK
+                    exit::OK
                 }
                 Err(e) => {
                     let _ = writeln!(err, "error: {e}");
-                    EXIT_BAD_INPUT
+                    exit::BAD_INPUT
                 }
             }
         }
@@ -368,7 +362,7 @@ fn merge(
 ) -> i32 {
     let Some(dest) = dir else {
         let _ = writeln!(err, "error: merge needs --out DIR for the merged results");
-        return EXIT_BAD_INPUT;
+        return exit::BAD_INPUT;
     };
     match crate::campaign::run::merge(dirs, dest) {
         Ok(n) => {
@@ -378,11 +372,11 @@ fn merge(
                 dirs.len(),
                 dest.display()
             );
-            EXIT_OK
+            exit::OK
         }
         Err(e) => {
             let _ = writeln!(err, "error: {e}");
-            EXIT_BAD_INPUT
+            exit::BAD_INPUT
         }
     }
 }

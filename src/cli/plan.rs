@@ -4,6 +4,7 @@
 //! invalid), 2 bad input (unreadable or erroneous PDDL, bad options), reported with
 //! file:line:column and a caret excerpt.
 
+use super::exit;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -52,11 +53,11 @@ fn load_pair(a: &PlanArgs<'_>, err: &mut dyn Write) -> Result<(Domain, Problem),
                 "{}: expected a domain, found a problem",
                 a.domain.display()
             );
-            return Err(super::EXIT_BAD_INPUT);
+            return Err(exit::BAD_INPUT);
         }
         Err(d) => {
             report(err, &[d], a.domain);
-            return Err(super::EXIT_BAD_INPUT);
+            return Err(exit::BAD_INPUT);
         }
     };
     let problem = match load_file(a.problem) {
@@ -67,11 +68,11 @@ fn load_pair(a: &PlanArgs<'_>, err: &mut dyn Write) -> Result<(Domain, Problem),
                 "{}: expected a problem, found a domain",
                 a.problem.display()
             );
-            return Err(super::EXIT_BAD_INPUT);
+            return Err(exit::BAD_INPUT);
         }
         Err(d) => {
             report(err, &[d], a.problem);
-            return Err(super::EXIT_BAD_INPUT);
+            return Err(exit::BAD_INPUT);
         }
     };
     let dd = check_domain(&domain, CheckOptions::default());
@@ -79,12 +80,12 @@ fn load_pair(a: &PlanArgs<'_>, err: &mut dyn Write) -> Result<(Domain, Problem),
         // The problem is not checked against a broken domain: its errors would only echo
         // the domain's.
         report(err, &dd, a.domain);
-        return Err(super::EXIT_BAD_INPUT);
+        return Err(exit::BAD_INPUT);
     }
     let pd = check_problem(&domain, &problem, CheckOptions::default());
     if has_errors(&pd) {
         report(err, &pd, a.problem);
-        return Err(super::EXIT_BAD_INPUT);
+        return Err(exit::BAD_INPUT);
     }
     Ok((domain, problem))
 }
@@ -92,7 +93,7 @@ fn load_pair(a: &PlanArgs<'_>, err: &mut dyn Write) -> Result<(Domain, Problem),
 pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     if !(a.delta.is_finite() && a.delta > 0.0) {
         let _ = writeln!(err, "--delta must be finite and > 0, got {}", a.delta);
-        return super::EXIT_BAD_INPUT;
+        return exit::BAD_INPUT;
     }
     if !(1..=crate::planner::MAX_THREADS).contains(&a.threads) {
         let _ = writeln!(
@@ -101,7 +102,7 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
             crate::planner::MAX_THREADS,
             a.threads
         );
-        return super::EXIT_BAD_INPUT;
+        return exit::BAD_INPUT;
     }
     let (domain, problem) = match load_pair(a, err) {
         Ok(x) => x,
@@ -116,7 +117,7 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
             "unknown --search `{}` (expected bfs, dfs, gbfs, astar, wastar or wastar:W)",
             a.search
         );
-        return super::EXIT_BAD_INPUT;
+        return exit::BAD_INPUT;
     };
     // `domain`: the military domain's own heuristic, bound from the problem alone (as the
     // agent plans); the others are the planner's.
@@ -131,17 +132,17 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
             "unknown --heuristic `{}` (expected blind, goal_count, hadd, hmax, domain)",
             a.heuristic
         );
-        return super::EXIT_BAD_INPUT;
+        return exit::BAD_INPUT;
     };
     if !(a.timeout.is_finite() && a.timeout > 0.0) {
         let _ = writeln!(err, "--timeout must be finite and > 0, got {}", a.timeout);
-        return super::EXIT_BAD_INPUT;
+        return exit::BAD_INPUT;
     }
     let planner = match Planner::from_model(&domain, &problem, &Default::default()) {
         Ok(p) => p,
         Err(e) => {
             let _ = writeln!(err, "{e}");
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     let opts = PlanOptions {
@@ -165,7 +166,7 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
             Some(r) => r,
             None => {
                 let _ = writeln!(err, "--heuristic domain: {NOT_BOUND}");
-                return super::EXIT_BAD_INPUT;
+                return exit::BAD_INPUT;
             }
         }
     } else {
@@ -175,7 +176,7 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
         Ok(r) => r,
         Err(e) => {
             let _ = writeln!(err, "{e}");
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     // The search ran on the compiled model: print `a@start`/`a@end` pairs as `t: (a) [d]`.
@@ -190,8 +191,8 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
         print_text(&result, out, err);
     }
     match result.outcome {
-        Outcome::Solved(_) => super::EXIT_OK,
-        _ => super::EXIT_FAILED,
+        Outcome::Solved(_) => exit::OK,
+        _ => exit::FAILED,
     }
 }
 
@@ -291,14 +292,14 @@ fn validate(
         Ok(t) => t,
         Err(e) => {
             let _ = writeln!(err, "{}: cannot read file: {e}", plan_path.display());
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     let plan = match parse_plan(&text, &plan_path.display().to_string()) {
         Ok(p) => p,
         Err(d) => {
             let _ = write!(err, "{}", render_all(&[d], &text));
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     let r = validate_plan(domain, problem, &plan, a.delta);
@@ -326,7 +327,7 @@ fn validate(
     } else {
         if let Some(e) = &r.error {
             let _ = writeln!(err, "{e}");
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
         if let Some(f) = &r.failure {
             let at = f
@@ -344,8 +345,8 @@ fn validate(
         }
     }
     if valid {
-        super::EXIT_OK
+        exit::OK
     } else {
-        super::EXIT_FAILED
+        exit::FAILED
     }
 }

@@ -1,5 +1,6 @@
 //! `hydra-exp run`: expand, run the campaigns in parallel, write the results directory.
 
+use super::exit;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -27,14 +28,14 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
         Ok(e) => e,
         Err(d) => {
             let _ = write!(err, "{}", diag::render_all(&d));
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     let runs = match expand(&exp) {
         Ok(r) => r,
         Err(e) => {
             let _ = writeln!(err, "error: {}: {e}", exp.display);
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     let shard = match a.shard.map(Shard::parse) {
@@ -42,7 +43,7 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
         Some(Ok(s)) => Some(s),
         Some(Err(e)) => {
             let _ = writeln!(err, "error: --shard {e}");
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     let dir = a
@@ -56,14 +57,14 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     if let Some(d) = a.keep_pddl {
         if let Err(e) = std::fs::create_dir_all(d) {
             let _ = writeln!(err, "error: --keep-pddl {}: {e}", d.display());
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     }
     let executor = match StackExecutor::new(&exp) {
         Ok(x) => x.keep_pddl(a.keep_pddl.map(Path::to_path_buf)),
         Err(e) => {
             let _ = writeln!(err, "error: {e}");
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     let opts = RunOptions {
@@ -101,7 +102,7 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
         Ok(r) => r,
         Err(_) => {
             let _ = writeln!(err, "error: internal error: the campaign runner panicked");
-            return super::EXIT_FAILED;
+            return exit::FAILED;
         }
     };
     if let Some(b) = &bar {
@@ -125,19 +126,19 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             if s.not_started == 0 && opts.shard.is_none() {
                 if let Err(e) = crate::report::markdown::write_report(&dir, &exp.file.name, None) {
                     let _ = writeln!(err, "error: report: {e}");
-                    return super::EXIT_FAILED;
+                    return exit::FAILED;
                 }
                 let _ = writeln!(out, "report: {}", dir.join("report.md").display());
             }
             if s.failed > 0 || s.not_started > 0 {
-                super::EXIT_FAILED
+                exit::FAILED
             } else {
-                super::EXIT_OK
+                exit::OK
             }
         }
         Err(e) if e.is_bad_input() => {
             let _ = writeln!(err, "error: {e}");
-            super::EXIT_BAD_INPUT
+            exit::BAD_INPUT
         }
         Err(e) => {
             let _ = writeln!(
@@ -145,7 +146,7 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 "error: {e}\nthe runs finished before this error are kept in {}; fix the cause and rerun with --resume",
                 dir.display()
             );
-            super::EXIT_FAILED
+            exit::FAILED
         }
     }
 }

@@ -7,17 +7,16 @@
 //! the grid exit 2 with file:line.
 //! Exit codes: 0 the battle ran (whatever its outcome), 2 bad input or unwritable output.
 
+use super::exit;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::config::diag::{render_all, Diagnostic, KeyPath};
-use crate::config::domain::{Cell, Scenario};
 use crate::config::load::{deserialize_collect, load_with_extends};
-use crate::config::novelty::{Novelty, NoveltyFile, NoveltyParams, NoveltyVariant};
+use crate::config::novelty::{Novelty, NoveltyFile, NoveltyParams};
 use crate::config::validate::{check_novelty, check_novelty_params, parse_route, Checker};
 use crate::config::{self, Domain};
 use crate::rng::BattleKey;
-use crate::sim::grid::{format_moves, route_cells, Dir8};
 use crate::sim::high::route::run_scripted_high;
 use crate::sim::high::HighSim;
 use crate::sim::map::{self, MapText};
@@ -27,6 +26,9 @@ use crate::sim::observation::Survey;
 use crate::sim::trace::{abort_name, Recorder, Trace, TraceHeader};
 use crate::sim::truth::{BattleOutcome, Fate, GroundTruth, NoveltyInstance};
 use crate::sim::{AgentView, Simulator};
+use crate::world::NoveltyVariant;
+use crate::world::{format_moves, route_cells, Dir8};
+use crate::world::{Cell, Scenario};
 
 /// Arguments of `sim` (as parsed by clap).
 pub(super) struct SimArgs<'a> {
@@ -173,7 +175,7 @@ fn load_battlefield(path: &Path) -> Result<(Domain, Scenario), Vec<Diagnostic>> 
 
 fn bad(err: &mut dyn Write, diags: &[Diagnostic]) -> i32 {
     let _ = write!(err, "{}", render_all(diags));
-    super::EXIT_BAD_INPUT
+    exit::BAD_INPUT
 }
 
 /// A recorded battle.
@@ -234,7 +236,7 @@ pub(super) fn sim(a: &SimArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -> 
     };
     if a.strength.is_some() && novelty.is_none() {
         let _ = writeln!(err, "error: --strength needs --novelty FILE");
-        return super::EXIT_BAD_INPUT;
+        return exit::BAD_INPUT;
     }
     let instance = match &novelty {
         None => None,
@@ -248,7 +250,7 @@ pub(super) fn sim(a: &SimArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -> 
                         "error: --strength {x} is outside the novelty's bounds [{}, {}]",
                         s.min, s.max
                     );
-                    return super::EXIT_BAD_INPUT;
+                    return exit::BAD_INPUT;
                 }
                 n.strength.fixed = Some(x);
             }
@@ -260,7 +262,7 @@ pub(super) fn sim(a: &SimArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -> 
                 }
                 Err(e) => {
                     let _ = writeln!(err, "error: {e}");
-                    return super::EXIT_BAD_INPUT;
+                    return exit::BAD_INPUT;
                 }
             }
         }
@@ -313,7 +315,7 @@ pub(super) fn sim(a: &SimArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -> 
         Ok(f) => f,
         Err(e) => {
             let _ = writeln!(err, "error: {}: {e}", a.route.display());
-            return super::EXIT_BAD_INPUT;
+            return exit::BAD_INPUT;
         }
     };
     let fidelity = if a.high { "high" } else { "medium" };
@@ -381,7 +383,7 @@ pub(super) fn sim(a: &SimArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -> 
         });
     if let Err(e) = written {
         let _ = writeln!(err, "error: cannot write the outputs: {e}");
-        return super::EXIT_BAD_INPUT;
+        return exit::BAD_INPUT;
     }
     let _ = writeln!(
         out,
@@ -415,7 +417,7 @@ pub(super) fn sim(a: &SimArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -> 
         jsonl.lines().count(),
         map_path.display()
     );
-    super::EXIT_OK
+    exit::OK
 }
 
 fn trim(x: f64) -> String {

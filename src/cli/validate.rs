@@ -1,5 +1,6 @@
 //! `hydra-exp validate`: check files, print every diagnostic, exit 2 on any error.
 
+use super::exit;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -26,9 +27,9 @@ pub(super) fn validate(
         }
     }
     if all.is_empty() {
-        super::EXIT_OK
+        exit::OK
     } else {
         let _ = write!(err, "{}", diag::render_all(&all));
-        super::EXIT_BAD_INPUT
+        exit::BAD_INPUT
     }
 }

@@ -7,25 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Simulator fidelity preset.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Fidelity {
-    /// Grid, discrete ticks (the paper's AFSIM role).
-    Medium,
-    /// Continuous 2-D, dt 0.1 s (the paper's SOLVE role).
-    High,
-}
-
-impl Fidelity {
-    /// The name used in YAML, Parquet and reports.
-    pub fn name(self) -> &'static str {
-        match self {
-            Fidelity::Medium => "medium",
-            Fidelity::High => "high",
-        }
-    }
-}
+use crate::world::Fidelity;
 
 /// Which agent flies the campaign.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]

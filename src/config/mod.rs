@@ -10,7 +10,6 @@
 pub mod diag;
 pub mod domain;
 pub mod experiment;
-pub mod fidelity;
 pub mod load;
 pub mod novelty;
 pub mod route;
@@ -22,12 +21,15 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 use yaml_serde::Value;
 
+use crate::world::preset::{HighPreset, MediumPreset};
+use crate::world::Fidelity;
+use crate::world::NoveltyVariant;
+use crate::world::Scenario;
 pub use diag::{Diagnostic, KeyPath};
-use domain::{DomainManifest, Mmo, MmoFile, ObservationMapping, Scenario};
-use experiment::{ExperimentFile, Fidelity};
-use fidelity::{HighPreset, MediumPreset};
+use domain::{DomainManifest, Mmo, MmoFile, ObservationMapping};
+use experiment::ExperimentFile;
 use load::{deserialize_collect, load_with_extends, Loaded, Override};
-use novelty::{Novelty, NoveltyFile, NoveltyParams, NoveltyVariant};
+use novelty::{Novelty, NoveltyFile, NoveltyParams};
 use validate::Checker;
 
 /// A domain folder with every file it references, typed and checked.

@@ -9,8 +9,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::diag::{did_you_mean, KeyPath};
-use super::domain::{Cell, Scenario};
 use super::validate::{parse_route, Checker};
+use crate::world::{Cell, Scenario};
 
 /// A route file as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

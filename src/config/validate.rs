@@ -6,12 +6,12 @@
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
 use super::diag::{did_you_mean, Diagnostic, KeyPath};
-use super::domain::{
-    Cell, EnemyKind, Engager, Mmo, MmoFile, MmoKind, ObservationMapping, Scenario,
-};
-use super::experiment::{ExperimentFile, Fidelity, Onset};
+use super::domain::{Mmo, MmoFile, MmoKind, ObservationMapping};
+use super::experiment::{ExperimentFile, Onset};
 use super::load::Loaded;
 use super::novelty::{NoveltyFile, NoveltyParams};
+use crate::world::Fidelity;
+use crate::world::{Cell, EnemyKind, Engager, Scenario};
 
 /// Collects diagnostics against one document.
 pub struct Checker<'a> {

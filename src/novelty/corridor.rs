@@ -9,8 +9,8 @@
 use std::cmp::Ordering;
 use std::collections::BTreeMap;
 
-use crate::config::domain::{Cell, EnemyKind, Scenario};
-use crate::sim::grid::{neighbours, Dir8};
+use crate::world::{neighbours, Dir8};
+use crate::world::{Cell, EnemyKind, Scenario};
 
 /// A route from HOME: its moves and the cells visited (HOME at index 0).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -24,7 +24,7 @@ pub struct Route {
 impl Route {
     /// The route in move notation (`NE*14`).
     pub fn notation(&self) -> String {
-        crate::sim::grid::format_moves(&self.moves)
+        crate::world::format_moves(&self.moves)
     }
 }
 
@@ -134,7 +134,7 @@ pub fn shortest_route(scenario: &Scenario, avoid: &dyn Fn(Cell) -> bool) -> Opti
         let mut next: BTreeMap<(Cell, Option<Dir8>), Best> = BTreeMap::new();
         for ((c, incoming), best) in &states {
             for d in Dir8::ALL {
-                let n = crate::sim::grid::step(*c, d);
+                let n = crate::world::step(*c, d);
                 if !grid.contains(n) || depth[idx(n)] != k as u32 {
                     continue;
                 }

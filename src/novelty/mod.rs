@@ -12,10 +12,10 @@
 
 pub mod corridor;
 
-use crate::config::domain::{Cell, EnemyKind, Engager, Scenario};
 use crate::config::novelty::{Novelty, NoveltyParams};
 use crate::rng::{round_half_away, BattleKey, Rng, Stream};
 use crate::sim::truth::{NoveltyEffect, NoveltyInstance};
+use crate::world::{Cell, EnemyKind, Engager, Scenario};
 
 pub use corridor::{corridor, shortest_route, Route};
 
@@ -312,7 +312,7 @@ fn place(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::domain::Cell;
+    use crate::world::Cell;
     use std::path::Path;
 
     fn paper() -> Option<crate::config::Experiment> {

@@ -10,7 +10,7 @@
 
 use std::fmt::Write;
 
-use crate::config::domain::{Cell, EnemyKind};
+use crate::world::{Cell, EnemyKind};
 
 use super::trace::{
     centre, EntityRole, FlightStatus, MapPoint, Trace, TraceEvent, ZoneKind, ZoneShape,
@@ -734,7 +734,7 @@ fn legend(svg: &mut String, trace: &Trace, text: &MapText, x0: f64) {
     row(
         svg,
         &g(
-            EntityRole::Neutral(crate::config::domain::NeutralKind::Village),
+            EntityRole::Neutral(crate::world::NeutralKind::Village),
             false,
         ),
         "neutral (protected)",

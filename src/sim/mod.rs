@@ -11,7 +11,6 @@
 //! from the battle's [`BattleKey`](crate::rng::BattleKey) streams.
 //! Must not know: PDDL, planning, the agent's internals, YAML.
 
-pub mod grid;
 pub mod high;
 pub mod map;
 pub mod medium;
@@ -19,8 +18,8 @@ pub mod observation;
 pub mod trace;
 pub mod truth;
 
-use crate::config::domain::Scenario;
 use crate::rng::BattleKey;
+use crate::world::Scenario;
 use observation::{Observation, Survey};
 use truth::NoveltyInstance;
 

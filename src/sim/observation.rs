@@ -5,7 +5,7 @@
 //! RNG state or the novelty; unlinked aircraft repeat their last record flagged `stale`.
 //! Must not know: [`super::truth`] (no field of this module is a truth type).
 
-use crate::config::domain::{Cell, EnemyKind, NeutralKind};
+use crate::world::{Cell, EnemyKind, NeutralKind};
 
 /// Index of a ground entity in the battle (the survey's numbering), used by `Fire`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]

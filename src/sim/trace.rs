@@ -16,8 +16,8 @@
 
 use serde::Serialize;
 
-use crate::config::domain::{Cell, EnemyKind, Grid, NeutralKind, Scenario};
 use crate::rng::BattleKey;
+use crate::world::{Cell, EnemyKind, Grid, NeutralKind, Scenario};
 
 use super::observation::{Event, Observation, Survey};
 use super::truth::{AbortReason, BattleOutcome, Fate, GroundTruth, NoveltyInstance};

@@ -13,8 +13,8 @@
 //!
 //! Must not know: the agent, PDDL, planning.
 
-use crate::config::domain::{Cell, Engager};
-use crate::config::novelty::NoveltyVariant;
+use crate::world::NoveltyVariant;
+use crate::world::{Cell, Engager};
 
 /// The novelty as it acts in the battles of one trial: variant, raw and applied strength,
 /// onset and the placement drawn from the trial stream (SIMULATION.md §5).

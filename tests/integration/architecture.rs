@@ -105,6 +105,13 @@ fn no_import_cycle_among_the_top_level_modules() {
 }
 
 #[test]
+fn world_is_at_the_bottom_and_sim_knows_no_configuration() {
+    let g = graph();
+    assert!(g["world"].is_empty(), "`world` imports {:?}", g["world"]);
+    assert!(!g["sim"].contains("config"), "`sim` imports `config`");
+}
+
+#[test]
 fn the_planner_searches_meet_only_in_the_driver() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/planner");
     let search = code(&dir.join("search.rs"));

@@ -99,14 +99,15 @@ fn reference_model() -> hydra_exp::agent::model::Model {
         None,
     )
     .expect("scenario");
-    hydra_exp::agent::model::Model::from_scenario(&s, 1, 2).with_comms(14.0, 10.0)
+    hydra_exp::agent::model::Model::from_briefing(&hydra_exp::world::Briefing::of(&s), 1, 2)
+        .with_comms(14.0, 10.0)
 }
 
 /// An observed terminal state: aircraft outcomes, the objective's HP, the news count; every
 /// other enemy as the model believes it.
 fn observed(
     m: &hydra_exp::agent::model::Model,
-    aircraft: Vec<(bool, hydra_exp::config::domain::Cell)>,
+    aircraft: Vec<(bool, hydra_exp::world::Cell)>,
     target_hp: f64,
     news: f64,
 ) -> hydra_exp::agent::inconsistency::TerminalSummary {
@@ -141,7 +142,7 @@ fn score(
 /// Scores the default model on an observation after the reference plan and repairs it
 /// with the domain's MMO set: (C before, the repair).
 fn repair_for(
-    aircraft: Vec<(bool, hydra_exp::config::domain::Cell)>,
+    aircraft: Vec<(bool, hydra_exp::world::Cell)>,
     target_hp: f64,
     news: f64,
 ) -> (f64, hydra_exp::agent::repair::Repair) {
@@ -163,17 +164,14 @@ fn repair_for(
     (before, r)
 }
 
-const HOME: hydra_exp::config::domain::Cell = hydra_exp::config::domain::Cell { x: 1, y: 1 };
+const HOME: hydra_exp::world::Cell = hydra_exp::world::Cell { x: 1, y: 1 };
 
 #[test]
 fn agent_novelty_is_repaired_with_red_weapon_range_plus_one() {
     // What the simulator shows under SAM range 3 on P2 when the salvo hits (SIMULATION.md
     // §5, agent): A2 lost at (7, 7), A1 takes over the release and lands, target destroyed.
     let (before, r) = repair_for(
-        vec![
-            (false, HOME),
-            (true, hydra_exp::config::domain::Cell { x: 7, y: 7 }),
-        ],
+        vec![(false, HOME), (true, hydra_exp::world::Cell { x: 7, y: 7 })],
         0.0,
         0.0,
     );
@@ -317,11 +315,11 @@ fn repaired_models_plan_around_the_larger_sam_range() {
 #[test]
 fn two_planned_routes_are_flown_as_two_routes() {
     use hydra_exp::agent::mission::Mission;
-    use hydra_exp::config::domain::Cell;
     use hydra_exp::rng::{column_of, BattleKey, CONTROL_COLUMN};
     use hydra_exp::sim::observation::Observation;
     use hydra_exp::sim::truth::GroundTruth;
     use hydra_exp::sim::{AgentView, Simulator};
+    use hydra_exp::world::Cell;
 
     let m = reference_model();
     let a2: Vec<&str> = [["n"; 4].as_slice(), &["ne"; 10], &["e"; 3]].concat();
@@ -467,7 +465,7 @@ fn the_relay_moves_only_when_the_model_cannot_link_a_fire_cell() {
     assert!(r.dist(m.home) <= 11.2, "{r}");
     let tgt = m.enemies.iter().find(|e| e.objective).expect("target").cell;
     let linked_fire_cell = (0..m.grid_width)
-        .flat_map(|x| (0..m.grid_height).map(move |y| hydra_exp::config::domain::Cell { x, y }))
+        .flat_map(|x| (0..m.grid_height).map(move |y| hydra_exp::world::Cell { x, y }))
         .any(|c| c.dist(tgt) <= 2.0 && c.dist(r) <= 8.5);
     assert!(linked_fire_cell, "{r} links no fire cell");
     // Out of reach (11 + 8 < 19.1 cells from HOME to the nearest fire cell): unchanged.

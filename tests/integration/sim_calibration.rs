@@ -7,9 +7,7 @@
 
 use std::path::Path;
 
-use hydra_exp::config::domain::{Cell, Scenario};
 use hydra_exp::config::experiment::{MovementThreshold, Weights};
-use hydra_exp::config::fidelity::MediumPreset;
 use hydra_exp::config::novelty::{IndexRange, Novelty, NoveltyParams};
 use hydra_exp::novelty::{corridor, instantiate, shortest_route};
 use hydra_exp::rng::BattleKey;
@@ -20,6 +18,8 @@ use hydra_exp::sim::observation::{
 };
 use hydra_exp::sim::truth::{BattleOutcome, GroundTruth, NoveltyInstance};
 use hydra_exp::sim::{AgentView, Simulator};
+use hydra_exp::world::preset::MediumPreset;
+use hydra_exp::world::{Cell, Scenario};
 
 const SEED: u64 = 20240601;
 
@@ -536,12 +536,12 @@ fn mf_throughput() {
 mod hf_components {
     //! Test 10 (HF components), seed 20240611.
     use super::*;
-    use hydra_exp::config::fidelity::HighPreset;
     use hydra_exp::rng::Stream;
     use hydra_exp::sim::high::physics::{
         guidance_error, intercept_time, missile_pk, missile_step, ou_step, rankine, sam_radar_pd,
         MissileState, V2,
     };
+    use hydra_exp::world::preset::HighPreset;
 
     fn high() -> HighPreset {
         let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/military/fidelity/high.yaml");
@@ -683,9 +683,9 @@ mod hf_components {
 mod hf_battles {
     //! Tests 8 and 9 (HF battles under the translated P2/P3 plans).
     use super::*;
-    use hydra_exp::config::fidelity::HighPreset;
     use hydra_exp::sim::high::route::run_scripted_high;
     use hydra_exp::sim::high::HighSim;
+    use hydra_exp::world::preset::HighPreset;
 
     fn high() -> HighPreset {
         let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/military/fidelity/high.yaml");
@@ -927,7 +927,7 @@ mod hf_battles {
             corridor::in_nominal_sam_range(sc, c) || c.dist(center) <= clear + 0.75
         })
         .unwrap_or_else(|| panic!("no avoiding route"));
-        let cells = hydra_exp::sim::grid::route_cells(sc.home.cell, &avoid.moves);
+        let cells = hydra_exp::world::route_cells(sc.home.cell, &avoid.moves);
         let seg_dist = |a: Cell, b: Cell| {
             let (ax, ay, bx, by) = (a.x as f64, a.y as f64, b.x as f64, b.y as f64);
             let (cx, cy) = (center.x as f64, center.y as f64);

@@ -6,7 +6,6 @@
 use std::path::{Path, PathBuf};
 
 use hydra_exp::cli;
-use hydra_exp::config::domain::Scenario;
 use hydra_exp::config::Domain;
 use hydra_exp::rng::BattleKey;
 use hydra_exp::sim::high::route::run_scripted_high;
@@ -16,6 +15,7 @@ use hydra_exp::sim::medium::MediumSim;
 use hydra_exp::sim::trace::Recorder;
 use hydra_exp::sim::truth::{BattleOutcome, Fate, GroundTruth, NoveltyInstance};
 use hydra_exp::sim::{AgentView, Simulator};
+use hydra_exp::world::Scenario;
 use serde_json::Value;
 
 fn root() -> PathBuf {

@@ -9,8 +9,6 @@
 //! order documented in docs/simulation.md); aircraft, entities, missiles in index order.
 //! Must not know: PDDL, the agent.
 
-use crate::config::domain::{Cell, Scenario};
-use crate::config::fidelity::HighPreset;
 use crate::rng::{BattleKey, Rng, Stream};
 use crate::sim::observation::{
     AircraftId, AircraftRecord, AircraftStatus, Bda, EntityId, EntityStatus, Event, FireResult,
@@ -22,6 +20,8 @@ use crate::sim::truth::{
     PrimitiveCounts,
 };
 use crate::sim::{SimTime, Simulator};
+use crate::world::preset::HighPreset;
+use crate::world::{Cell, Scenario};
 
 mod inspect;
 
@@ -220,7 +220,7 @@ struct Bomb {
 #[derive(Debug, Clone)]
 struct Battle {
     step: u64,
-    grid: crate::config::domain::Grid,
+    grid: crate::world::Grid,
     cell_m: f64,
     home: V2,
     jets: Vec<Jet>,
@@ -429,8 +429,8 @@ impl Simulator for HighSim {
                 alive: true,
                 protected: false,
                 survey: Some(SurveyKind::Enemy(e.kind)),
-                is_sam: e.engager.is_some() && e.kind == crate::config::domain::EnemyKind::SamSite,
-                is_ew: e.kind == crate::config::domain::EnemyKind::Radar,
+                is_sam: e.engager.is_some() && e.kind == crate::world::EnemyKind::SamSite,
+                is_ew: e.kind == crate::world::EnemyKind::Radar,
             });
         }
         for n in &scenario.neutral {

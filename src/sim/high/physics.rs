@@ -4,10 +4,10 @@
 //! inputs and an explicit [`Rng`]; the battle loop composes them.
 //!
 //! Invariants: SI units (m, s, rad); `libm` for transcendental functions; no `mul_add`;
-//! every parameter comes from the [`HighPreset`](crate::config::fidelity::HighPreset).
+//! every parameter comes from the [`HighPreset`](crate::world::preset::HighPreset).
 
-use crate::config::fidelity::{HighSam, Missile, Radar, Vortex, Weapon};
 use crate::rng::Rng;
+use crate::world::preset::{HighSam, Missile, Radar, Vortex, Weapon};
 
 /// A 2-D vector (m or m/s).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

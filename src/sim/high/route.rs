@@ -7,11 +7,11 @@
 //!
 //! Must not know: ground truth, the novelty, RNG state.
 
-use crate::config::domain::Cell;
-use crate::sim::grid::{route_cells, Dir8};
 use crate::sim::medium::route::ScriptedPlan;
 use crate::sim::observation::{AircraftId, Event, Observation, Survey, TerminalObservation};
 use crate::sim::{AgentView, Simulator};
+use crate::world::Cell;
+use crate::world::{route_cells, Dir8};
 
 use super::FlightCommand;
 

@@ -2,11 +2,11 @@
 //! (novelty applied) and per-tick snapshots. Read-only: nothing here touches the RNG
 //! streams or the battle state.
 
-use crate::config::domain::Cell;
 use crate::sim::trace::{
     centre, AircraftState, EntityInfo, EntityRole, EntityState, FighterInfo, FighterState,
     FlightStatus, Inspect, Layout, Snapshot, Zone, ZoneKind, ZoneShape,
 };
+use crate::world::Cell;
 
 use super::{Battle, MediumSim, PlaneState};
 
@@ -27,7 +27,7 @@ impl Inspect for MediumSim {
     fn layout(&self) -> Layout {
         let Some(b) = &self.battle else {
             return Layout {
-                grid: crate::config::domain::Grid {
+                grid: crate::world::Grid {
                     width: 0,
                     height: 0,
                 },

@@ -11,11 +11,10 @@
 mod inspect;
 pub mod route;
 
-use crate::config::domain::{Cell, Engager, Grid, Scenario};
-use crate::config::fidelity::MediumPreset;
 use crate::rng::{BattleKey, Rng, Stream};
+use crate::world::preset::MediumPreset;
+use crate::world::{Cell, Engager, Grid, Scenario};
 
-use super::grid::{step as grid_step, Dir8};
 use super::observation::{
     AircraftId, AircraftRecord, AircraftStatus, Bda, EntityId, EntityStatus, Event, FireResult,
     NewsItem, NewsReport, Observation, ReportedAbort, StepObservation, Survey, SurveyAircraft,
@@ -26,6 +25,7 @@ use super::truth::{
     PrimitiveCounts,
 };
 use super::{SimTime, Simulator};
+use crate::world::{step as grid_step, Dir8};
 
 /// An aircraft's action for one tick (SIMULATION.md §3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -554,7 +554,7 @@ impl Simulator for MediumSim {
                     dest[i] = origin;
                 } else if u < preset.weather.stay + preset.weather.displace {
                     b.counts.zone_displacements += 1;
-                    let nb: Vec<Cell> = super::grid::neighbours(&b.grid, origin).collect();
+                    let nb: Vec<Cell> = crate::world::neighbours(&b.grid, origin).collect();
                     let k = b
                         .environment
                         .uniform_int(0, (nb.len() as u32).saturating_sub(1));

@@ -14,13 +14,13 @@
 //! Unlinked aircraft are dead-reckoned along their commanded moves.
 //! Must not know: ground truth, the novelty, RNG state.
 
-use crate::config::domain::Cell;
-use crate::sim::grid::{parse_moves, route_cells, step, Dir8, MoveNotationError};
 use crate::sim::observation::{
     AircraftId, AircraftStatus, EntityId, Event, FireResult, Observation, StepObservation, Survey,
     TerminalObservation,
 };
 use crate::sim::{AgentView, Simulator};
+use crate::world::Cell;
+use crate::world::{parse_moves, route_cells, step, Dir8, MoveNotationError};
 
 use super::{Action, TickCommand};
 

@@ -2,11 +2,11 @@
 //! (novelty applied) and per-step snapshots, metres converted to map units (cells).
 //! Read-only: nothing here touches the RNG streams or the battle state.
 
-use crate::config::domain::{Cell, Grid};
 use crate::sim::trace::{
     AircraftState, EntityInfo, EntityRole, EntityState, FighterInfo, FighterState, FlightStatus,
     Inspect, Layout, MapPoint, Snapshot, Zone, ZoneKind, ZoneShape,
 };
+use crate::world::{Cell, Grid};
 
 use super::{cell_of, HighSim, JetState, Phase, V2};
 

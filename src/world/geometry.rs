@@ -1,11 +1,71 @@
-//! Grid geometry shared by the medium-fidelity preset, the corridor construction and the
-//! scripted-route executor: the eight compass moves and the move notation (`NE*5 N NE`)
-//! of SIMULATION.md §2–3.
+//! Battlefield geometry: grid cells, the grid, the eight compass moves and the move
+//! notation (`NE*5 N NE`) of SIMULATION.md §2–3. Shared by the simulators, the novelty
+//! placement, the route executors and the agent.
 //!
-//! Invariants: pure integer geometry (no randomness, no floats except Euclidean range
-//! checks done by [`Cell::dist`]); knows nothing of entities, novelties or the agent.
+//! Invariants: pure integer geometry (no randomness, no floats except the Euclidean range
+//! checks of [`Cell::dist`]); knows nothing of entities, novelties or the agent. Positions
+//! are cells `[x, y]`, x east, y north.
 
-use crate::config::domain::{Cell, Grid};
+use serde::{Deserialize, Serialize};
+
+/// A grid cell `[x, y]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(from = "[i64; 2]", into = "[i64; 2]")]
+pub struct Cell {
+    /// Column, east positive.
+    pub x: i64,
+    /// Row, north positive.
+    pub y: i64,
+}
+
+impl From<[i64; 2]> for Cell {
+    fn from(a: [i64; 2]) -> Self {
+        Cell { x: a[0], y: a[1] }
+    }
+}
+
+impl From<Cell> for [i64; 2] {
+    fn from(c: Cell) -> Self {
+        [c.x, c.y]
+    }
+}
+
+impl Cell {
+    /// Euclidean distance between cell centres, in cells.
+    pub fn dist(self, o: Cell) -> f64 {
+        let dx = (self.x - o.x) as f64;
+        let dy = (self.y - o.y) as f64;
+        libm::sqrt(dx * dx + dy * dy)
+    }
+
+    /// Chebyshev (8-neighbourhood) distance, in cells.
+    pub fn chebyshev(self, o: Cell) -> i64 {
+        (self.x - o.x).abs().max((self.y - o.y).abs())
+    }
+}
+
+impl std::fmt::Display for Cell {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "({}, {})", self.x, self.y)
+    }
+}
+
+/// The battlefield grid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Grid {
+    /// Cells along x.
+    pub width: i64,
+    /// Cells along y.
+    pub height: i64,
+}
+
+impl Grid {
+    /// Whether `c` lies on the grid.
+    pub fn contains(&self, c: Cell) -> bool {
+        (0..self.width).contains(&c.x) && (0..self.height).contains(&c.y)
+    }
+}
 
 /// One of the eight 8-neighbour moves (SIMULATION.md §3: `Move(Dir8)`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]

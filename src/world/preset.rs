@@ -1,5 +1,6 @@
-//! Fidelity preset schemas (`domains/<name>/fidelity/{medium,high}.yaml`): every simulator
-//! parameter of ../shared/SIMULATION.md §3–4, so that no number is buried in code.
+//! The two fidelities and their simulator presets (`domains/<name>/fidelity/{medium,high}.yaml`):
+//! every simulator parameter of ../shared/SIMULATION.md §3–4, so that no number is buried
+//! in code. `config` deserialises and checks the files; `sim` reads the values.
 //!
 //! Invariant: no field has a code default; a preset file states every value, and a missing
 //! one is a validation error. Units: MF cells and ticks; HF m, s, rad-free degrees where
@@ -7,7 +8,25 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::experiment::Fidelity;
+/// Simulator fidelity preset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Fidelity {
+    /// Grid, discrete ticks (the paper's AFSIM role).
+    Medium,
+    /// Continuous 2-D, dt 0.1 s (the paper's SOLVE role).
+    High,
+}
+
+impl Fidelity {
+    /// The name used in YAML, Parquet and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Fidelity::Medium => "medium",
+            Fidelity::High => "high",
+        }
+    }
+}
 
 /// Medium-fidelity preset (grid, discrete ticks; SIMULATION.md §3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

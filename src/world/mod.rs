@@ -1,0 +1,25 @@
+//! The battlefield vocabulary every layer shares: grid geometry and the move notation
+//! ([`geometry`]), the scenario and its entity kinds ([`scenario`]), the agent's
+//! [`Briefing`], the novelty kinds ([`novelty`]) and the fidelities with their simulator
+//! presets ([`preset`]).
+//!
+//! Invariants: plain data and pure geometry; no randomness, no I/O. Knows nothing of YAML
+//! (`config` deserialises into these types), of the simulators, the agent, PDDL or the
+//! results. Everything above imports it; it imports nothing of the crate.
+
+mod briefing;
+mod geometry;
+mod novelty;
+pub mod preset;
+mod scenario;
+
+pub use briefing::Briefing;
+pub use geometry::{
+    format_moves, neighbours, parse_moves, route_cells, step, Cell, Dir8, Grid, MoveNotationError,
+};
+pub use novelty::{NoveltyClass, NoveltyVariant};
+pub use preset::Fidelity;
+pub use scenario::{
+    Aircraft, AircraftKind, Drone, DroneKind, EnemyAircraft, EnemyAircraftKind, EnemyEntity,
+    EnemyKind, Engager, Home, Neutral, NeutralKind, Scenario,
+};
