@@ -16,6 +16,7 @@ use crate::config::load::{deserialize_collect, load_with_extends};
 use crate::config::novelty::{Novelty, NoveltyFile, NoveltyParams};
 use crate::config::validate::{check_novelty, check_novelty_params, parse_route, Checker};
 use crate::config::{self, Domain};
+use crate::novelty::NoveltyError;
 use crate::rng::BattleKey;
 use crate::sim::high::route::run_scripted_high;
 use crate::sim::high::HighSim;
@@ -26,9 +27,9 @@ use crate::sim::observation::Survey;
 use crate::sim::trace::{abort_name, Recorder, Trace, TraceHeader};
 use crate::sim::truth::{BattleOutcome, Fate, GroundTruth, NoveltyInstance};
 use crate::sim::{AgentView, Simulator};
-use crate::world::NoveltyVariant;
 use crate::world::{format_moves, route_cells, Dir8};
 use crate::world::{Cell, Scenario};
+use crate::world::{Fidelity, NoveltyVariant};
 
 /// Arguments of `sim` (as parsed by clap).
 pub(super) struct SimArgs<'a> {
@@ -219,195 +220,33 @@ where
 }
 
 pub(super) fn sim(a: &SimArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
-    let (domain, scenario) = match load_battlefield(a.scenario) {
-        Ok(x) => x,
-        Err(d) => return bad(err, &d),
+    let inputs = match load_inputs(a, err) {
+        Ok(i) => i,
+        Err(code) => return code,
     };
-    let route = match load_route(a.route, &scenario) {
-        Ok(r) => r,
-        Err(d) => return bad(err, &d),
-    };
-    let novelty = match a.novelty {
-        None => None,
-        Some(p) => match load_novelty(p, &scenario) {
-            Ok(n) => Some(n),
-            Err(d) => return bad(err, &d),
-        },
-    };
-    if a.strength.is_some() && novelty.is_none() {
-        let _ = writeln!(err, "error: --strength needs --novelty FILE");
-        return exit::BAD_INPUT;
-    }
-    let instance = match &novelty {
-        None => None,
-        Some(n) => {
-            let mut n = n.clone();
-            if let Some(x) = a.strength {
-                let s = &n.strength;
-                if !(x.is_finite() && s.min <= x && x <= s.max) {
-                    let _ = writeln!(
-                        err,
-                        "error: --strength {x} is outside the novelty's bounds [{}, {}]",
-                        s.min, s.max
-                    );
-                    return exit::BAD_INPUT;
-                }
-                n.strength.fixed = Some(x);
-            }
-            match crate::novelty::instantiate(&n, &scenario, a.seed, a.trial) {
-                // The battle shows the novelty: it acts whatever onset was drawn.
-                Ok(mut inst) => {
-                    inst.onset = 0;
-                    Some(inst)
-                }
-                Err(e) => {
-                    let _ = writeln!(err, "error: {e}");
-                    return exit::BAD_INPUT;
-                }
-            }
-        }
-    };
-    if a.high && route.relay.is_some() {
+    if a.high && inputs.route.relay.is_some() {
         let _ = writeln!(
             err,
             "note: the route's relay is not modelled at high fidelity; the UAV flies to the scenario relay"
         );
     }
-    let key = BattleKey {
-        seed: a.seed,
-        trial: a.trial,
-        battle: a.battle,
-        // The column of a campaign of this novelty, so `sim` replays a campaign's battle.
-        column: crate::rng::column_of(
-            novelty
-                .as_ref()
-                .map_or(crate::rng::CONTROL_COLUMN, |n| n.variant.name()),
-        ),
-    };
-    let retry = domain.medium.fire.retry_ticks;
-    let cell_m = scenario.cell_km * 1000.0;
-    let flown = if a.high {
-        fly(
-            HighSim::new(domain.high.clone()),
-            a.every.unwrap_or(10),
-            key,
-            &scenario,
-            instance.as_ref(),
-            &route,
-            |view, survey, plan| {
-                run_scripted_high(view, survey, plan, cell_m, &mut |_| {});
-            },
-        )
-    } else {
-        fly(
-            MediumSim::new(domain.medium.clone()),
-            a.every.unwrap_or(1),
-            key,
-            &scenario,
-            instance.as_ref(),
-            &route,
-            |view, survey, plan| {
-                run_scripted(view, survey, plan, retry, &mut |_| {});
-            },
-        )
-    };
-    let flown = match flown {
+    let flown = match fly_battle(a, &inputs) {
         Ok(f) => f,
         Err(e) => {
             let _ = writeln!(err, "error: {}: {e}", a.route.display());
             return exit::BAD_INPUT;
         }
     };
-    let fidelity = if a.high { "high" } else { "medium" };
-    let novelty_text = match (&novelty, &instance) {
-        (Some(n), Some(i)) => {
-            let variant = if n.name == n.variant.name() {
-                String::new()
-            } else {
-                format!("{} ", n.variant.name())
-            };
-            format!(
-                "novelty {} ({variant}{} = {})",
-                n.name,
-                n.strength.param,
-                trim(i.applied)
-            )
-        }
-        _ => "no novelty".to_string(),
-    };
-    let header = TraceHeader {
-        scenario: scenario.name.clone(),
-        fidelity: fidelity.into(),
-        seed: a.seed,
-        trial: a.trial,
-        battle: a.battle,
-        novelty: novelty.as_ref().map(|n| n.name.clone()),
-        novelty_active: flown.outcome.novelty_active,
-        novelty_applied: instance.as_ref().map(|i| i.applied),
-        route: format_moves(&route.moves),
-    };
-    let summary = summary_lines(&flown, &route);
-    let text = MapText {
-        title: format!("{} · {fidelity} fidelity · {novelty_text}", scenario.name),
-        subtitle: format!(
-            "seed {} · trial {} · battle {} · route {} ({}): {} × {} at {}",
-            a.seed,
-            a.trial,
-            a.battle,
-            route.name,
-            format_moves(&route.moves),
-            route.shooter,
-            route.shots,
-            route.target
-        ),
-        planned: route_cells(flown.survey.home, &route.moves),
-        // The legend column is narrow: one clause per line.
-        notes: summary
-            .iter()
-            .flat_map(|l| l.split("; ").map(str::to_string))
-            .collect(),
-    };
-    let jsonl = flown.trace.to_jsonl(&header, &flown.outcome);
-    let svg = map::render(&flown.trace, &text);
+    let report = Report::of(a, &inputs, &flown);
     let traj_path = a.out.join("trajectory.jsonl");
     let map_path = a.out.join("map.svg");
-    let written = std::fs::create_dir_all(a.out)
-        .map_err(|e| format!("{}: {e}", a.out.display()))
-        .and_then(|_| {
-            crate::atomic::write_bytes(&traj_path, jsonl.as_bytes())
-                .map_err(|e| format!("{}: {e}", traj_path.display()))
-        })
-        .and_then(|_| {
-            crate::atomic::write_bytes(&map_path, svg.as_bytes())
-                .map_err(|e| format!("{}: {e}", map_path.display()))
-        });
-    if let Err(e) = written {
+    let jsonl = flown.trace.to_jsonl(&report.header, &flown.outcome);
+    let svg = map::render(&flown.trace, &report.map);
+    if let Err(e) = write_outputs(a.out, &[(&traj_path, &jsonl), (&map_path, &svg)]) {
         let _ = writeln!(err, "error: cannot write the outputs: {e}");
         return exit::BAD_INPUT;
     }
-    let _ = writeln!(
-        out,
-        "battle: {}, {fidelity} fidelity, seed {} trial {} battle {}, {novelty_text}{}",
-        scenario.name,
-        a.seed,
-        a.trial,
-        a.battle,
-        match (&instance, flown.outcome.novelty_active) {
-            (Some(_), true) => " (acting)",
-            _ => "",
-        }
-    );
-    let _ = writeln!(
-        out,
-        "route: {} = {} ({} moves), {} fires {} at {}",
-        route.name,
-        format_moves(&route.moves),
-        route.moves.len(),
-        route.shooter,
-        route.shots,
-        route.target
-    );
-    for l in &summary {
+    for l in &report.lines {
         let _ = writeln!(out, "{l}");
     }
     let _ = writeln!(
@@ -418,6 +257,197 @@ pub(super) fn sim(a: &SimArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -> 
         map_path.display()
     );
     exit::OK
+}
+
+/// What a `sim` battle flies: the checked battlefield, route and novelty.
+struct Inputs {
+    domain: Domain,
+    scenario: Scenario,
+    route: Route,
+    novelty: Option<Novelty>,
+    instance: Option<NoveltyInstance>,
+}
+
+/// Stage 1: the battlefield, the route and the novelty, each checked; a bad one is
+/// reported on `err` and gives the exit code.
+fn load_inputs(a: &SimArgs<'_>, err: &mut dyn Write) -> Result<Inputs, i32> {
+    let (domain, scenario) = load_battlefield(a.scenario).map_err(|d| bad(err, &d))?;
+    let route = load_route(a.route, &scenario).map_err(|d| bad(err, &d))?;
+    let novelty = match a.novelty {
+        None => None,
+        Some(p) => Some(load_novelty(p, &scenario).map_err(|d| bad(err, &d))?),
+    };
+    if a.strength.is_some() && novelty.is_none() {
+        let _ = writeln!(err, "error: --strength needs --novelty FILE");
+        return Err(exit::BAD_INPUT);
+    }
+    let instance = match &novelty {
+        None => None,
+        Some(n) => Some(
+            crate::novelty::instantiate_acting(n, a.strength, &scenario, a.seed, a.trial).map_err(
+                |e| {
+                    let _ = match e {
+                        NoveltyError::StrengthOutOfBounds { strength, min, max } => writeln!(
+                            err,
+                            "error: --strength {strength} is outside the novelty's bounds [{min}, {max}]"
+                        ),
+                        e => writeln!(err, "error: {e}"),
+                    };
+                    exit::BAD_INPUT
+                },
+            )?,
+        ),
+    };
+    Ok(Inputs {
+        domain,
+        scenario,
+        route,
+        novelty,
+        instance,
+    })
+}
+
+/// Stage 2: the battle, recorded, at the fidelity asked for.
+fn fly_battle(a: &SimArgs<'_>, i: &Inputs) -> Result<Flown, String> {
+    let key = BattleKey {
+        seed: a.seed,
+        trial: a.trial,
+        battle: a.battle,
+        // The column of a campaign of this novelty, so `sim` replays a campaign's battle.
+        column: crate::rng::column_of(
+            i.novelty
+                .as_ref()
+                .map_or(crate::rng::CONTROL_COLUMN, |n| n.variant.name()),
+        ),
+    };
+    let retry = i.domain.medium.fire.retry_ticks;
+    let cell_m = i.scenario.cell_km * 1000.0;
+    if a.high {
+        fly(
+            HighSim::new(i.domain.high.clone()),
+            a.every.unwrap_or(10),
+            key,
+            &i.scenario,
+            i.instance.as_ref(),
+            &i.route,
+            |view, survey, plan| {
+                run_scripted_high(view, survey, plan, cell_m, &mut |_| {});
+            },
+        )
+    } else {
+        fly(
+            MediumSim::new(i.domain.medium.clone()),
+            a.every.unwrap_or(1),
+            key,
+            &i.scenario,
+            i.instance.as_ref(),
+            &i.route,
+            |view, survey, plan| {
+                run_scripted(view, survey, plan, retry, &mut |_| {});
+            },
+        )
+    }
+}
+
+/// Stage 3: what is written and printed about a flown battle.
+struct Report {
+    header: TraceHeader,
+    map: MapText,
+    lines: Vec<String>,
+}
+
+impl Report {
+    fn of(a: &SimArgs<'_>, i: &Inputs, flown: &Flown) -> Self {
+        let (scenario, route) = (&i.scenario, &i.route);
+        let fidelity = if a.high {
+            Fidelity::High
+        } else {
+            Fidelity::Medium
+        }
+        .name();
+        let novelty_text = match (&i.novelty, &i.instance) {
+            (Some(n), Some(inst)) => {
+                let variant = if n.name == n.variant.name() {
+                    String::new()
+                } else {
+                    format!("{} ", n.variant.name())
+                };
+                format!(
+                    "novelty {} ({variant}{} = {})",
+                    n.name,
+                    n.strength.param,
+                    trim(inst.applied)
+                )
+            }
+            _ => "no novelty".to_string(),
+        };
+        let header = TraceHeader {
+            scenario: scenario.name.clone(),
+            fidelity: fidelity.into(),
+            seed: a.seed,
+            trial: a.trial,
+            battle: a.battle,
+            novelty: i.novelty.as_ref().map(|n| n.name.clone()),
+            novelty_active: flown.outcome.novelty_active,
+            novelty_applied: i.instance.as_ref().map(|inst| inst.applied),
+            route: format_moves(&route.moves),
+        };
+        let summary = summary_lines(flown, route);
+        let map = MapText {
+            title: format!("{} · {fidelity} fidelity · {novelty_text}", scenario.name),
+            subtitle: format!(
+                "seed {} · trial {} · battle {} · route {} ({}): {} × {} at {}",
+                a.seed,
+                a.trial,
+                a.battle,
+                route.name,
+                format_moves(&route.moves),
+                route.shooter,
+                route.shots,
+                route.target
+            ),
+            planned: route_cells(flown.survey.home, &route.moves),
+            // The legend column is narrow: one clause per line.
+            notes: summary
+                .iter()
+                .flat_map(|l| l.split("; ").map(str::to_string))
+                .collect(),
+        };
+        let mut lines = vec![
+            format!(
+                "battle: {}, {fidelity} fidelity, seed {} trial {} battle {}, {novelty_text}{}",
+                scenario.name,
+                a.seed,
+                a.trial,
+                a.battle,
+                match (&i.instance, flown.outcome.novelty_active) {
+                    (Some(_), true) => " (acting)",
+                    _ => "",
+                }
+            ),
+            format!(
+                "route: {} = {} ({} moves), {} fires {} at {}",
+                route.name,
+                format_moves(&route.moves),
+                route.moves.len(),
+                route.shooter,
+                route.shots,
+                route.target
+            ),
+        ];
+        lines.extend(summary);
+        Report { header, map, lines }
+    }
+}
+
+/// Stage 4: the output folder and its files, each written atomically.
+fn write_outputs(dir: &Path, files: &[(&Path, &str)]) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    for (path, text) in files {
+        crate::atomic::write_bytes(path, text.as_bytes())
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(())
 }
 
 fn trim(x: f64) -> String {

@@ -20,7 +20,7 @@ use crate::world::{Cell, EnemyKind, Engager, Scenario};
 pub use corridor::{corridor, shortest_route, Route};
 
 /// Why a novelty cannot be placed in a scenario.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NoveltyError {
     /// A parameter names an entity the scenario lacks.
     #[error("novelty `{novelty}`: the scenario has no {what} `{id}`")]
@@ -35,6 +35,16 @@ pub enum NoveltyError {
     /// The scenario has no corridor (needed for corridor-relative placement).
     #[error("novelty `{0}`: the scenario has no corridor (no SAM-free route to the objective)")]
     NoCorridor(String),
+    /// A pinned strength outside the novelty's bounds.
+    #[error("strength {strength} is outside the novelty's bounds [{min}, {max}]")]
+    StrengthOutOfBounds {
+        /// The strength asked for.
+        strength: f64,
+        /// The lowest allowed.
+        min: f64,
+        /// The highest allowed.
+        max: f64,
+    },
     /// Too few empty cells for the hidden entities.
     #[error("novelty `{novelty}`: {wanted} hidden entities but only {free} empty cells")]
     NoRoom {
@@ -64,6 +74,33 @@ pub fn instantiate(
         onset: d.onset,
         effect,
     })
+}
+
+/// The novelty of `trial` as one battle shows it on its own (`hydra-exp sim`): its strength
+/// pinned to `strength` when given (within the novelty's bounds), and acting from battle 0
+/// whatever onset the trial draws; otherwise as [`instantiate`] has it.
+pub fn instantiate_acting(
+    novelty: &Novelty,
+    strength: Option<f64>,
+    scenario: &Scenario,
+    seed: u64,
+    trial: u32,
+) -> Result<NoveltyInstance, NoveltyError> {
+    let mut n = novelty.clone();
+    if let Some(x) = strength {
+        let s = &n.strength;
+        if !(x.is_finite() && s.min <= x && x <= s.max) {
+            return Err(NoveltyError::StrengthOutOfBounds {
+                strength: x,
+                min: s.min,
+                max: s.max,
+            });
+        }
+        n.strength.fixed = Some(x);
+    }
+    let mut inst = instantiate(&n, scenario, seed, trial)?;
+    inst.onset = 0;
+    Ok(inst)
 }
 
 /// A trial's onset and strength of a novelty.

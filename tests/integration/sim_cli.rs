@@ -638,7 +638,7 @@ fn bad_route_files_exit_2_with_file_and_line() {
         &scratch("bad-strength").display().to_string(),
     ]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("outside"), "{err}");
+    assert!(err.contains("--strength 9 is outside"), "{err}");
     let _ = std::fs::remove_dir_all(scratch("bad-routes"));
 }
 

@@ -21,7 +21,7 @@ use crate::sim::truth::{
 };
 use crate::sim::{SimTime, Simulator};
 use crate::world::preset::HighPreset;
-use crate::world::{Cell, Scenario};
+use crate::world::{Cell, EnemyKind, Scenario};
 
 mod inspect;
 
@@ -412,346 +412,29 @@ impl Simulator for HighSim {
     ) -> Survey {
         let h = &self.preset;
         let cell_m = scenario.cell_km * 1000.0;
-        let home = centre(scenario.home.cell, cell_m);
         let mut nuisance = key.rng(Stream::Nuisance);
         // Nuisance, in this fixed order: GPS-degraded flag, survey error per entity and
-        // axis, telemetry bias, SNR bias, clock offset, mean wind, landing offsets.
+        // axis, telemetry bias, SNR bias, clock offset, mean wind, landing offsets; then
+        // the hidden entities' placement when that novelty acts.
         let degraded = nuisance.chance(h.weapon.gps_degraded_probability);
-        let mut ground: Vec<Ground> = Vec::new();
-        for e in &scenario.enemy {
-            let pos = centre(e.cell, cell_m);
-            ground.push(Ground {
-                id: e.id.clone(),
-                pos,
-                surveyed: pos,
-                cell: e.cell,
-                hp: e.hp,
-                alive: true,
-                protected: false,
-                survey: Some(SurveyKind::Enemy(e.kind)),
-                is_sam: e.engager.is_some() && e.kind == crate::world::EnemyKind::SamSite,
-                is_ew: e.kind == crate::world::EnemyKind::Radar,
-            });
-        }
-        for n in &scenario.neutral {
-            let pos = centre(n.cell, cell_m);
-            ground.push(Ground {
-                id: n.id.clone(),
-                pos,
-                surveyed: pos,
-                cell: n.cell,
-                hp: 1,
-                alive: true,
-                protected: true,
-                survey: Some(SurveyKind::Neutral(n.kind)),
-                is_sam: false,
-                is_ew: false,
-            });
-        }
+        let mut ground = ground_entities(scenario, cell_m);
         for g in &mut ground {
             let ex = nuisance.normal(0.0, h.nuisance.survey_sd_m);
             let ey = nuisance.normal(0.0, h.nuisance.survey_sd_m);
             g.surveyed = g.pos.plus(V2::new(ex, ey));
         }
-        let bias_sd = if degraded {
-            h.nuisance.telemetry_bias_degraded_sd_m
-        } else {
-            h.nuisance.telemetry_bias_sd_m
-        };
-        let tele_bias = V2::new(nuisance.normal(0.0, bias_sd), nuisance.normal(0.0, bias_sd));
-        let snr_bias = nuisance.normal(0.0, h.nuisance.snr_bias_sd_db);
-        let clock_offset = nuisance.normal(0.0, h.timing.clock_offset_sd_s);
-        let wind_mean = V2::new(
-            nuisance.normal(0.0, h.wind.mean_sd_mps),
-            nuisance.normal(0.0, h.wind.mean_sd_mps),
-        );
-        let jets: Vec<Jet> = scenario
-            .aircraft
-            .iter()
-            .enumerate()
-            .map(|(i, a)| {
-                let r = h.nuisance.landing_radius_m * libm::sqrt(nuisance.uniform());
-                let th = 2.0 * std::f64::consts::PI * nuisance.uniform();
-                let rec = AircraftRecord {
-                    aircraft: AircraftId(i as u32),
-                    cell: scenario.home.cell,
-                    position_m: Some([home.x, home.y]),
-                    fuel: h.fuel.mission_kg as u32,
-                    missiles: a.missiles,
-                    status: AircraftStatus::Airborne,
-                    linked: true,
-                    stale: false,
-                    fire: None,
-                };
-                Jet {
-                    id: a.id.clone(),
-                    pos: home,
-                    psi: 0.0,
-                    dir: V2::new(1.0, 0.0),
-                    phi: 0.0,
-                    v: h.kinematics.cruise_speed_mps,
-                    fuel: h.fuel.mission_kg,
-                    missiles: a.missiles,
-                    state: JetState::Ground,
-                    takeoff_s: None,
-                    waypoints: Vec::new(),
-                    leg: 0,
-                    leg_start: home,
-                    leg_unit: None,
-                    flown: vec![home],
-                    flown_sum: (1, 0.0),
-                    home_route: Vec::new(),
-                    phase: Phase::Outbound,
-                    target: None,
-                    shots: 0,
-                    first_try_s: 0.0,
-                    next_try_s: 0.0,
-                    fire_result: None,
-                    abort: None,
-                    last_frame_s: 0.0,
-                    linked: true,
-                    evade_until_s: f64::NEG_INFINITY,
-                    evade_from: None,
-                    last_record: rec,
-                    landing: home.plus(V2::polar(th).scale(r)),
-                }
-            })
-            .collect();
-        let target = scenario.enemy.iter().position(|e| e.objective);
-        let n_jets = jets.len();
-        let mut b = Battle {
-            step: 0,
-            grid: scenario.grid,
-            cell_m,
-            home,
-            jets,
-            target,
-            sams: Vec::new(),
-            missiles: Vec::new(),
-            bombs: Vec::new(),
-            pending: Vec::new(),
-            relay: centre(scenario.drone.relay, cell_m),
-            uav: home,
-            wind_mean,
-            gust: V2::default(),
-            vortex: None,
-            swarm: None,
-            fighters: Vec::new(),
-            no_fire: Vec::new(),
-            home_radius: h.comms.home_radius_m,
-            relay_radius: h.comms.relay_radius_m,
-            degraded,
-            tele_bias,
-            clock_offset,
-            actuation: key.rng(Stream::Actuation),
-            environment: key.rng(Stream::Environment),
-            threat: key.rng(Stream::Threat),
-            sensor: key.rng(Stream::Sensor),
-            comms: key.rng(Stream::Comms),
-            weapon: key.rng(Stream::Weapon),
-            obs: StepObservation {
-                tick: 0,
-                aircraft: Vec::new(),
-                events: Vec::new(),
-                uav: scenario.home.cell,
-            },
-            terminal: None,
-            counts: PrimitiveCounts::default(),
-            novelty_active: false,
-            hp_hits: 0,
-            every: Every::new(h, snr_bias),
-            ground,
-        };
-        let mut sam_delta = 0.0;
-        let mut mobile = None;
-        let mut shifted: Option<(String, Cell)> = None;
-        let mut advanced = None;
+        let offsets = Offsets::draw(h, degraded, &mut nuisance);
+        let jets = jets_at_home(h, scenario, cell_m, &mut nuisance);
+        let mut b = Battle::new(h, key, scenario, cell_m, jets, ground, offsets);
+        let mut effects = Effects::default();
         if let Some(n) = novelty.filter(|n| n.active_in(key.battle)) {
             b.novelty_active = true;
-            match &n.effect {
-                NoveltyEffect::SamRange { delta, .. } => sam_delta = delta * cell_m,
-                NoveltyEffect::TargetHardening { target, delta_hp } => {
-                    if let Some(g) = b.ground.iter_mut().find(|g| &g.id == target) {
-                        g.hp += delta_hp;
-                    }
-                }
-                NoveltyEffect::NoFireZone { center, radius } => {
-                    b.no_fire.push((centre(*center, cell_m), radius * cell_m))
-                }
-                NoveltyEffect::CommShrink {
-                    home_delta,
-                    relay_delta,
-                } => {
-                    b.home_radius -= home_delta * cell_m;
-                    b.relay_radius -= relay_delta * cell_m;
-                }
-                NoveltyEffect::WeatherZone { center, radius, .. } => {
-                    let rc = h.vortex.core_m_per_cell * radius.max(h.vortex.min_radius_cells);
-                    b.vortex = Some((centre(*center, cell_m), rc));
-                }
-                NoveltyEffect::HiddenProtected { cells } => {
-                    // HF places each at 50–400 m from the aimpoint, toward its MF cell.
-                    let (lo, hi) = (50.0, 400.0);
-                    let t = target.map_or(home, |t| b.ground[t].pos);
-                    for (k, c) in cells.iter().enumerate() {
-                        let dir = centre(*c, cell_m).minus(t);
-                        let d = lo + (hi - lo) * nuisance.uniform();
-                        let pos = t.plus(dir.scale(d / dir.norm().max(1.0)));
-                        b.ground.push(Ground {
-                            id: format!("HIDDEN{}", k + 1),
-                            pos,
-                            surveyed: pos,
-                            cell: *c,
-                            hp: 1,
-                            alive: true,
-                            protected: true,
-                            survey: None,
-                            is_sam: false,
-                            is_ew: false,
-                        });
-                    }
-                }
-                NoveltyEffect::DroneSwarm {
-                    center,
-                    p_intercept,
-                    ..
-                } => {
-                    // Hazard −ln(1−p)/window per second, as a per-step probability.
-                    let rate = -libm::log(1.0 - p_intercept) / h.swarm.hazard_window_s;
-                    let p_step = 1.0 - libm::exp(-rate * h.dt_s);
-                    b.swarm = Some((centre(*center, cell_m), h.swarm.radius_m, p_step));
-                }
-                NoveltyEffect::SamMobile {
-                    max_cells,
-                    hf_speed_mps,
-                    hf_cue_m,
-                    hf_setup_s,
-                    ..
-                } => {
-                    mobile = Some(HfMobility {
-                        speed: *hf_speed_mps,
-                        cue: *hf_cue_m,
-                        setup: *hf_setup_s,
-                        budget_m: f64::from(*max_cells) * cell_m,
-                        moved_m: 0.0,
-                        last_move_s: f64::NEG_INFINITY,
-                    });
-                }
-                NoveltyEffect::PatrolShift { fighter, center } => {
-                    shifted = Some((fighter.clone(), *center));
-                }
-                NoveltyEffect::AdvancedFighter {
-                    id,
-                    cell,
-                    ring_radius,
-                    detect_radius,
-                    engager,
-                    hf_speed_mps,
-                    hf_detect_probability,
-                    ..
-                } => {
-                    advanced = Some(HfFighter {
-                        id: id.clone(),
-                        pos: centre(*cell, cell_m),
-                        centre: centre(*cell, cell_m),
-                        ring_r: *ring_radius as f64 * cell_m,
-                        angle: 0.0,
-                        speed: *hf_speed_mps,
-                        detect: Some((detect_radius * cell_m, *hf_detect_probability)),
-                        chasing: None,
-                        range: h.engagers.advanced_range_m,
-                        pk: h.engagers.advanced_pk,
-                        magazine: engager.magazine,
-                        salvo: engager.salvo,
-                        in_flight: Vec::new(),
-                        salvos: 0,
-                        rot: (0.0, 1.0, 0.0),
-                    });
-                }
-            }
+            effects = apply_novelty(&mut b, h, &n.effect, &mut nuisance);
         }
-        for f in &scenario.enemy_aircraft {
-            let c = match &shifted {
-                Some((id, c)) if id == &f.id => *c,
-                _ => f.center,
-            };
-            b.fighters.push(HfFighter {
-                id: f.id.clone(),
-                pos: centre(c, cell_m),
-                centre: centre(c, cell_m),
-                ring_r: f.ring_radius as f64 * cell_m,
-                angle: 0.0,
-                speed: h.engagers.patrol_speed_mps,
-                detect: None,
-                chasing: None,
-                range: h.engagers.patrol_range_m,
-                pk: h.engagers.patrol_pk,
-                magazine: f.engager.magazine,
-                salvo: f.engager.salvo,
-                in_flight: Vec::new(),
-                salvos: 0,
-                rot: (0.0, 1.0, 0.0),
-            });
-        }
-        b.fighters.extend(advanced);
-        // Ring phases: one enemy-motion uniform per fighter, in fighter order.
-        let mut motion = key.rng(Stream::EnemyMotion);
-        for f in &mut b.fighters {
-            f.angle = 2.0 * std::f64::consts::PI * motion.uniform();
-            if f.detect.is_none() {
-                f.pos = f.centre.plus(V2::polar(f.angle).scale(f.ring_r));
-            }
-        }
-        for (i, g) in b.ground.iter().enumerate() {
-            if g.is_sam {
-                b.sams.push(Sam {
-                    mobile,
-                    entity: i,
-                    range: h.sam.max_range_m + sam_delta,
-                    magazine: h.sam.magazine,
-                    tracks: vec![Track::default(); n_jets],
-                    salvo_in_flight: 0,
-                    ready_at_s: 0.0,
-                    second: None,
-                    salvos: 0,
-                    launched: 0,
-                });
-            }
-        }
+        place_fighters(&mut b, h, scenario, &mut effects, key);
+        place_sams(&mut b, h, &effects);
         b.obs.aircraft = b.jets.iter().map(|j| j.last_record).collect();
-        let survey = Survey {
-            home: scenario.home.cell,
-            entities: b
-                .ground
-                .iter()
-                .enumerate()
-                .filter_map(|(i, g)| {
-                    g.survey.map(|kind| SurveyEntity {
-                        entity: EntityId(i as u32),
-                        id: g.id.clone(),
-                        kind,
-                        cell: g.cell,
-                        position_m: Some([g.surveyed.x, g.surveyed.y]),
-                        status: EntityStatus::Intact,
-                    })
-                })
-                .collect(),
-            aircraft: scenario
-                .aircraft
-                .iter()
-                .enumerate()
-                .map(|(i, a)| SurveyAircraft {
-                    aircraft: AircraftId(i as u32),
-                    id: a.id.clone(),
-                    cell: scenario.home.cell,
-                    fuel: h.fuel.mission_kg as u32,
-                    missiles: a.missiles,
-                    weapon_range: h.weapon.release_range_m / cell_m,
-                })
-                .collect(),
-            uav: scenario.home.cell,
-            relay: scenario.drone.relay,
-        };
+        let survey = survey_of(&b, h, scenario);
         self.battle = Some(Box::new(b));
         survey
     }
@@ -909,6 +592,422 @@ impl Simulator for HighSim {
 
     fn done(&self) -> bool {
         self.battle.as_ref().is_none_or(|b| b.terminal.is_some())
+    }
+}
+
+/// The ground entities at their true positions (the survey error is drawn afterwards):
+/// the scenario's enemies, then its known neutrals.
+fn ground_entities(scenario: &Scenario, cell_m: f64) -> Vec<Ground> {
+    let enemies = scenario.enemy.iter().map(|e| {
+        let pos = centre(e.cell, cell_m);
+        Ground {
+            id: e.id.clone(),
+            pos,
+            surveyed: pos,
+            cell: e.cell,
+            hp: e.hp,
+            alive: true,
+            protected: false,
+            survey: Some(SurveyKind::Enemy(e.kind)),
+            is_sam: e.engager.is_some() && e.kind == EnemyKind::SamSite,
+            is_ew: e.kind == EnemyKind::Radar,
+        }
+    });
+    let neutrals = scenario.neutral.iter().map(|n| {
+        let pos = centre(n.cell, cell_m);
+        Ground {
+            id: n.id.clone(),
+            pos,
+            surveyed: pos,
+            cell: n.cell,
+            hp: 1,
+            alive: true,
+            protected: true,
+            survey: Some(SurveyKind::Neutral(n.kind)),
+            is_sam: false,
+            is_ew: false,
+        }
+    });
+    enemies.chain(neutrals).collect()
+}
+
+/// The per-battle nuisance offsets drawn after the survey errors (docs/simulation.md).
+struct Offsets {
+    degraded: bool,
+    tele_bias: V2,
+    snr_bias: f64,
+    clock_offset: f64,
+    wind_mean: V2,
+}
+
+impl Offsets {
+    /// Draws the telemetry bias, SNR bias, clock offset and mean wind, in that order.
+    fn draw(h: &HighPreset, degraded: bool, nuisance: &mut Rng) -> Self {
+        let bias_sd = if degraded {
+            h.nuisance.telemetry_bias_degraded_sd_m
+        } else {
+            h.nuisance.telemetry_bias_sd_m
+        };
+        let tele_bias = V2::new(nuisance.normal(0.0, bias_sd), nuisance.normal(0.0, bias_sd));
+        let snr_bias = nuisance.normal(0.0, h.nuisance.snr_bias_sd_db);
+        let clock_offset = nuisance.normal(0.0, h.timing.clock_offset_sd_s);
+        let wind_mean = V2::new(
+            nuisance.normal(0.0, h.wind.mean_sd_mps),
+            nuisance.normal(0.0, h.wind.mean_sd_mps),
+        );
+        Offsets {
+            degraded,
+            tele_bias,
+            snr_bias,
+            clock_offset,
+            wind_mean,
+        }
+    }
+}
+
+/// The aircraft on the ground at HOME, each with its landing offset (two nuisance
+/// uniforms per aircraft, in scenario order).
+fn jets_at_home(h: &HighPreset, scenario: &Scenario, cell_m: f64, nuisance: &mut Rng) -> Vec<Jet> {
+    let home = centre(scenario.home.cell, cell_m);
+    scenario
+        .aircraft
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            let r = h.nuisance.landing_radius_m * libm::sqrt(nuisance.uniform());
+            let th = 2.0 * std::f64::consts::PI * nuisance.uniform();
+            let rec = AircraftRecord {
+                aircraft: AircraftId(i as u32),
+                cell: scenario.home.cell,
+                position_m: Some([home.x, home.y]),
+                fuel: h.fuel.mission_kg as u32,
+                missiles: a.missiles,
+                status: AircraftStatus::Airborne,
+                linked: true,
+                stale: false,
+                fire: None,
+            };
+            Jet {
+                id: a.id.clone(),
+                pos: home,
+                psi: 0.0,
+                dir: V2::new(1.0, 0.0),
+                phi: 0.0,
+                v: h.kinematics.cruise_speed_mps,
+                fuel: h.fuel.mission_kg,
+                missiles: a.missiles,
+                state: JetState::Ground,
+                takeoff_s: None,
+                waypoints: Vec::new(),
+                leg: 0,
+                leg_start: home,
+                leg_unit: None,
+                flown: vec![home],
+                flown_sum: (1, 0.0),
+                home_route: Vec::new(),
+                phase: Phase::Outbound,
+                target: None,
+                shots: 0,
+                first_try_s: 0.0,
+                next_try_s: 0.0,
+                fire_result: None,
+                abort: None,
+                last_frame_s: 0.0,
+                linked: true,
+                evade_until_s: f64::NEG_INFINITY,
+                evade_from: None,
+                last_record: rec,
+                landing: home.plus(V2::polar(th).scale(r)),
+            }
+        })
+        .collect()
+}
+
+impl Battle {
+    /// A battle before any novelty acts: the other streams keyed, no engager placed.
+    fn new(
+        h: &HighPreset,
+        key: BattleKey,
+        scenario: &Scenario,
+        cell_m: f64,
+        jets: Vec<Jet>,
+        ground: Vec<Ground>,
+        o: Offsets,
+    ) -> Self {
+        let home = centre(scenario.home.cell, cell_m);
+        Battle {
+            step: 0,
+            grid: scenario.grid,
+            cell_m,
+            home,
+            jets,
+            target: scenario.enemy.iter().position(|e| e.objective),
+            sams: Vec::new(),
+            missiles: Vec::new(),
+            bombs: Vec::new(),
+            pending: Vec::new(),
+            relay: centre(scenario.drone.relay, cell_m),
+            uav: home,
+            wind_mean: o.wind_mean,
+            gust: V2::default(),
+            vortex: None,
+            swarm: None,
+            fighters: Vec::new(),
+            no_fire: Vec::new(),
+            home_radius: h.comms.home_radius_m,
+            relay_radius: h.comms.relay_radius_m,
+            degraded: o.degraded,
+            tele_bias: o.tele_bias,
+            clock_offset: o.clock_offset,
+            actuation: key.rng(Stream::Actuation),
+            environment: key.rng(Stream::Environment),
+            threat: key.rng(Stream::Threat),
+            sensor: key.rng(Stream::Sensor),
+            comms: key.rng(Stream::Comms),
+            weapon: key.rng(Stream::Weapon),
+            obs: StepObservation {
+                tick: 0,
+                aircraft: Vec::new(),
+                events: Vec::new(),
+                uav: scenario.home.cell,
+            },
+            terminal: None,
+            counts: PrimitiveCounts::default(),
+            novelty_active: false,
+            hp_hits: 0,
+            every: Every::new(h, o.snr_bias),
+            ground,
+        }
+    }
+}
+
+/// What an active novelty leaves for the engagers placed after it.
+#[derive(Default)]
+struct Effects {
+    /// Added SAM range, m.
+    sam_delta: f64,
+    /// The SAM site's mobility.
+    mobile: Option<HfMobility>,
+    /// A patrol fighter's new ring centre.
+    shifted: Option<(String, Cell)>,
+    /// The advanced fighter.
+    advanced: Option<HfFighter>,
+}
+
+/// Applies an active novelty to the battle and returns what concerns the engagers placed
+/// after it. Hidden entities draw their placement from `nuisance`.
+fn apply_novelty(
+    b: &mut Battle,
+    h: &HighPreset,
+    effect: &NoveltyEffect,
+    nuisance: &mut Rng,
+) -> Effects {
+    let cell_m = b.cell_m;
+    let mut out = Effects::default();
+    match effect {
+        NoveltyEffect::SamRange { delta, .. } => out.sam_delta = delta * cell_m,
+        NoveltyEffect::TargetHardening { target, delta_hp } => {
+            if let Some(g) = b.ground.iter_mut().find(|g| &g.id == target) {
+                g.hp += delta_hp;
+            }
+        }
+        NoveltyEffect::NoFireZone { center, radius } => {
+            b.no_fire.push((centre(*center, cell_m), radius * cell_m))
+        }
+        NoveltyEffect::CommShrink {
+            home_delta,
+            relay_delta,
+        } => {
+            b.home_radius -= home_delta * cell_m;
+            b.relay_radius -= relay_delta * cell_m;
+        }
+        NoveltyEffect::WeatherZone { center, radius, .. } => {
+            let rc = h.vortex.core_m_per_cell * radius.max(h.vortex.min_radius_cells);
+            b.vortex = Some((centre(*center, cell_m), rc));
+        }
+        NoveltyEffect::HiddenProtected { cells } => {
+            // HF places each at 50–400 m from the aimpoint, toward its MF cell.
+            let (lo, hi) = (50.0, 400.0);
+            let t = b.target.map_or(b.home, |t| b.ground[t].pos);
+            for (k, c) in cells.iter().enumerate() {
+                let dir = centre(*c, cell_m).minus(t);
+                let d = lo + (hi - lo) * nuisance.uniform();
+                let pos = t.plus(dir.scale(d / dir.norm().max(1.0)));
+                b.ground.push(Ground {
+                    id: format!("HIDDEN{}", k + 1),
+                    pos,
+                    surveyed: pos,
+                    cell: *c,
+                    hp: 1,
+                    alive: true,
+                    protected: true,
+                    survey: None,
+                    is_sam: false,
+                    is_ew: false,
+                });
+            }
+        }
+        NoveltyEffect::DroneSwarm {
+            center,
+            p_intercept,
+            ..
+        } => {
+            // Hazard −ln(1−p)/window per second, as a per-step probability.
+            let rate = -libm::log(1.0 - p_intercept) / h.swarm.hazard_window_s;
+            let p_step = 1.0 - libm::exp(-rate * h.dt_s);
+            b.swarm = Some((centre(*center, cell_m), h.swarm.radius_m, p_step));
+        }
+        NoveltyEffect::SamMobile {
+            max_cells,
+            hf_speed_mps,
+            hf_cue_m,
+            hf_setup_s,
+            ..
+        } => {
+            out.mobile = Some(HfMobility {
+                speed: *hf_speed_mps,
+                cue: *hf_cue_m,
+                setup: *hf_setup_s,
+                budget_m: f64::from(*max_cells) * cell_m,
+                moved_m: 0.0,
+                last_move_s: f64::NEG_INFINITY,
+            });
+        }
+        NoveltyEffect::PatrolShift { fighter, center } => {
+            out.shifted = Some((fighter.clone(), *center));
+        }
+        NoveltyEffect::AdvancedFighter {
+            id,
+            cell,
+            ring_radius,
+            detect_radius,
+            engager,
+            hf_speed_mps,
+            hf_detect_probability,
+            ..
+        } => {
+            out.advanced = Some(HfFighter {
+                id: id.clone(),
+                pos: centre(*cell, cell_m),
+                centre: centre(*cell, cell_m),
+                ring_r: *ring_radius as f64 * cell_m,
+                angle: 0.0,
+                speed: *hf_speed_mps,
+                detect: Some((detect_radius * cell_m, *hf_detect_probability)),
+                chasing: None,
+                range: h.engagers.advanced_range_m,
+                pk: h.engagers.advanced_pk,
+                magazine: engager.magazine,
+                salvo: engager.salvo,
+                in_flight: Vec::new(),
+                salvos: 0,
+                rot: (0.0, 1.0, 0.0),
+            });
+        }
+    }
+    out
+}
+
+/// The patrol fighters (on their rings, a shifted one on its new centre), then the
+/// advanced fighter; one enemy-motion uniform per fighter, in that order, sets its ring
+/// phase.
+fn place_fighters(
+    b: &mut Battle,
+    h: &HighPreset,
+    scenario: &Scenario,
+    effects: &mut Effects,
+    key: BattleKey,
+) {
+    let cell_m = b.cell_m;
+    for f in &scenario.enemy_aircraft {
+        let c = match &effects.shifted {
+            Some((id, c)) if id == &f.id => *c,
+            _ => f.center,
+        };
+        b.fighters.push(HfFighter {
+            id: f.id.clone(),
+            pos: centre(c, cell_m),
+            centre: centre(c, cell_m),
+            ring_r: f.ring_radius as f64 * cell_m,
+            angle: 0.0,
+            speed: h.engagers.patrol_speed_mps,
+            detect: None,
+            chasing: None,
+            range: h.engagers.patrol_range_m,
+            pk: h.engagers.patrol_pk,
+            magazine: f.engager.magazine,
+            salvo: f.engager.salvo,
+            in_flight: Vec::new(),
+            salvos: 0,
+            rot: (0.0, 1.0, 0.0),
+        });
+    }
+    b.fighters.extend(effects.advanced.take());
+    let mut motion = key.rng(Stream::EnemyMotion);
+    for f in &mut b.fighters {
+        f.angle = 2.0 * std::f64::consts::PI * motion.uniform();
+        if f.detect.is_none() {
+            f.pos = f.centre.plus(V2::polar(f.angle).scale(f.ring_r));
+        }
+    }
+}
+
+/// One SAM battery per ground SAM site, in entity order.
+fn place_sams(b: &mut Battle, h: &HighPreset, effects: &Effects) {
+    let n_jets = b.jets.len();
+    for (i, g) in b.ground.iter().enumerate() {
+        if g.is_sam {
+            b.sams.push(Sam {
+                mobile: effects.mobile,
+                entity: i,
+                range: h.sam.max_range_m + effects.sam_delta,
+                magazine: h.sam.magazine,
+                tracks: vec![Track::default(); n_jets],
+                salvo_in_flight: 0,
+                ready_at_s: 0.0,
+                second: None,
+                salvos: 0,
+                launched: 0,
+            });
+        }
+    }
+}
+
+/// The battle-start survey: every non-hidden ground entity at its surveyed position, the
+/// aircraft as they stand at HOME.
+fn survey_of(b: &Battle, h: &HighPreset, scenario: &Scenario) -> Survey {
+    Survey {
+        home: scenario.home.cell,
+        entities: b
+            .ground
+            .iter()
+            .enumerate()
+            .filter_map(|(i, g)| {
+                g.survey.map(|kind| SurveyEntity {
+                    entity: EntityId(i as u32),
+                    id: g.id.clone(),
+                    kind,
+                    cell: g.cell,
+                    position_m: Some([g.surveyed.x, g.surveyed.y]),
+                    status: EntityStatus::Intact,
+                })
+            })
+            .collect(),
+        aircraft: scenario
+            .aircraft
+            .iter()
+            .enumerate()
+            .map(|(i, a)| SurveyAircraft {
+                aircraft: AircraftId(i as u32),
+                id: a.id.clone(),
+                cell: scenario.home.cell,
+                fuel: h.fuel.mission_kg as u32,
+                missiles: a.missiles,
+                weapon_range: h.weapon.release_range_m / b.cell_m,
+            })
+            .collect(),
+        uav: scenario.home.cell,
+        relay: scenario.drone.relay,
     }
 }
 

@@ -22,7 +22,7 @@ use crate::sim::{AgentView, Simulator};
 use crate::world::Cell;
 use crate::world::{parse_moves, route_cells, step, Dir8, MoveNotationError};
 
-use super::{Action, TickCommand};
+use super::battle::{Action, TickCommand};
 
 /// One planned release.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
