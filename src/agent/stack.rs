@@ -20,7 +20,7 @@ use crate::planner::{HeuristicKind, Limit, Outcome, PlanOptions, Planner, Search
 use crate::sim::observation::{
     AircraftStatus, EntityStatus, Event, Observation, Survey, TerminalObservation,
 };
-use crate::world::Cell;
+use crate::world::{AbortReason, Cell};
 
 use super::expect;
 use super::heuristic::{plan_with_domain_heuristic, NOT_BOUND};
@@ -55,8 +55,8 @@ pub struct BattlePlan {
     pub model: Model,
     /// The mission.
     pub mission: Mission,
-    /// `None`, or why the strike was abandoned (`no_plan`).
-    pub abort_reason: Option<String>,
+    /// `None`, or why the strike was abandoned (no plan, or a plan without a strike).
+    pub abort_reason: Option<AbortReason>,
     /// Actions of the planner's plan.
     pub plan_length: u32,
     /// Planner expansions.
@@ -278,7 +278,7 @@ impl Agent {
         let mut dropped = 0;
         loop {
             let plan = self.plan(&self.model_for(survey))?;
-            let none = plan.abort_reason.as_deref() == Some("no_plan");
+            let none = plan.abort_reason == Some(AbortReason::NoPlan);
             if !none || self.kind != AgentKind::Hydra {
                 return Ok((plan, dropped));
             }
@@ -346,11 +346,11 @@ impl Agent {
                 None,
                 found.actions() as u32,
             ),
-            _ => (Mission::stay_home(), Some("no_plan".to_string()), 0),
+            _ => (Mission::stay_home(), Some(AbortReason::NoPlan), 0),
         };
         let abort_reason = abort_reason.or_else(|| {
             (!mission.strikes() && m.enemies.iter().any(|e| e.objective && !e.destroyed))
-                .then(|| "commanded".to_string())
+                .then_some(AbortReason::Commanded)
         });
         Ok(BattlePlan {
             model: m.clone(),

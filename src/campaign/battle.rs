@@ -23,7 +23,7 @@ use crate::sim::high::HighSim;
 use crate::sim::medium::route::{run_scripted, ScriptedPlan, Shot};
 use crate::sim::medium::MediumSim;
 use crate::sim::observation::{Survey, TerminalObservation};
-use crate::sim::truth::{AbortReason, Fate, GroundTruth, NoveltyEffect, NoveltyInstance};
+use crate::sim::truth::{Fate, GroundTruth, NoveltyEffect, NoveltyInstance};
 use crate::sim::{AgentView, Simulator};
 use crate::world::Dir8;
 use crate::world::Fidelity;
@@ -187,17 +187,6 @@ fn oracle_model(prior: &Model, n: &NoveltyInstance, collateral: i64) -> Model {
     m
 }
 
-fn abort_name(a: AbortReason) -> &'static str {
-    match a {
-        AbortReason::Commanded => "commanded",
-        AbortReason::LostLink => "lost_link",
-        AbortReason::Bingo => "bingo",
-        AbortReason::FireFailed => "fire_failed",
-        AbortReason::FuelOut => "fuel_out",
-        AbortReason::Weather => "weather",
-    }
-}
-
 impl CampaignExecutor for StackExecutor {
     fn run_campaign(&self, exp: &Experiment, run: &Run) -> Result<CampaignOutput, CampaignFailure> {
         let mut out = CampaignOutput {
@@ -297,7 +286,7 @@ impl CampaignExecutor for StackExecutor {
             let truth = sim.outcome();
             let repair = verdict.repair.as_ref();
             let accepted = repair.is_some_and(|r| r.accepted);
-            let aircraft_abort = truth.aircraft.iter().find_map(|a| a.abort).map(abort_name);
+            let aircraft_abort = truth.aircraft.iter().find_map(|a| a.abort);
             out.battles.push(BattleRow {
                 detected: verdict.detected,
                 inconsistency: Some(verdict.inconsistency.score),
@@ -316,10 +305,7 @@ impl CampaignExecutor for StackExecutor {
                 target_destroyed_roe: truth.target_destroyed
                     && truth.protected_destroyed.is_empty(),
                 aborted: plan.abort_reason.is_some() || aircraft_abort.is_some(),
-                abort_reason: plan
-                    .abort_reason
-                    .clone()
-                    .or_else(|| aircraft_abort.map(str::to_string)),
+                abort_reason: plan.abort_reason.or(aircraft_abort),
                 plan_length: plan.plan_length,
                 nodes_expanded: plan.nodes_expanded,
                 ..BattleRow::for_run(&f.name, run, battle)
@@ -344,8 +330,8 @@ impl BattleRow {
         BattleRow {
             run_id: run.id.0.clone(),
             experiment: experiment.to_string(),
-            fidelity: run.fidelity.name().into(),
-            agent: run.agent.name().into(),
+            fidelity: run.fidelity,
+            agent: run.agent,
             novelty: run.novelty.clone(),
             novelty_class: run.class.clone(),
             novelty_strength: run.sampled.as_ref().map(|s| s.strength),

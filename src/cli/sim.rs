@@ -24,7 +24,7 @@ use crate::sim::map::{self, MapText};
 use crate::sim::medium::route::{run_scripted, ScriptedPlan};
 use crate::sim::medium::MediumSim;
 use crate::sim::observation::Survey;
-use crate::sim::trace::{abort_name, Recorder, Trace, TraceHeader};
+use crate::sim::trace::{Recorder, Trace, TraceHeader};
 use crate::sim::truth::{BattleOutcome, Fate, GroundTruth, NoveltyInstance};
 use crate::sim::{AgentView, Simulator};
 use crate::world::{format_moves, route_cells, Dir8};
@@ -470,7 +470,7 @@ fn summary_lines(f: &Flown, route: &Route) -> Vec<String> {
     let aborts: Vec<String> = o
         .aircraft
         .iter()
-        .filter_map(|a| a.abort.map(|r| format!("{} {}", a.id, abort_name(r))))
+        .filter_map(|a| a.abort.map(|r| format!("{} {}", a.id, r.name())))
         .collect();
     let time = match lay.dt_s {
         Some(dt) => format!("{:.1} s", f64::from(o.ticks) * dt),

@@ -22,6 +22,14 @@ pub enum AgentKind {
 }
 
 impl AgentKind {
+    /// Every agent.
+    pub const ALL: [AgentKind; 3] = [AgentKind::Baseline, AgentKind::Hydra, AgentKind::Oracle];
+
+    /// The agent of a name, if it is one.
+    pub fn parse(name: &str) -> Option<Self> {
+        AgentKind::ALL.into_iter().find(|a| a.name() == name)
+    }
+
     /// The name used in YAML, Parquet and reports.
     pub fn name(self) -> &'static str {
         match self {

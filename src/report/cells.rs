@@ -26,10 +26,10 @@ pub fn cells(rows: &[BattleRow]) -> Cells {
     let mut c: Cells = BTreeMap::new();
     for r in rows {
         c.entry((
-            r.fidelity.clone(),
+            r.fidelity.name().to_string(),
             r.novelty.clone(),
             r.novelty_class.clone(),
-            r.agent.clone(),
+            r.agent.name().to_string(),
         ))
         .or_default()
         .entry(r.trial)
@@ -487,6 +487,7 @@ impl Column<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::experiment::AgentKind;
     use crate::results::record::Status;
 
     fn campaign(agent: &str, trial: u32, target_post: bool) -> Vec<BattleRow> {
@@ -519,7 +520,7 @@ mod tests {
         // HYDRA's trial 1 fails in its last battle.
         for r in rows
             .iter_mut()
-            .filter(|r| r.agent == "hydra" && r.trial == 1 && r.battle == 3)
+            .filter(|r| r.agent == AgentKind::Hydra && r.trial == 1 && r.battle == 3)
         {
             r.status = Status::Failed;
         }

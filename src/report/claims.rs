@@ -388,6 +388,7 @@ pub fn evaluate(columns: &Columns) -> Vec<Claim> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::experiment::AgentKind;
     use crate::report::cells::cells;
     use crate::results::record::BattleRow;
     use std::collections::BTreeMap;
@@ -447,7 +448,7 @@ mod tests {
             .map(|battle| {
                 let inconsistent = detect && battle >= 2 && battle < consistent_from;
                 BattleRow {
-                    fidelity: fidelity.into(),
+                    fidelity: crate::world::Fidelity::parse(fidelity).expect("a fidelity name"),
                     run_id: format!("{fidelity}{agent}{trial}"),
                     novelty: "patrol_shift".into(),
                     novelty_class: "goal".into(),
@@ -542,14 +543,14 @@ mod tests {
             .map(relabel)
             .collect();
         rows.iter_mut()
-            .filter(|r| r.agent == "hydra" && r.battle == 0 && r.trial < 6)
+            .filter(|r| r.agent == AgentKind::Hydra && r.battle == 0 && r.trial < 6)
             .for_each(|r| r.detected = true);
         let v = verdicts(&rows, "high.");
         assert_eq!(v["high.beats_baseline.agent"], Verdict::Holds);
         assert_eq!(v["high.false_positive.agent"], Verdict::Holds);
         // The same survival for both, and the same targets: nothing can be better.
         rows.iter_mut()
-            .filter(|r| r.agent == "baseline")
+            .filter(|r| r.agent == AgentKind::Baseline)
             .for_each(|r| r.aircraft_survived = r.battle < 2 || r.battle >= 3);
         assert_eq!(
             verdicts(&rows, "high.")["high.beats_baseline.agent"],
@@ -557,10 +558,10 @@ mod tests {
         );
         // Better survival but fewer targets: worse on one measure, contradicted.
         rows.iter_mut()
-            .filter(|r| r.agent == "baseline")
+            .filter(|r| r.agent == AgentKind::Baseline)
             .for_each(|r| r.aircraft_survived = r.battle < 2);
         rows.iter_mut()
-            .filter(|r| r.agent == "hydra" && r.battle >= 2)
+            .filter(|r| r.agent == AgentKind::Hydra && r.battle >= 2)
             .for_each(|r| r.target_destroyed = false);
         assert_eq!(
             verdicts(&rows, "high.")["high.beats_baseline.agent"],

@@ -10,11 +10,12 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
+use crate::config::experiment::AgentKind;
 use crate::results::record::BattleRow;
 
 /// The key pairing a HYDRA battle with the baseline's: fidelity, novelty, trial, battle.
 fn key(r: &BattleRow) -> (&str, &str, u32, u32) {
-    (&r.fidelity, &r.novelty, r.trial, r.battle)
+    (r.fidelity.name(), &r.novelty, r.trial, r.battle)
 }
 
 #[derive(Default)]
@@ -32,23 +33,23 @@ struct Tally {
 pub fn section(o: &mut String, rows: &[BattleRow]) {
     let baseline: BTreeMap<_, &BattleRow> = rows
         .iter()
-        .filter(|r| r.agent == "baseline" && !r.novelty_active)
+        .filter(|r| r.agent == AgentKind::Baseline && !r.novelty_active)
         .map(|r| (key(r), r))
         .collect();
     let mut hydra: Vec<&BattleRow> = rows
         .iter()
-        .filter(|r| r.agent == "hydra" && !r.novelty_active)
+        .filter(|r| r.agent == AgentKind::Hydra && !r.novelty_active)
         .collect();
     hydra.sort_by_key(|r| key(r));
     let mut by_fidelity: BTreeMap<&str, Tally> = BTreeMap::new();
     let mut repaired_in: Option<(&str, &str, u32)> = None;
     for r in &hydra {
-        let campaign = (r.fidelity.as_str(), r.novelty.as_str(), r.trial);
+        let campaign = (r.fidelity.name(), r.novelty.as_str(), r.trial);
         let after_repair = repaired_in == Some(campaign);
         let Some(b) = baseline.get(&key(r)) else {
             continue;
         };
-        let t = by_fidelity.entry(&r.fidelity).or_default();
+        let t = by_fidelity.entry(r.fidelity.name()).or_default();
         t.battles += 1;
         t.alarms += u64::from(r.detected);
         t.repairs += u64::from(r.repaired);

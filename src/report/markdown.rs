@@ -900,7 +900,7 @@ fn timings(df: &polars::prelude::DataFrame, rows: &[BattleRow]) -> String {
     let mut by: BTreeMap<(String, String), (f64, u32, f64, u32)> = BTreeMap::new();
     for (i, r) in rows.iter().enumerate() {
         let e = by
-            .entry((r.fidelity.clone(), r.novelty.clone()))
+            .entry((r.fidelity.name().to_string(), r.novelty.clone()))
             .or_default();
         if let Some(p) = plan.get(i) {
             e.0 += p;

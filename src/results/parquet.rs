@@ -10,7 +10,9 @@ use std::path::Path;
 
 use polars::prelude::*;
 
+use crate::config::experiment::AgentKind;
 use crate::results::record::{BattleRow, Status, TimingRow};
+use crate::world::{AbortReason, Fidelity};
 
 /// Version of the battles.parquet schema; bump when a column changes.
 pub const BATTLES_SCHEMA_VERSION: u32 = 1;
@@ -62,8 +64,8 @@ pub fn battles_frame(rows: &[BattleRow]) -> PolarsResult<DataFrame> {
     let columns = vec![
         col("run_id", s(|r| r.run_id.clone())),
         col("experiment", s(|r| r.experiment.clone())),
-        col("fidelity", s(|r| r.fidelity.clone())),
-        col("agent", s(|r| r.agent.clone())),
+        col("fidelity", s(|r| r.fidelity.name().into())),
+        col("agent", s(|r| r.agent.name().into())),
         col("novelty", s(|r| r.novelty.clone())),
         col("novelty_class", s(|r| r.novelty_class.clone())),
         col(
@@ -130,7 +132,10 @@ pub fn battles_frame(rows: &[BattleRow]) -> PolarsResult<DataFrame> {
         ),
         col("target_destroyed_roe", b(|r| r.target_destroyed_roe)),
         col("aborted", b(|r| r.aborted)),
-        col("abort_reason", os(|r| r.abort_reason.clone())),
+        col(
+            "abort_reason",
+            os(|r| r.abort_reason.map(|a| a.name().into())),
+        ),
         col(
             "plan_length",
             rows.iter().map(|r| r.plan_length).collect::<Vec<u32>>(),
@@ -203,12 +208,12 @@ pub fn trials_frame(battles: &[BattleRow]) -> PolarsResult<DataFrame> {
         let tm = TrialMetrics::compute(&Campaign {
             t_n: first.t_n,
             battles: &records,
-            has_detector: first.agent != "baseline",
+            has_detector: first.agent != AgentKind::Baseline,
         })
         .ok();
         c.run_id.push(first.run_id.clone());
-        c.fidelity.push(first.fidelity.clone());
-        c.agent.push(first.agent.clone());
+        c.fidelity.push(first.fidelity.name().into());
+        c.agent.push(first.agent.name().into());
         c.novelty.push(first.novelty.clone());
         c.class.push(first.novelty_class.clone());
         c.trial.push(first.trial);
@@ -417,8 +422,8 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
         out.push(BattleRow {
             run_id: req(&run_id[i], "run_id")?,
             experiment: req(&experiment[i], "experiment")?,
-            fidelity: req(&fidelity[i], "fidelity")?,
-            agent: req(&agent[i], "agent")?,
+            fidelity: named(&fidelity[i], i, Fidelity::parse).map_err(|p| schema("fidelity", p))?,
+            agent: named(&agent[i], i, AgentKind::parse).map_err(|p| schema("agent", p))?,
             novelty: req(&novelty[i], "novelty")?,
             novelty_class: req(&class[i], "novelty_class")?,
             novelty_strength: strength[i],
@@ -441,7 +446,12 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
             protected_destroyed: protected[i].unwrap_or_default(),
             target_destroyed_roe: roe[i].unwrap_or_default(),
             aborted: aborted[i].unwrap_or_default(),
-            abort_reason: reason[i].clone(),
+            abort_reason: match &reason[i] {
+                None => None,
+                some => Some(
+                    named(some, i, AbortReason::parse).map_err(|p| schema("abort_reason", p))?,
+                ),
+            },
             plan_length: plan_length[i].unwrap_or_default(),
             nodes_expanded: nodes[i].unwrap_or_default(),
             status: match status[i].as_deref() {
@@ -460,6 +470,13 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
     Ok(out)
 }
 
+/// The value a name column holds in row `i`: present, and one of `parse`'s names; else
+/// what is wrong with it.
+fn named<T>(v: &Option<String>, i: usize, parse: fn(&str) -> Option<T>) -> Result<T, String> {
+    let text = v.as_deref().ok_or_else(|| format!("null in row {i}"))?;
+    parse(text).ok_or_else(|| format!("unknown value `{text}` in row {i}"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -468,8 +485,8 @@ mod tests {
         BattleRow {
             run_id: "0123456789abcdef".into(),
             experiment: "t".into(),
-            fidelity: "medium".into(),
-            agent: "hydra".into(),
+            fidelity: Fidelity::Medium,
+            agent: AgentKind::Hydra,
             novelty: "sam_range".into(),
             novelty_class: "agent".into(),
             novelty_strength: Some(1.25),
@@ -513,6 +530,27 @@ mod tests {
         let back = battles_from_frame(&read(&a).expect("read"), "a").expect("rows");
         assert_eq!(back, rows);
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn an_unknown_name_in_a_typed_column_is_a_schema_error() {
+        let mut rows: Vec<BattleRow> = (0..3).map(row).collect();
+        rows[1].abort_reason = Some(AbortReason::NoPlan);
+        let mut df = battles_frame(&rows).expect("frame");
+        let back = battles_from_frame(&df, "b").expect("rows");
+        assert_eq!(back[1].abort_reason, Some(AbortReason::NoPlan));
+        for (column, value) in [
+            ("fidelity", "ultra"),
+            ("agent", "robot"),
+            ("abort_reason", "tired"),
+        ] {
+            df.with_column(Column::new(column.into(), vec![value; 3]))
+                .expect("replace column");
+            let err = battles_from_frame(&df, "b").expect_err("unknown name");
+            let text = err.to_string();
+            assert!(text.contains(column) && text.contains(value), "{text}");
+            df = battles_frame(&rows).expect("frame");
+        }
     }
 
     #[test]

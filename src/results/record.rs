@@ -6,6 +6,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::config::experiment::AgentKind;
+use crate::world::{AbortReason, Fidelity};
+
 /// Whether a battle ran to its end.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -33,10 +36,10 @@ pub struct BattleRow {
     pub run_id: String,
     /// Experiment name.
     pub experiment: String,
-    /// `medium` or `high`.
-    pub fidelity: String,
-    /// `baseline`, `hydra` or `oracle`.
-    pub agent: String,
+    /// The simulator preset.
+    pub fidelity: Fidelity,
+    /// The agent flying the campaign.
+    pub agent: AgentKind,
     /// Novelty label (`none` for a control campaign).
     pub novelty: String,
     /// Novelty class (`none` for a control campaign).
@@ -84,8 +87,8 @@ pub struct BattleRow {
     pub target_destroyed_roe: bool,
     /// The mission was aborted.
     pub aborted: bool,
-    /// Why (`no_plan`, `lost_link`, `bingo`, `fire_failed`, `fuel_out`, `commanded`).
-    pub abort_reason: Option<String>,
+    /// Why: the mission's reason, else the first aborting aircraft's.
+    pub abort_reason: Option<AbortReason>,
     /// Actions in the executed plan.
     pub plan_length: u32,
     /// Planner nodes expanded for this battle's plan.
@@ -104,8 +107,8 @@ impl BattleRow {
         BattleRow {
             run_id: format!("{agent}{trial}"),
             experiment: "t".into(),
-            fidelity: "high".into(),
-            agent: agent.into(),
+            fidelity: Fidelity::High,
+            agent: AgentKind::parse(agent).expect("an agent name"),
             novelty: "sam_range".into(),
             novelty_class: "agent".into(),
             novelty_strength: Some(1.0),

@@ -5,7 +5,7 @@
 //! RNG state or the novelty; unlinked aircraft repeat their last record flagged `stale`.
 //! Must not know: [`super::truth`] (no field of this module is a truth type).
 
-use crate::world::{Cell, EnemyKind, NeutralKind};
+use crate::world::{AbortReason, Cell, EnemyKind, NeutralKind};
 
 /// Index of a ground entity in the battle (the survey's numbering), used by `Fire`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -188,24 +188,7 @@ pub struct TerminalAircraft {
     /// Fuel left.
     pub fuel: u32,
     /// Abort reason, if any (as the aircraft reports it).
-    pub abort: Option<ReportedAbort>,
-}
-
-/// Abort reasons as reported to the agent.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum ReportedAbort {
-    /// An `Abort` command.
-    Commanded,
-    /// Lost link.
-    LostLink,
-    /// Bingo fuel.
-    Bingo,
-    /// A fire failed on every retry.
-    FireFailed,
-    /// Fuel out away from HOME.
-    FuelOut,
-    /// Turned back by severe weather (HF storm-cell core).
-    Weather,
+    pub abort: Option<AbortReason>,
 }
 
 /// Battle damage assessment of one surveyed entity.

@@ -20,8 +20,9 @@ use crate::rng::BattleKey;
 use crate::world::{Cell, EnemyKind, Grid, NeutralKind, Scenario};
 
 use super::observation::{Event, Observation, Survey};
-use super::truth::{AbortReason, BattleOutcome, Fate, GroundTruth, NoveltyInstance};
+use super::truth::{BattleOutcome, Fate, GroundTruth, NoveltyInstance};
 use super::{SimTime, Simulator};
+use crate::world::AbortReason;
 
 /// A point in map units (cells as reals; see the module doc).
 pub type MapPoint = [f64; 2];
@@ -326,18 +327,6 @@ impl TraceEvent {
     }
 }
 
-/// The name of an abort reason in trajectories and summaries.
-pub fn abort_name(a: AbortReason) -> &'static str {
-    match a {
-        AbortReason::Commanded => "commanded",
-        AbortReason::LostLink => "lost_link",
-        AbortReason::Bingo => "bingo",
-        AbortReason::FireFailed => "fire_failed",
-        AbortReason::FuelOut => "fuel_out",
-        AbortReason::Weather => "weather",
-    }
-}
-
 /// A recorded battle: the layout, the kept snapshots (step 0 first) and the events.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trace {
@@ -501,7 +490,7 @@ fn diff(
             FlightStatus::Destroyed => push(TraceEvent::Lost { aircraft: name(i) }),
             FlightStatus::Returning => push(TraceEvent::Returning {
                 aircraft: name(i),
-                abort: b.abort.map(abort_name),
+                abort: b.abort.map(AbortReason::name),
             }),
             FlightStatus::Landed => push(TraceEvent::Landed { aircraft: name(i) }),
             FlightStatus::Diverted => push(TraceEvent::Diverted { aircraft: name(i) }),
@@ -703,7 +692,7 @@ impl Trace {
                         (a.fuel as u64).into()
                     },
                     missiles: a.missiles,
-                    abort: a.abort.map(abort_name),
+                    abort: a.abort.map(AbortReason::name),
                 }));
             }
             while let Some((step, e)) = ev.next_if(|(step, _)| *step <= s.step) {
@@ -732,7 +721,7 @@ impl Trace {
                     aircraft: &a.id,
                     fate: fate_name(&a.fate),
                     final_cell: [a.final_cell.x, a.final_cell.y],
-                    abort: a.abort.map(abort_name),
+                    abort: a.abort.map(AbortReason::name),
                     missiles: a.missiles,
                     fuel: a.fuel,
                 })

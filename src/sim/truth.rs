@@ -13,8 +13,7 @@
 //!
 //! Must not know: the agent, PDDL, planning.
 
-use crate::world::NoveltyVariant;
-use crate::world::{Cell, Engager};
+use crate::world::{AbortReason, Cell, Engager, NoveltyVariant};
 
 /// The novelty as it acts in the battles of one trial: variant, raw and applied strength,
 /// onset and the placement drawn from the trial stream (SIMULATION.md §5).
@@ -153,23 +152,6 @@ pub enum Fate {
         /// Where it came down.
         cell: Cell,
     },
-}
-
-/// Why an aircraft abandoned its plan (the first reason wins).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum AbortReason {
-    /// An `Abort` command.
-    Commanded,
-    /// Too many consecutive uncovered ticks.
-    LostLink,
-    /// Fuel down to the way home plus the margin.
-    Bingo,
-    /// A `Fire` failed on its try and every retry.
-    FireFailed,
-    /// Fuel ran out away from HOME.
-    FuelOut,
-    /// Severe weather in a storm cell's core turned the aircraft back (HF only).
-    Weather,
 }
 
 /// One aircraft's truth at the end of a battle.

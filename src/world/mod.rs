@@ -7,12 +7,14 @@
 //! (`config` deserialises into these types), of the simulators, the agent, PDDL or the
 //! results. Everything above imports it; it imports nothing of the crate.
 
+mod abort;
 mod briefing;
 mod geometry;
 mod novelty;
 pub mod preset;
 mod scenario;
 
+pub use abort::AbortReason;
 pub use briefing::Briefing;
 pub use geometry::{
     format_moves, neighbours, parse_moves, route_cells, step, Cell, Dir8, Grid, MoveNotationError,

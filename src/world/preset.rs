@@ -19,6 +19,14 @@ pub enum Fidelity {
 }
 
 impl Fidelity {
+    /// Both fidelities.
+    pub const ALL: [Fidelity; 2] = [Fidelity::Medium, Fidelity::High];
+
+    /// The fidelity of a name, if it is one.
+    pub fn parse(name: &str) -> Option<Self> {
+        Fidelity::ALL.into_iter().find(|f| f.name() == name)
+    }
+
     /// The name used in YAML, Parquet and reports.
     pub fn name(self) -> &'static str {
         match self {

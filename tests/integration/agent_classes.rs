@@ -46,7 +46,7 @@ fn campaigns_of<'a>(rows: &'a [BattleRow], agent: &str, trials: u32) -> Vec<Vec<
     (0..trials)
         .map(|t| {
             rows.iter()
-                .filter(|r| r.agent == agent && r.trial == t)
+                .filter(|r| r.agent.name() == agent && r.trial == t)
                 .collect()
         })
         .collect()
@@ -313,7 +313,7 @@ fn top_strengths_are_accommodated() {
 
     let mut cells: Vec<(String, String)> = rows
         .iter()
-        .map(|r| (r.novelty.clone(), r.fidelity.clone()))
+        .map(|r| (r.novelty.clone(), r.fidelity.name().to_string()))
         .collect();
     cells.sort();
     cells.dedup();
@@ -324,8 +324,8 @@ fn top_strengths_are_accommodated() {
             rows.iter()
                 .filter(|r| {
                     &r.novelty == novelty
-                        && &r.fidelity == fidelity
-                        && r.agent == agent
+                        && r.fidelity.name() == fidelity
+                        && r.agent.name() == agent
                         && r.novelty_active
                 })
                 .collect()
@@ -364,8 +364,8 @@ fn top_strengths_are_accommodated() {
                 .iter()
                 .filter(|r| {
                     &r.novelty == novelty
-                        && &r.fidelity == fidelity
-                        && r.agent == "hydra"
+                        && r.fidelity.name() == fidelity
+                        && r.agent.name() == "hydra"
                         && r.trial == t
                 })
                 .collect();
@@ -373,7 +373,7 @@ fn top_strengths_are_accommodated() {
             if tail.len() == 3
                 && tail
                     .iter()
-                    .all(|r| r.abort_reason.as_deref() == Some("no_plan"))
+                    .all(|r| r.abort_reason.map(|a| a.name()) == Some("no_plan"))
             {
                 failures.push(format!(
                     "{novelty} {fidelity} trial {t}: ends staying home (no_plan)"

@@ -37,7 +37,9 @@ fn run(layout: Option<&str>, trials: u32) -> Vec<BattleRow> {
 fn target_rate(rows: &[BattleRow], fidelity: &str, agent: &str, active: bool) -> f64 {
     let of: Vec<&BattleRow> = rows
         .iter()
-        .filter(|r| r.fidelity == fidelity && r.agent == agent && r.novelty_active == active)
+        .filter(|r| {
+            r.fidelity.name() == fidelity && r.agent.name() == agent && r.novelty_active == active
+        })
         .collect();
     assert!(!of.is_empty(), "no {fidelity} {agent} battles");
     of.iter().filter(|r| r.target_destroyed).count() as f64 / of.len() as f64

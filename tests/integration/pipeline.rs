@@ -112,7 +112,7 @@ fn recount_trials(trials: &polars::prelude::DataFrame, all: &[BattleRow]) {
         let camp: Vec<&BattleRow> = all.iter().filter(|r| r.run_id == id).collect();
         let n = camp.len() as u32;
         let k = camp[0].t_n.unwrap_or(n).min(n);
-        let detector = camp[0].agent != "baseline";
+        let detector = camp[0].agent.name() != "baseline";
         let flagged = |r: &&&BattleRow| detector && r.detected;
         let pre_fp = camp.iter().filter(|r| r.battle < k).filter(flagged).count() as u32;
         let post_tp = camp
@@ -245,7 +245,7 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
     ] {
         let hydra: Vec<&BattleRow> = all
             .iter()
-            .filter(|r| r.novelty == novelty && r.agent == "hydra")
+            .filter(|r| r.novelty == novelty && r.agent.name() == "hydra")
             .collect();
         for trial in 0..2 {
             let camp: Vec<&&BattleRow> = hydra.iter().filter(|r| r.trial == trial).collect();
@@ -276,7 +276,9 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
     // battles after which it detected the novelty and repaired its model.
     let post = |agent: &str| -> Vec<&BattleRow> {
         all.iter()
-            .filter(|r| r.novelty == "target_hardening" && r.agent == agent && r.novelty_active)
+            .filter(|r| {
+                r.novelty == "target_hardening" && r.agent.name() == agent && r.novelty_active
+            })
             .collect()
     };
     assert!(post("baseline").iter().all(|r| !r.target_destroyed));
@@ -371,7 +373,7 @@ fn smoke_runs_deterministically_and_reproduces_the_medium_fidelity_repairs() {
         for (col, novelty) in [(3, "sam_range"), (4, "target_hardening")] {
             let b: Vec<&BattleRow> = all
                 .iter()
-                .filter(|r| r.novelty == novelty && r.agent == "hydra" && within(r))
+                .filter(|r| r.novelty == novelty && r.agent.name() == "hydra" && within(r))
                 .collect();
             let k = b.iter().filter(|r| count(r)).count();
             let want = 100.0 * k as f64 / b.len() as f64;
@@ -419,7 +421,7 @@ fn the_agent_novelty_is_repaired_on_another_layout() {
     for trial in 0..4 {
         let camp = |agent: &str| -> Vec<&BattleRow> {
             all.iter()
-                .filter(|r| r.agent == agent && r.trial == trial)
+                .filter(|r| r.agent.name() == agent && r.trial == trial)
                 .collect()
         };
         let hydra = camp("hydra");
@@ -453,7 +455,7 @@ fn the_agent_novelty_is_repaired_on_another_layout() {
     }
     let base_losses = all
         .iter()
-        .filter(|r| r.agent == "baseline" && r.novelty_active && !r.aircraft_survived)
+        .filter(|r| r.agent.name() == "baseline" && r.novelty_active && !r.aircraft_survived)
         .count();
     assert!(
         base_losses >= 10,
@@ -485,7 +487,10 @@ fn false_positives_without_novelty_on_200_battles_per_fidelity() {
     assert_eq!(code, 0, "{out}\n{err}");
     let all = rows(&d);
     for (fidelity, limit) in [("medium", 0.0), ("high", 0.25)] {
-        let b: Vec<&BattleRow> = all.iter().filter(|r| r.fidelity == fidelity).collect();
+        let b: Vec<&BattleRow> = all
+            .iter()
+            .filter(|r| r.fidelity.name() == fidelity)
+            .collect();
         assert_eq!(b.len(), 200, "{fidelity}");
         assert!(b.iter().all(|r| !r.novelty_active));
         let fp = b.iter().filter(|r| r.detected).count() as f64 / b.len() as f64;
@@ -523,7 +528,7 @@ fn planner_limits_become_recorded_outcomes() {
     assert!(all.iter().all(|r| {
         r.status == hydra_exp::results::record::Status::Ok
             && r.aborted
-            && r.abort_reason.as_deref() == Some("no_plan")
+            && r.abort_reason.map(|a| a.name()) == Some("no_plan")
             && !r.target_destroyed
     }));
     let clock = tmp("time-limit");

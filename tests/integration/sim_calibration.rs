@@ -14,12 +14,12 @@ use hydra_exp::rng::BattleKey;
 use hydra_exp::sim::medium::route::{run_scripted, ScriptedPlan};
 use hydra_exp::sim::medium::MediumSim;
 use hydra_exp::sim::observation::{
-    AircraftStatus, EntityStatus, Observation, ReportedAbort, Survey, TerminalObservation,
+    AircraftStatus, EntityStatus, Observation, Survey, TerminalObservation,
 };
 use hydra_exp::sim::truth::{BattleOutcome, GroundTruth, NoveltyInstance};
 use hydra_exp::sim::{AgentView, Simulator};
 use hydra_exp::world::preset::MediumPreset;
-use hydra_exp::world::{Cell, Scenario};
+use hydra_exp::world::{AbortReason, Cell, Scenario};
 
 const SEED: u64 = 20240601;
 
@@ -413,7 +413,7 @@ fn test6_comm_shrink() {
     let t1 = rate(&d1, |r| r.outcome.target_destroyed);
     let t2 = rate(&d2, |r| r.outcome.target_destroyed);
     let t4 = rate(&d4, |r| r.outcome.target_destroyed);
-    let aborts = |r: &Run, ok: &[ReportedAbort]| {
+    let aborts = |r: &Run, ok: &[AbortReason]| {
         r.terminal
             .aircraft
             .iter()
@@ -421,7 +421,7 @@ fn test6_comm_shrink() {
     };
     // Δ 2: every battle aborts for FireFailed or LostLink (the shooter always does; a
     // wingman that reached the fire cell late may be recalled before its link times out).
-    let ok2 = [ReportedAbort::FireFailed, ReportedAbort::LostLink];
+    let ok2 = [AbortReason::FireFailed, AbortReason::LostLink];
     let a2 = rate(&d2, |r| {
         r.terminal
             .aircraft
@@ -433,7 +433,7 @@ fn test6_comm_shrink() {
                 .all(|a| a.abort.is_none_or(|x| ok2.contains(&x)))
     });
     let a2_all = rate(&d2, |r| aborts(r, &ok2));
-    let a4 = rate(&d4, |r| aborts(r, &[ReportedAbort::LostLink]));
+    let a4 = rate(&d4, |r| aborts(r, &[AbortReason::LostLink]));
     eprintln!(
         "test 6: target {:.2} / {:.2} / {:.2} % for Δ 1 / 2 / 4; Δ 2 battle aborts FireFailed|LostLink {:.2} % (every aircraft {:.2} %), Δ 4 all LostLink {:.2} %",
         100.0 * t1,
@@ -893,7 +893,7 @@ mod hf_battles {
         r.terminal
             .aircraft
             .iter()
-            .any(|a| a.abort == Some(ReportedAbort::Weather))
+            .any(|a| a.abort == Some(AbortReason::Weather))
     }
 
     /// Test 11: the storm cell (SIMULATION.md decision 2). P2 through a radius-1 cell at
@@ -997,7 +997,7 @@ mod hf_battles {
                 r.terminal
                     .aircraft
                     .iter()
-                    .any(|a| a.abort == Some(ReportedAbort::FireFailed))
+                    .any(|a| a.abort == Some(AbortReason::FireFailed))
             })
         };
         eprintln!(

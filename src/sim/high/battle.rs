@@ -12,15 +12,16 @@
 use crate::rng::{BattleKey, Rng, Stream};
 use crate::sim::observation::{
     AircraftId, AircraftRecord, AircraftStatus, Bda, EntityId, EntityStatus, Event, FireResult,
-    NewsItem, NewsReport, Observation, ReportedAbort, StepObservation, Survey, SurveyAircraft,
-    SurveyEntity, SurveyKind, TerminalAircraft, TerminalObservation,
+    NewsItem, NewsReport, Observation, StepObservation, Survey, SurveyAircraft, SurveyEntity,
+    SurveyKind, TerminalAircraft, TerminalObservation,
 };
 use crate::sim::truth::{
-    AbortReason, AircraftOutcome, BattleOutcome, Fate, GroundTruth, NoveltyEffect, NoveltyInstance,
+    AircraftOutcome, BattleOutcome, Fate, GroundTruth, NoveltyEffect, NoveltyInstance,
     PrimitiveCounts,
 };
 use crate::sim::{SimTime, Simulator};
 use crate::world::preset::HighPreset;
+use crate::world::AbortReason;
 use crate::world::{Cell, EnemyKind, Scenario};
 
 mod inspect;
@@ -319,17 +320,6 @@ fn cell_of(p: V2, cell_m: f64) -> Cell {
     Cell {
         x: libm::floor(p.x / cell_m) as i64,
         y: libm::floor(p.y / cell_m) as i64,
-    }
-}
-
-fn reported(a: AbortReason) -> ReportedAbort {
-    match a {
-        AbortReason::Commanded => ReportedAbort::Commanded,
-        AbortReason::LostLink => ReportedAbort::LostLink,
-        AbortReason::Bingo => ReportedAbort::Bingo,
-        AbortReason::FireFailed => ReportedAbort::FireFailed,
-        AbortReason::FuelOut => ReportedAbort::FuelOut,
-        AbortReason::Weather => ReportedAbort::Weather,
     }
 }
 
@@ -1787,7 +1777,7 @@ fn terminal(b: &mut Battle, h: &HighPreset) -> TerminalObservation {
             position_m: Some([p.x, p.y]),
             missiles: j.missiles,
             fuel: j.fuel.max(0.0) as u32,
-            abort: j.abort.map(reported),
+            abort: j.abort,
         });
     }
     let mut bda = Vec::new();

@@ -16,14 +16,15 @@ use crate::world::{step as grid_step, Cell, Dir8, Engager, Grid, Scenario};
 
 use crate::sim::observation::{
     AircraftId, AircraftRecord, AircraftStatus, Bda, EntityId, EntityStatus, Event, FireResult,
-    NewsItem, NewsReport, Observation, ReportedAbort, StepObservation, Survey, SurveyAircraft,
-    SurveyEntity, SurveyKind, TerminalAircraft, TerminalObservation,
+    NewsItem, NewsReport, Observation, StepObservation, Survey, SurveyAircraft, SurveyEntity,
+    SurveyKind, TerminalAircraft, TerminalObservation,
 };
 use crate::sim::truth::{
-    AbortReason, AircraftOutcome, BattleOutcome, Fate, GroundTruth, NoveltyEffect, NoveltyInstance,
+    AircraftOutcome, BattleOutcome, Fate, GroundTruth, NoveltyEffect, NoveltyInstance,
     PrimitiveCounts,
 };
 use crate::sim::{SimTime, Simulator};
+use crate::world::AbortReason;
 
 /// An aircraft's action for one tick (SIMULATION.md §3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -277,17 +278,6 @@ fn ring_cells(c: Cell, r: i64) -> Vec<Cell> {
 
 fn steps_per_tick(speed: f64) -> u32 {
     (crate::rng::round_half_away(speed).max(1.0)) as u32
-}
-
-fn reported(a: AbortReason) -> ReportedAbort {
-    match a {
-        AbortReason::Commanded => ReportedAbort::Commanded,
-        AbortReason::LostLink => ReportedAbort::LostLink,
-        AbortReason::Bingo => ReportedAbort::Bingo,
-        AbortReason::FireFailed => ReportedAbort::FireFailed,
-        AbortReason::FuelOut => ReportedAbort::FuelOut,
-        AbortReason::Weather => ReportedAbort::Weather,
-    }
 }
 
 impl Simulator for MediumSim {
@@ -1036,7 +1026,7 @@ fn terminal(b: &Battle) -> TerminalObservation {
                 position_m: None,
                 missiles: p.missiles,
                 fuel: p.fuel,
-                abort: p.abort.map(reported),
+                abort: p.abort,
             })
             .collect(),
         bda: b
