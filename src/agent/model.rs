@@ -12,16 +12,8 @@
 
 use std::fmt::Write as _;
 
+use crate::config::domain::ZoneKind;
 use crate::world::{Briefing, Cell, EnemyKind};
-
-/// The kind of a modelled zone.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum ZoneKind {
-    /// Weather (environment) zone: routes avoid it.
-    Environment,
-    /// No-fly zone: routes avoid it, releases from inside it are impossible.
-    NoFly,
-}
 
 /// A zone slot of the model; inactive while its radius is 0 and it lies off the grid.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -17,8 +17,8 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use super::model::{Model, Zone, ZoneKind};
-use crate::config::domain::{EntityClass, Mmo, MmoKind, ZoneKind as MmoZone};
+use super::model::{Model, Zone};
+use crate::config::domain::{EntityClass, Mmo, MmoKind, ZoneKind};
 
 /// One aspect a repair may change.
 #[derive(Debug, Clone, PartialEq)]
@@ -307,10 +307,8 @@ pub fn aspects(mmos: &[Mmo], m: &Model) -> Vec<Aspect> {
                 }
             }
             MmoKind::Zone => {
-                let want = match mmo.zone {
-                    Some(MmoZone::Environment) => ZoneKind::Environment,
-                    Some(MmoZone::NoFly) => ZoneKind::NoFly,
-                    None => continue,
+                let Some(want) = mmo.zone else {
+                    continue;
                 };
                 for (slot, z) in m.zones.iter().enumerate() {
                     if z.kind == want && z.active() {
@@ -341,11 +339,7 @@ pub fn placements(
         return out;
     };
     for mmo in mmos.iter().filter(|x| x.kind == MmoKind::Zone) {
-        let of_kind = match mmo.zone {
-            Some(MmoZone::Environment) => kind == ZoneKind::Environment,
-            Some(MmoZone::NoFly) => kind == ZoneKind::NoFly,
-            None => false,
-        };
+        let of_kind = mmo.zone == Some(kind);
         if !of_kind || cells.is_empty() {
             continue;
         }
@@ -687,7 +681,7 @@ mod tests {
             delta: None,
             integer: false,
             bounds: Some(Bounds { min: 0.5, max: 3.0 }),
-            zone: Some(MmoZone::Environment),
+            zone: Some(ZoneKind::Environment),
             position_step: Some(1),
             radius_step: Some(0.5),
         };

@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use crate::config::domain::Mmo;
 use crate::config::experiment::{
-    AgentKind, Heuristic, InconsistencySettings, MovementThreshold, PlannerSettings,
+    AgentKind, HeuristicSetting, InconsistencySettings, MovementThreshold, PlannerSettings,
     RepairSettings, Search,
 };
 use crate::pddl::{self, ground::Grounded, GroundOptions};
@@ -28,8 +28,9 @@ use super::inconsistency::{
     observed_hp, terminal_score, Breakdown, LocationThreshold, TerminalSummary,
 };
 use super::mission::Mission;
-use super::model::{Model, ZoneKind};
+use super::model::Model;
 use super::repair::{self, Repair, RepairLimits};
+use crate::config::domain::ZoneKind;
 
 /// Why the stack cannot run.
 #[derive(Debug, thiserror::Error)]
@@ -315,10 +316,10 @@ impl Agent {
                 Search::Wastar => SearchKind::WeightedAstar(self.planner.weight),
             },
             heuristic: match self.planner.heuristic {
-                Heuristic::Blind => HeuristicKind::Blind,
-                Heuristic::GoalCount => HeuristicKind::GoalCount,
-                Heuristic::Hadd | Heuristic::Domain => HeuristicKind::Hadd,
-                Heuristic::Hmax => HeuristicKind::Hmax,
+                HeuristicSetting::Blind => HeuristicKind::Blind,
+                HeuristicSetting::GoalCount => HeuristicKind::GoalCount,
+                HeuristicSetting::Hadd | HeuristicSetting::Domain => HeuristicKind::Hadd,
+                HeuristicSetting::Hmax => HeuristicKind::Hmax,
             },
             horizon: self.planner.horizon,
             node_limit: Some(self.planner.max_nodes),
@@ -329,7 +330,7 @@ impl Agent {
         // `planner.heuristic` as configured: `domain` is the military domain's own
         // heuristic, which every problem the model writes binds (a problem it cannot bind
         // is an error, not a silent fall-back to another heuristic).
-        let result = if self.planner.heuristic == Heuristic::Domain {
+        let result = if self.planner.heuristic == HeuristicSetting::Domain {
             plan_with_domain_heuristic(&planner, &opts).ok_or_else(|| {
                 StackError::Problem(format!("planner.heuristic `domain`: {NOT_BOUND}"))
             })?

@@ -88,6 +88,16 @@ impl Sims {
     }
 }
 
+/// The domain's PDDL+ file could not be read.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {source}", path.display())]
+pub struct DomainFileError {
+    /// The file.
+    pub path: std::path::PathBuf,
+    /// Why.
+    pub source: std::io::Error,
+}
+
 /// Runs campaigns on the simulators with the agent stack.
 pub struct StackExecutor {
     domain_text: String,
@@ -96,10 +106,12 @@ pub struct StackExecutor {
 
 impl StackExecutor {
     /// An executor for an experiment: reads the domain's PDDL+ file.
-    pub fn new(exp: &Experiment) -> Result<Self, String> {
+    pub fn new(exp: &Experiment) -> Result<Self, DomainFileError> {
         let path = &exp.domain.pddl_path;
-        let domain_text =
-            std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let domain_text = std::fs::read_to_string(path).map_err(|source| DomainFileError {
+            path: path.clone(),
+            source,
+        })?;
         Ok(StackExecutor {
             domain_text,
             keep_pddl: None,

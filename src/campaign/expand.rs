@@ -108,7 +108,7 @@ pub fn sample_novelty(seed: u64, trial: u32, n: &Novelty) -> SampledNovelty {
     SampledNovelty {
         strength: d.strength,
         applied: d.applied,
-        t_n: d.onset,
+        t_n: d.t_n,
     }
 }
 

@@ -59,22 +59,44 @@ pub struct Shard {
     pub n: usize,
 }
 
+/// Why a `--shard` value is refused.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ShardError {
+    /// Not of the form `K/N`.
+    #[error("`{0}` is not K/N")]
+    NotKOverN(String),
+    /// K is not a number.
+    #[error("`{0}` is not a shard number")]
+    BadNumber(String),
+    /// N is not a number.
+    #[error("`{0}` is not a shard count")]
+    BadCount(String),
+    /// Not 1 ≤ K ≤ N.
+    #[error("shard {k}/{n}: need 1 ≤ K ≤ N")]
+    OutOfRange {
+        /// The shard number.
+        k: usize,
+        /// The shard count.
+        n: usize,
+    },
+}
+
 impl Shard {
     /// Parses `K/N` with 1 ≤ K ≤ N.
-    pub fn parse(s: &str) -> Result<Shard, String> {
+    pub fn parse(s: &str) -> Result<Shard, ShardError> {
         let (k, n) = s
             .split_once('/')
-            .ok_or_else(|| format!("`{s}` is not K/N"))?;
+            .ok_or_else(|| ShardError::NotKOverN(s.to_string()))?;
         let k: usize = k
             .trim()
             .parse()
-            .map_err(|_| format!("`{k}` is not a shard number"))?;
+            .map_err(|_| ShardError::BadNumber(k.to_string()))?;
         let n: usize = n
             .trim()
             .parse()
-            .map_err(|_| format!("`{n}` is not a shard count"))?;
+            .map_err(|_| ShardError::BadCount(n.to_string()))?;
         if n == 0 || k == 0 || k > n {
-            return Err(format!("shard {k}/{n}: need 1 ≤ K ≤ N"));
+            return Err(ShardError::OutOfRange { k, n });
         }
         Ok(Shard { k, n })
     }

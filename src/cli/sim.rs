@@ -15,7 +15,7 @@ use crate::config::diag::{render_all, Diagnostic, KeyPath};
 use crate::config::load::{deserialize_collect, load_with_extends};
 use crate::config::novelty::{Novelty, NoveltyFile, NoveltyParams};
 use crate::config::validate::{check_novelty, check_novelty_params, parse_route, Checker};
-use crate::config::{self, Domain};
+use crate::config::{self, DomainFolder};
 use crate::novelty::NoveltyError;
 use crate::rng::BattleKey;
 use crate::sim::high::route::run_scripted_high;
@@ -149,7 +149,7 @@ fn load_novelty(path: &Path, scenario: &Scenario) -> Result<Novelty, Vec<Diagnos
 
 /// The domain whose presets the battle uses, and the scenario: SCENARIO is a domain
 /// folder (its own scenario) or a scenario file inside one.
-fn load_battlefield(path: &Path) -> Result<(Domain, Scenario), Vec<Diagnostic>> {
+fn load_battlefield(path: &Path) -> Result<(DomainFolder, Scenario), Vec<Diagnostic>> {
     if path.is_dir() {
         let d = config::load_domain(path, None)?;
         let s = d.scenario.clone();
@@ -261,7 +261,7 @@ pub(super) fn sim(a: &SimArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -> 
 
 /// What a `sim` battle flies: the checked battlefield, route and novelty.
 struct Inputs {
-    domain: Domain,
+    domain: DomainFolder,
     scenario: Scenario,
     route: Route,
     novelty: Option<Novelty>,

@@ -54,8 +54,8 @@ pub enum MmoKind {
     Zone,
 }
 
-/// Zone kinds for zone MMOs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+/// The kind of a zone: of a zone MMO, and of the agent's modelled zone slots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ZoneKind {
     /// An environment (weather) zone: moves are unreliable, no fire, no link.

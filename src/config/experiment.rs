@@ -296,10 +296,11 @@ pub enum Search {
     Wastar,
 }
 
-/// Planner heuristic.
+/// The `planner.heuristic` setting: one of the planner's general heuristics, or the domain's
+/// own (each implements the planner's [`Heuristic`](crate::planner::heuristic::Heuristic) trait).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Heuristic {
+pub enum HeuristicSetting {
     /// 0 everywhere (breadth-first order under GBFS).
     Blind,
     /// Number of unsatisfied goal conditions.
@@ -323,9 +324,9 @@ pub struct PlannerSettings {
     /// Search algorithm.
     #[serde(default = "default_search")]
     pub search: Search,
-    /// Heuristic.
+    /// The heuristic (`domain` by default).
     #[serde(default = "default_heuristic")]
-    pub heuristic: Heuristic,
+    pub heuristic: HeuristicSetting,
     /// Weight for weighted A*.
     #[serde(default = "default_weight")]
     pub weight: f64,
@@ -349,8 +350,8 @@ fn default_delta_t() -> f64 {
 fn default_search() -> Search {
     Search::Gbfs
 }
-fn default_heuristic() -> Heuristic {
-    Heuristic::Domain
+fn default_heuristic() -> HeuristicSetting {
+    HeuristicSetting::Domain
 }
 fn default_weight() -> f64 {
     2.0

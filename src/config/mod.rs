@@ -34,7 +34,7 @@ use validate::Checker;
 
 /// A domain folder with every file it references, typed and checked.
 #[derive(Debug, Clone, Serialize)]
-pub struct Domain {
+pub struct DomainFolder {
     /// The folder, as the user's reference named it (normalised).
     #[serde(skip)]
     pub dir: PathBuf,
@@ -74,7 +74,7 @@ pub struct Experiment {
     /// The experiment file as shown to the user.
     pub display: String,
     /// The domain.
-    pub domain: Domain,
+    pub domain: DomainFolder,
     /// The MMOs repair may use (selection applied).
     pub mmos: Vec<Mmo>,
     /// The novelties, in file order.
@@ -483,7 +483,7 @@ pub fn load_route(
 pub fn load_domain(
     dir: &Path,
     site: Option<(&Loaded, &KeyPath)>,
-) -> Result<Domain, Vec<Diagnostic>> {
+) -> Result<DomainFolder, Vec<Diagnostic>> {
     let manifest_path = dir.join("domain.yaml");
     let (manifest, doc) =
         load_typed::<DomainManifest>(&manifest_path, site, &rewrite_manifest_paths, &|_, _, _| {})?;
@@ -526,7 +526,7 @@ pub fn load_domain(
         (Some(scenario), Some(mmo), Some(observation), Some(medium), Some(high))
             if diags.is_empty() =>
         {
-            Ok(Domain {
+            Ok(DomainFolder {
                 dir: load::normalize(dir),
                 manifest,
                 scenario,

@@ -118,8 +118,8 @@ pub struct Campaign<'a> {
 pub struct TrialMetrics {
     /// Number of battles N.
     pub battles: u32,
-    /// Onset k (N for a control campaign).
-    pub onset: u32,
+    /// Onset battle t_N, k in METRICS.md (N for a control campaign).
+    pub t_n: u32,
     /// First battle ≥ k with a flag.
     pub first_detect_battle: Option<u32>,
     /// Flagged pre-novelty battles.
@@ -159,7 +159,7 @@ impl TrialMetrics {
         let novel = k < n;
         Ok(TrialMetrics {
             battles: n,
-            onset: k,
+            t_n: k,
             first_detect_battle,
             false_positives,
             true_negatives,
@@ -274,13 +274,13 @@ impl Parts {
 
     /// The counts of a scored campaign.
     pub fn of(c: &Campaign, t: &TrialMetrics) -> Self {
-        let k = t.onset as usize;
+        let k = t.t_n as usize;
         let (pre, post) = c.battles.split_at(k);
         let count = |s: &[BattleRecord], f: fn(&BattleRecord) -> bool| {
             Rate::new(s.iter().filter(|b| f(b)).count() as u64, s.len() as u64)
         };
         let roe = |b: &BattleRecord| b.target_destroyed && !b.no_fire_entity_destroyed;
-        let novel = t.onset < t.battles;
+        let novel = t.t_n < t.battles;
         let mut p = [Rate::new(0, 0); 11];
         let mut set = |m: Measure, r: Rate| p[m.index()] = r;
         set(
@@ -364,7 +364,7 @@ impl PaperRows {
             .iter()
             .map(|c| {
                 let (t, _) = c.as_ref()?;
-                t.first_detect_battle.map(|f| f64::from(f - t.onset))
+                t.first_detect_battle.map(|f| f64::from(f - t.t_n))
             })
             .collect()
     }
@@ -381,7 +381,7 @@ impl PaperRows {
             .iter()
             .map(|c| {
                 let (t, _) = c.as_ref()?;
-                (t.is_cdt && t.onset < t.battles).then(|| f64::from(t.false_negatives))
+                (t.is_cdt && t.t_n < t.battles).then(|| f64::from(t.false_negatives))
             })
             .collect()
     }
@@ -487,7 +487,7 @@ pub fn sail_on(pairs: &[(Campaign, Campaign)]) -> SailOn {
         let (Ok(ta), Ok(_)) = (TrialMetrics::compute(agent), TrialMetrics::compute(base)) else {
             continue;
         };
-        let novel = ta.onset < ta.battles;
+        let novel = ta.t_n < ta.battles;
         m2_1.add(Rate::new(u64::from(ta.is_fp_trial), 1));
         if novel {
             m2.add(Rate::new(u64::from(ta.is_cdt), 1));
@@ -495,7 +495,7 @@ pub fn sail_on(pairs: &[(Campaign, Campaign)]) -> SailOn {
                 fns.push(f64::from(ta.false_negatives));
             }
         }
-        let k = ta.onset as usize;
+        let k = ta.t_n as usize;
         if !novel {
             continue;
         }

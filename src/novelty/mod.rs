@@ -71,7 +71,7 @@ pub fn instantiate(
         variant: novelty.variant,
         strength: d.strength,
         applied: d.applied,
-        onset: d.onset,
+        t_n: d.t_n,
         effect,
     })
 }
@@ -99,15 +99,15 @@ pub fn instantiate_acting(
         n.strength.fixed = Some(x);
     }
     let mut inst = instantiate(&n, scenario, seed, trial)?;
-    inst.onset = 0;
+    inst.t_n = 0;
     Ok(inst)
 }
 
 /// A trial's onset and strength of a novelty.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Draw {
-    /// Onset battle t_N.
-    pub onset: u32,
+    /// Onset battle t_N (drawn from the file's `onset` range).
+    pub t_n: u32,
     /// Raw strength x (the fixed value where the file fixes one).
     pub strength: f64,
     /// The applied parameter (rounded where the strength rounds).
@@ -119,7 +119,7 @@ pub struct Draw {
 pub fn draw(novelty: &Novelty, seed: u64, trial: u32) -> (Draw, Rng) {
     let column = crate::rng::column_of(novelty.variant.name());
     let mut rng = BattleKey::trial_level(seed, trial, column).rng(Stream::Trial);
-    let onset = rng.uniform_int(novelty.onset.min, novelty.onset.max);
+    let t_n = rng.uniform_int(novelty.onset.min, novelty.onset.max);
     let s = &novelty.strength;
     let strength = match s.fixed {
         Some(x) => x,
@@ -127,7 +127,7 @@ pub fn draw(novelty: &Novelty, seed: u64, trial: u32) -> (Draw, Rng) {
     };
     (
         Draw {
-            onset,
+            t_n,
             strength,
             applied: s.applied(strength),
         },
@@ -416,7 +416,7 @@ mod tests {
                 let b = instantiate(n, &exp.domain.scenario, exp.file.seed, trial).expect("places");
                 assert_eq!(
                     (a.t_n, a.strength, a.applied),
-                    (b.onset, b.strength, b.applied)
+                    (b.t_n, b.strength, b.applied)
                 );
             }
         }

@@ -13,7 +13,7 @@ use std::fmt::Write;
 use crate::world::{Cell, EnemyKind};
 
 use super::trace::{
-    centre, EntityRole, FlightStatus, MapPoint, Trace, TraceEvent, ZoneKind, ZoneShape,
+    centre, EntityRole, FlightStatus, MapPoint, Trace, TraceEvent, ZoneEffect, ZoneShape,
 };
 
 /// What the caller adds to the drawing.
@@ -303,9 +303,9 @@ pub fn render(trace: &Trace, text: &MapText) -> String {
     let _ = writeln!(svg, r#"<g class="zones" clip-path="url(#battlefield)">"#);
     for z in &lay.zones {
         let (fill, stroke, dash) = match z.kind {
-            ZoneKind::Weather => ("#9ecae1", "#3182bd", ""),
-            ZoneKind::NoFire => ("#fdd0a2", "#e6550d", r#" stroke-dasharray="5 3""#),
-            ZoneKind::Swarm => ("url(#hatch-swarm)", "#6a51a3", ""),
+            ZoneEffect::Weather => ("#9ecae1", "#3182bd", ""),
+            ZoneEffect::NoFire => ("#fdd0a2", "#e6550d", r#" stroke-dasharray="5 3""#),
+            ZoneEffect::Swarm => ("url(#hatch-swarm)", "#6a51a3", ""),
         };
         let class = format!("zone {}", z.kind.name());
         match &z.shape {
@@ -803,12 +803,12 @@ fn legend(svg: &mut String, trace: &Trace, text: &MapText, x0: f64) {
         &line(r##"stroke="#969696" stroke-width="1" stroke-dasharray="1 4""##),
         "comms coverage (HOME, relay)",
     );
-    let zone_row = |kind: ZoneKind| {
+    let zone_row = |kind: ZoneEffect| {
         move |svg: &mut String, y: f64| {
             let (fill, stroke) = match kind {
-                ZoneKind::Weather => ("#9ecae1", "#3182bd"),
-                ZoneKind::NoFire => ("#fdd0a2", "#e6550d"),
-                ZoneKind::Swarm => ("url(#hatch-swarm)", "#6a51a3"),
+                ZoneEffect::Weather => ("#9ecae1", "#3182bd"),
+                ZoneEffect::NoFire => ("#fdd0a2", "#e6550d"),
+                ZoneEffect::Swarm => ("url(#hatch-swarm)", "#6a51a3"),
             };
             let _ = writeln!(
                 svg,
@@ -819,9 +819,9 @@ fn legend(svg: &mut String, trace: &Trace, text: &MapText, x0: f64) {
         }
     };
     for (kind, name) in [
-        (ZoneKind::Weather, "weather zone"),
-        (ZoneKind::NoFire, "no-fire zone"),
-        (ZoneKind::Swarm, "drone swarm"),
+        (ZoneEffect::Weather, "weather zone"),
+        (ZoneEffect::NoFire, "no-fire zone"),
+        (ZoneEffect::Swarm, "drone swarm"),
     ] {
         if lay.zones.iter().any(|z| z.kind == kind) {
             row(svg, &zone_row(kind), name);

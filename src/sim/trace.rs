@@ -100,7 +100,7 @@ pub struct FighterInfo {
 
 /// What a zone does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ZoneKind {
+pub enum ZoneEffect {
     /// Weather (MF zone cells; HF vortex core).
     Weather,
     /// No release inside.
@@ -109,13 +109,13 @@ pub enum ZoneKind {
     Swarm,
 }
 
-impl ZoneKind {
+impl ZoneEffect {
     /// Its name (`weather`, `no_fire`, `swarm`).
     pub fn name(self) -> &'static str {
         match self {
-            ZoneKind::Weather => "weather",
-            ZoneKind::NoFire => "no_fire",
-            ZoneKind::Swarm => "swarm",
+            ZoneEffect::Weather => "weather",
+            ZoneEffect::NoFire => "no_fire",
+            ZoneEffect::Swarm => "swarm",
         }
     }
 }
@@ -136,9 +136,9 @@ pub enum ZoneShape {
 
 /// A zone on the battlefield.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Zone {
+pub struct TraceZone {
     /// What it does.
-    pub kind: ZoneKind,
+    pub kind: ZoneEffect,
     /// Where.
     pub shape: ZoneShape,
 }
@@ -169,7 +169,7 @@ pub struct Layout {
     /// Enemy fighters.
     pub fighters: Vec<FighterInfo>,
     /// Zones.
-    pub zones: Vec<Zone>,
+    pub zones: Vec<TraceZone>,
 }
 
 /// How an aircraft is doing (truth).

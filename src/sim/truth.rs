@@ -26,7 +26,7 @@ pub struct NoveltyInstance {
     /// The applied parameter (rounded and clamped ≥ 1 for integer parameters).
     pub applied: f64,
     /// Onset battle t_N: battles `t_N..` run with the novelty, earlier ones without.
-    pub onset: u32,
+    pub t_n: u32,
     /// What changes, fully resolved (placements drawn, ids checked).
     pub effect: NoveltyEffect,
 }
@@ -34,7 +34,7 @@ pub struct NoveltyInstance {
 impl NoveltyInstance {
     /// Whether the novelty acts in `battle` (from t_N on).
     pub fn active_in(&self, battle: u32) -> bool {
-        battle >= self.onset
+        battle >= self.t_n
     }
 }
 

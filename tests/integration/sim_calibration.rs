@@ -70,7 +70,7 @@ impl Setup {
         tweak(&mut n);
         let mut inst =
             instantiate(&n, &self.scenario, seed, trial).unwrap_or_else(|e| panic!("{name}: {e}"));
-        inst.onset = 0;
+        inst.t_n = 0;
         inst
     }
 
@@ -1112,7 +1112,7 @@ fn every_novelty_runs_from_onset() {
         for trial in 0..40 {
             let inst = instantiate(n, &s.scenario, SEED, trial)
                 .unwrap_or_else(|e| panic!("{}: {e}", n.name));
-            for battle in [inst.onset - 1, inst.onset, 19] {
+            for battle in [inst.t_n - 1, inst.t_n, 19] {
                 let key = BattleKey {
                     seed: SEED,
                     trial,
@@ -1120,14 +1120,14 @@ fn every_novelty_runs_from_onset() {
                     column: hydra_exp::rng::column_of(hydra_exp::rng::CONTROL_COLUMN),
                 };
                 let r = battle_run(&s, &mut mf, key, &inst);
-                assert_eq!(r.outcome.novelty_active, battle >= inst.onset, "{}", n.name);
+                assert_eq!(r.outcome.novelty_active, battle >= inst.t_n, "{}", n.name);
                 assert!(r.outcome.ticks <= s.medium.max_ticks);
             }
             if trial < 2 {
                 let key = BattleKey {
                     seed: SEED,
                     trial,
-                    battle: inst.onset,
+                    battle: inst.t_n,
                     column: hydra_exp::rng::column_of(hydra_exp::rng::CONTROL_COLUMN),
                 };
                 let survey = hf.reset(key, &s.scenario, Some(&inst));

@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use hydra_exp::cli;
-use hydra_exp::config::Domain;
+use hydra_exp::config::DomainFolder;
 use hydra_exp::rng::BattleKey;
 use hydra_exp::sim::high::route::run_scripted_high;
 use hydra_exp::sim::high::HighSim;
@@ -64,7 +64,7 @@ fn sim(out: &Path, extra: &[&str]) -> (Vec<Value>, String, String) {
     (rows, svg, stdout)
 }
 
-fn domain() -> Domain {
+fn domain() -> DomainFolder {
     match hydra_exp::config::load_domain(&root().join("domains/military"), None) {
         Ok(d) => d,
         Err(d) => panic!("{}", hydra_exp::config::diag::render_all(&d)),
@@ -73,7 +73,7 @@ fn domain() -> Domain {
 
 /// The battle flown without a recorder, as the calibration tests fly it.
 fn plain_outcome(
-    d: &Domain,
+    d: &DomainFolder,
     key: BattleKey,
     high: bool,
     novelty: Option<&NoveltyInstance>,
@@ -110,7 +110,7 @@ fn plain_outcome(
 
 /// The same battle through a [`Recorder`].
 fn recorded_outcome(
-    d: &Domain,
+    d: &DomainFolder,
     key: BattleKey,
     high: bool,
     novelty: Option<&NoveltyInstance>,
@@ -159,7 +159,7 @@ fn sam_range(scenario: &Scenario, seed: u64, trial: u32) -> NoveltyInstance {
         .find(|n| n.name == "sam_range")
         .unwrap_or_else(|| panic!("smoke.yaml has no sam_range ({})", p.display()));
     let mut inst = hydra_exp::novelty::instantiate(&n, scenario, seed, trial).expect("place");
-    inst.onset = 0;
+    inst.t_n = 0;
     inst
 }
 

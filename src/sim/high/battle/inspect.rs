@@ -4,7 +4,7 @@
 
 use crate::sim::trace::{
     AircraftState, EntityInfo, EntityRole, EntityState, FighterInfo, FighterState, FlightStatus,
-    Inspect, Layout, MapPoint, Snapshot, Zone, ZoneKind, ZoneShape,
+    Inspect, Layout, MapPoint, Snapshot, TraceZone, ZoneEffect, ZoneShape,
 };
 use crate::world::{Cell, Grid};
 
@@ -38,8 +38,8 @@ impl Inspect for HighSim {
         let m = b.cell_m;
         let mut zones = Vec::new();
         if let Some((c, rc)) = b.vortex {
-            zones.push(Zone {
-                kind: ZoneKind::Weather,
+            zones.push(TraceZone {
+                kind: ZoneEffect::Weather,
                 shape: ZoneShape::Disc {
                     centre: point(c, m),
                     radius: rc / m,
@@ -47,8 +47,8 @@ impl Inspect for HighSim {
             });
         }
         if let Some((c, r, _)) = b.swarm {
-            zones.push(Zone {
-                kind: ZoneKind::Swarm,
+            zones.push(TraceZone {
+                kind: ZoneEffect::Swarm,
                 shape: ZoneShape::Disc {
                     centre: point(c, m),
                     radius: r / m,
@@ -56,8 +56,8 @@ impl Inspect for HighSim {
             });
         }
         for &(c, r) in &b.no_fire {
-            zones.push(Zone {
-                kind: ZoneKind::NoFire,
+            zones.push(TraceZone {
+                kind: ZoneEffect::NoFire,
                 shape: ZoneShape::Disc {
                     centre: point(c, m),
                     radius: r / m,

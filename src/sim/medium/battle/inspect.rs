@@ -4,7 +4,7 @@
 
 use crate::sim::trace::{
     centre, AircraftState, EntityInfo, EntityRole, EntityState, FighterInfo, FighterState,
-    FlightStatus, Inspect, Layout, Snapshot, Zone, ZoneKind, ZoneShape,
+    FlightStatus, Inspect, Layout, Snapshot, TraceZone, ZoneEffect, ZoneShape,
 };
 use crate::world::Cell;
 
@@ -47,21 +47,21 @@ impl Inspect for MediumSim {
         let mut zones = Vec::new();
         let weather = flagged_cells(b, &b.zone);
         if !weather.is_empty() {
-            zones.push(Zone {
-                kind: ZoneKind::Weather,
+            zones.push(TraceZone {
+                kind: ZoneEffect::Weather,
                 shape: ZoneShape::Cells(weather),
             });
         }
         let swarm = flagged_cells(b, &b.swarm);
         if !swarm.is_empty() {
-            zones.push(Zone {
-                kind: ZoneKind::Swarm,
+            zones.push(TraceZone {
+                kind: ZoneEffect::Swarm,
                 shape: ZoneShape::Cells(swarm),
             });
         }
         for &(c, r) in &b.no_fire {
-            zones.push(Zone {
-                kind: ZoneKind::NoFire,
+            zones.push(TraceZone {
+                kind: ZoneEffect::NoFire,
                 shape: ZoneShape::Disc {
                     centre: centre(c),
                     radius: r,
