@@ -15,7 +15,7 @@ use std::sync::Arc;
 
 use yaml_serde::Value;
 
-use crate::config::diag::{Diagnostic, KeyPath, Location};
+use crate::config::diag::{ConfigError, KeyPath, Location};
 use crate::config::load::{kind_name, parse_yaml, read_error_diag, read_source, Loaded, Origin};
 use crate::report::agreement;
 use crate::report::cells::{cells, Columns};
@@ -28,7 +28,10 @@ fn read_known(file: &Path, ids: &[&str]) -> Result<BTreeMap<String, String>, Str
 
 /// The known-failures file through the configuration reader (size bound, UTF-8 and YAML
 /// errors with their place, keys located by the parser); an empty file lists nothing.
-fn read_known_diag(file: &Path, ids: &[&str]) -> Result<BTreeMap<String, String>, Box<Diagnostic>> {
+fn read_known_diag(
+    file: &Path,
+    ids: &[&str],
+) -> Result<BTreeMap<String, String>, Box<ConfigError>> {
     const EXPECTED: &str = "a map from claim id to the reason it does not hold";
     let source =
         Arc::new(read_source(file).map_err(|e| Box::new(read_error_diag(file, &e, None)))?);
@@ -46,7 +49,7 @@ fn read_known_diag(file: &Path, ids: &[&str]) -> Result<BTreeMap<String, String>
         Value::Mapping(m) => m,
         other => {
             let mut d =
-                Diagnostic::file_level(&display, format!("the top level is {}", kind_name(other)))
+                ConfigError::file_level(&display, format!("the top level is {}", kind_name(other)))
                     .expected(EXPECTED);
             d.location = Location {
                 file: display,

@@ -10,7 +10,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use crate::config::diag::{render_all, Diagnostic, KeyPath};
+use crate::config::diag::{render_all, ConfigError, KeyPath};
 use crate::config::domain::{Cell, Scenario};
 use crate::config::load::{deserialize_collect, load_with_extends};
 use crate::config::novelty::{Novelty, NoveltyFile, NoveltyParams, NoveltyVariant};
@@ -54,7 +54,7 @@ struct Route {
 
 /// Reads ROUTE.yaml with the configuration loader (strict keys, located errors) and
 /// checks it against the scenario the battle flies on.
-fn load_route(path: &Path, scenario: &Scenario) -> Result<Route, Vec<Diagnostic>> {
+fn load_route(path: &Path, scenario: &Scenario) -> Result<Route, Vec<ConfigError>> {
     let file = config::load_route(path, Some(scenario))?;
     // The checks passed, so the moves parse and every step is one of the eight moves.
     let moves = parse_route(&file.moves)
@@ -81,7 +81,7 @@ fn load_route(path: &Path, scenario: &Scenario) -> Result<Route, Vec<Diagnostic>
 
 /// Loads a novelty file and types it against the scenario, as an experiment's novelty
 /// list would (strict keys, strength checks, entity references).
-fn load_novelty(path: &Path, scenario: &Scenario) -> Result<Novelty, Vec<Diagnostic>> {
+fn load_novelty(path: &Path, scenario: &Scenario) -> Result<Novelty, Vec<ConfigError>> {
     let doc = load_with_extends(path, None, &|_, _| {})?;
     let mut diags = Vec::new();
     let Some(file) = deserialize_collect::<NoveltyFile>(&doc, &KeyPath::root(), &mut diags) else {
@@ -146,7 +146,7 @@ fn load_novelty(path: &Path, scenario: &Scenario) -> Result<Novelty, Vec<Diagnos
 
 /// The domain whose presets the battle uses, and the scenario: SCENARIO is a domain
 /// folder (its own scenario) or a scenario file inside one.
-fn load_battlefield(path: &Path) -> Result<(Domain, Scenario), Vec<Diagnostic>> {
+fn load_battlefield(path: &Path) -> Result<(Domain, Scenario), Vec<ConfigError>> {
     if path.is_dir() {
         let d = config::load_domain(path, None)?;
         let s = d.scenario.clone();
@@ -158,7 +158,7 @@ fn load_battlefield(path: &Path) -> Result<(Domain, Scenario), Vec<Diagnostic>> 
         .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
     let scenario = config::load_scenario(path, None)?;
     if !dir.join("domain.yaml").is_file() {
-        return Err(vec![Diagnostic::file_level(
+        return Err(vec![ConfigError::file_level(
             &path.display().to_string(),
             format!(
                 "no domain.yaml next to the scenario (in {}): the fidelity presets come from the domain folder",
@@ -171,7 +171,7 @@ fn load_battlefield(path: &Path) -> Result<(Domain, Scenario), Vec<Diagnostic>> 
     Ok((domain, scenario))
 }
 
-fn bad(err: &mut dyn Write, diags: &[Diagnostic]) -> i32 {
+fn bad(err: &mut dyn Write, diags: &[ConfigError]) -> i32 {
     let _ = write!(err, "{}", render_all(diags));
     super::EXIT_BAD_INPUT
 }

@@ -1,7 +1,7 @@
 //! Diagnostics for configuration files: what went wrong, where (file, line, column, key
 //! path), what was expected, and a "did you mean" hint, rendered like a compiler error.
 //!
-//! Invariant: a [`Diagnostic`] never depends on the wall clock, the machine or hash
+//! Invariant: a [`ConfigError`] never depends on the wall clock, the machine or hash
 //! order, so rendered diagnostics are stable enough for snapshot tests.
 
 use std::fmt::{self, Write as _};
@@ -111,9 +111,9 @@ pub struct Location {
     pub excerpt: Option<String>,
 }
 
-/// One configuration error.
+/// One configuration error (a YAML file, a route file or a `--set` override).
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Diagnostic {
+pub struct ConfigError {
     /// Where it is.
     pub location: Location,
     /// The key path inside the document, if any.
@@ -126,10 +126,10 @@ pub struct Diagnostic {
     pub help: Option<String>,
 }
 
-impl Diagnostic {
-    /// A diagnostic about a whole file (line 0).
+impl ConfigError {
+    /// An error about a whole file (line 0).
     pub fn file_level(file: &str, message: impl Into<String>) -> Self {
-        Diagnostic {
+        ConfigError {
             location: Location {
                 file: file.to_string(),
                 line: 0,
@@ -203,7 +203,7 @@ impl Diagnostic {
 }
 
 /// Renders a list of diagnostics followed by a one-line summary.
-pub fn render_all(diags: &[Diagnostic]) -> String {
+pub fn render_all(diags: &[ConfigError]) -> String {
     let mut out = String::new();
     for d in diags {
         out.push_str(&d.render());
@@ -277,7 +277,7 @@ mod tests {
 
     #[test]
     fn caret_points_at_column() {
-        let d = Diagnostic {
+        let d = ConfigError {
             location: Location {
                 file: "x.yaml".into(),
                 line: 3,

@@ -18,7 +18,7 @@ use serde::de::{
 };
 use yaml_serde::{Mapping, Value};
 
-use super::diag::{backticked, did_you_mean, Diagnostic, KeyPath, Location, Seg};
+use super::diag::{backticked, did_you_mean, ConfigError, KeyPath, Location, Seg};
 
 /// Configuration files larger than this are refused before they are read.
 pub const MAX_FILE_BYTES: u64 = 4 * 1024 * 1024;
@@ -156,8 +156,8 @@ impl Loaded {
     }
 
     /// A diagnostic at `path`.
-    pub fn diag(&self, path: &KeyPath, message: impl Into<String>) -> Diagnostic {
-        Diagnostic {
+    pub fn diag(&self, path: &KeyPath, message: impl Into<String>) -> ConfigError {
+        ConfigError {
             location: self.locate(path, false),
             key_path: Some(path.clone()),
             message: message.into(),
@@ -303,10 +303,10 @@ pub fn read_error_diag(
     path: &Path,
     err: &ReadError,
     site: Option<(&Loaded, &KeyPath)>,
-) -> Diagnostic {
+) -> ConfigError {
     let shown = normalize(path).display().to_string();
     match (err, site) {
-        (ReadError::NotUtf8 { line, column }, _) => Diagnostic {
+        (ReadError::NotUtf8 { line, column }, _) => ConfigError {
             location: Location {
                 file: shown,
                 line: *line,
@@ -325,12 +325,12 @@ pub fn read_error_diag(
             }
             d
         }
-        (_, None) => Diagnostic::file_level(&shown, err.to_string()),
+        (_, None) => ConfigError::file_level(&shown, err.to_string()),
     }
 }
 
 /// Parses a YAML document to a value; errors carry the parser's location.
-pub fn parse_yaml(source: &Source) -> Result<Value, Box<Diagnostic>> {
+pub fn parse_yaml(source: &Source) -> Result<Value, Box<ConfigError>> {
     match yaml_serde::from_str::<Value>(&source.text) {
         Ok(v) => Ok(v),
         Err(e) => {
@@ -343,7 +343,7 @@ pub fn parse_yaml(source: &Source) -> Result<Value, Box<Diagnostic>> {
                     (line, column) = l;
                 }
             }
-            let mut d = Diagnostic {
+            let mut d = ConfigError {
                 location: Location {
                     file: source.display.clone(),
                     line,
@@ -393,7 +393,7 @@ fn strip_location(msg: &str) -> String {
 pub fn load_file(
     path: &Path,
     site: Option<(&Loaded, &KeyPath)>,
-) -> Result<Loaded, Vec<Diagnostic>> {
+) -> Result<Loaded, Vec<ConfigError>> {
     let source = read_source(path).map_err(|e| vec![read_error_diag(path, &e, site)])?;
     let value = parse_yaml(&source).map_err(|d| vec![*d])?;
     let source = Arc::new(source);
@@ -405,12 +405,12 @@ pub fn load_file(
                 prefix: KeyPath::root(),
             }],
         }),
-        Value::Null => Err(vec![Diagnostic::file_level(
+        Value::Null => Err(vec![ConfigError::file_level(
             &source.display,
             "the file is empty",
         )
         .expected("a YAML mapping of keys to values")]),
-        other => Err(vec![Diagnostic {
+        other => Err(vec![ConfigError {
             location: Location {
                 file: source.display.clone(),
                 line: 1,
@@ -431,7 +431,7 @@ pub fn load_with_extends(
     path: &Path,
     site: Option<(&Loaded, &KeyPath)>,
     rewrite: &dyn Fn(&mut Value, &Path),
-) -> Result<Loaded, Vec<Diagnostic>> {
+) -> Result<Loaded, Vec<ConfigError>> {
     let mut chain: Vec<PathBuf> = Vec::new();
     load_chain(path, site, rewrite, &mut chain)
 }
@@ -441,7 +441,7 @@ fn load_chain(
     site: Option<(&Loaded, &KeyPath)>,
     rewrite: &dyn Fn(&mut Value, &Path),
     chain: &mut Vec<PathBuf>,
-) -> Result<Loaded, Vec<Diagnostic>> {
+) -> Result<Loaded, Vec<ConfigError>> {
     let canonical = std::fs::canonicalize(path).unwrap_or_else(|_| normalize(path));
     if let Some(i) = chain.iter().position(|p| *p == canonical) {
         let cycle: Vec<String> = chain[i..]
@@ -455,14 +455,14 @@ fn load_chain(
         let msg = format!("`extends` forms a cycle: {}", cycle.join(" -> "));
         return Err(vec![match site {
             Some((doc, at)) => doc.diag(at, msg),
-            None => Diagnostic::file_level(&normalize(path).display().to_string(), msg),
+            None => ConfigError::file_level(&normalize(path).display().to_string(), msg),
         }]);
     }
     if chain.len() >= MAX_EXTENDS_DEPTH {
         let msg = format!("`extends` chain deeper than {MAX_EXTENDS_DEPTH} files");
         return Err(vec![match site {
             Some((doc, at)) => doc.diag(at, msg),
-            None => Diagnostic::file_level(&normalize(path).display().to_string(), msg),
+            None => ConfigError::file_level(&normalize(path).display().to_string(), msg),
         }]);
     }
     chain.push(canonical);
@@ -479,7 +479,7 @@ pub fn extend_document(
     mut doc: Loaded,
     rewrite: &dyn Fn(&mut Value, &Path),
     chain: &mut Vec<PathBuf>,
-) -> Result<Loaded, Vec<Diagnostic>> {
+) -> Result<Loaded, Vec<ConfigError>> {
     let at = KeyPath::root().key("extends");
     let base_ref = match &mut doc.value {
         Value::Mapping(m) => m.remove("extends"),
@@ -530,21 +530,21 @@ pub fn merge(base: &mut Value, over: Value) {
 }
 
 /// Parses `--set key=value` arguments; the value is YAML (`[medium]`, `5`, `true`).
-pub fn parse_overrides(args: &[String]) -> Result<Vec<Override>, Vec<Diagnostic>> {
+pub fn parse_overrides(args: &[String]) -> Result<Vec<Override>, Vec<ConfigError>> {
     let mut out = Vec::new();
     let mut diags = Vec::new();
     for arg in args {
         let shown = format!("--set {arg}");
         let Some((key, raw)) = arg.split_once('=') else {
             diags.push(
-                Diagnostic::file_level(&shown, "an override needs `=`")
+                ConfigError::file_level(&shown, "an override needs `=`")
                     .expected("KEY=VALUE, e.g. --set trials=5 or --set 'fidelities=[medium]'"),
             );
             continue;
         };
         let Some(path) = KeyPath::parse_dotted(key.trim()) else {
             diags.push(
-                Diagnostic::file_level(&shown, format!("`{key}` is not a key path"))
+                ConfigError::file_level(&shown, format!("`{key}` is not a key path"))
                     .expected("dotted keys such as planner.delta_t or novelties[0]"),
             );
             continue;
@@ -556,7 +556,7 @@ pub fn parse_overrides(args: &[String]) -> Result<Vec<Override>, Vec<Diagnostic>
                 arg: arg.clone(),
             }),
             Err(e) => diags.push(
-                Diagnostic::file_level(
+                ConfigError::file_level(
                     &shown,
                     format!(
                         "the value is not valid YAML: {}",
@@ -575,14 +575,14 @@ pub fn parse_overrides(args: &[String]) -> Result<Vec<Override>, Vec<Diagnostic>
 }
 
 /// Applies overrides to a document (last one wins) and records them as its top origin.
-pub fn apply_overrides(doc: &mut Loaded, overrides: &[Override]) -> Result<(), Vec<Diagnostic>> {
+pub fn apply_overrides(doc: &mut Loaded, overrides: &[Override]) -> Result<(), Vec<ConfigError>> {
     if overrides.is_empty() {
         return Ok(());
     }
     let mut diags = Vec::new();
     for o in overrides {
         if let Err(msg) = set_path(&mut doc.value, &o.path.0, o.value.clone()) {
-            diags.push(Diagnostic::file_level(&format!("--set {}", o.arg), msg));
+            diags.push(ConfigError::file_level(&format!("--set {}", o.arg), msg));
         }
     }
     doc.origins.insert(0, Origin::Overrides(overrides.to_vec()));
@@ -730,7 +730,7 @@ impl Removals {
 pub fn deserialize_collect<T: DeserializeOwned>(
     doc: &Loaded,
     at: &KeyPath,
-    diags: &mut Vec<Diagnostic>,
+    diags: &mut Vec<ConfigError>,
 ) -> Option<T> {
     let mut value = match get(&doc.value, &at.0) {
         Some(v) => v.clone(),
@@ -795,7 +795,7 @@ pub fn deserialize_collect<T: DeserializeOwned>(
         };
         let original = removals.to_original(&path);
         let key_path = at.join(&KeyPath(original.clone()));
-        diags.push(Diagnostic {
+        diags.push(ConfigError {
             location: doc.locate(&key_path, on_key),
             key_path: Some(key_path),
             message,

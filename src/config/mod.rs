@@ -5,7 +5,7 @@
 //! Layering (later wins): struct defaults → base files (`extends:`) → the file → `--set`.
 //! Invariants: references resolve relative to the file that holds them; nothing here runs
 //! a simulation or reads PDDL beyond hashing the declared domain file; all errors are
-//! [`Diagnostic`] values, never panics.
+//! [`ConfigError`] values, never panics.
 
 pub mod diag;
 pub mod domain;
@@ -22,7 +22,7 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 use yaml_serde::Value;
 
-pub use diag::{Diagnostic, KeyPath};
+pub use diag::{ConfigError, KeyPath};
 use domain::{DomainManifest, Mmo, MmoFile, ObservationMapping, Scenario};
 use experiment::{ExperimentFile, Fidelity};
 use fidelity::{HighPreset, MediumPreset};
@@ -128,7 +128,7 @@ fn join(dir: &Path, s: &str) -> String {
 }
 
 /// Loads, resolves and checks an experiment file with its `--set` overrides.
-pub fn load_experiment(path: &Path, overrides: &[String]) -> Result<Experiment, Vec<Diagnostic>> {
+pub fn load_experiment(path: &Path, overrides: &[String]) -> Result<Experiment, Vec<ConfigError>> {
     let overrides = load::parse_overrides(overrides)?;
     let mut doc = load_with_extends(path, None, &rewrite_experiment_paths)?;
     load::apply_overrides(&mut doc, &overrides)?;
@@ -138,7 +138,7 @@ pub fn load_experiment(path: &Path, overrides: &[String]) -> Result<Experiment, 
 fn resolve_experiment(
     doc: &Loaded,
     _overrides: &[Override],
-) -> Result<Experiment, Vec<Diagnostic>> {
+) -> Result<Experiment, Vec<ConfigError>> {
     let mut diags = Vec::new();
     let Some(file) = deserialize_collect::<ExperimentFile>(doc, &KeyPath::root(), &mut diags)
     else {
@@ -248,7 +248,7 @@ fn resolve_novelty_entry(
     raw: &Value,
     file: &ExperimentFile,
     scenario: Option<&Scenario>,
-) -> Result<NoveltyEntry, Vec<Diagnostic>> {
+) -> Result<NoveltyEntry, Vec<ConfigError>> {
     let (ndoc, default_name) = match raw {
         Value::String(s) if s == "none" => {
             return Ok(NoveltyEntry {
@@ -298,7 +298,7 @@ fn type_novelty(
     default_name: Option<String>,
     injection: Option<experiment::Onset>,
     scenario: Option<&Scenario>,
-    diags: &mut Vec<Diagnostic>,
+    diags: &mut Vec<ConfigError>,
 ) -> Option<Novelty> {
     let file = deserialize_collect::<NoveltyFile>(doc, &KeyPath::root(), diags)?;
     let before = diags.len();
@@ -327,7 +327,7 @@ fn type_novelty(
 fn type_params(
     doc: &Loaded,
     variant: NoveltyVariant,
-    diags: &mut Vec<Diagnostic>,
+    diags: &mut Vec<ConfigError>,
 ) -> Option<NoveltyParams> {
     let at = KeyPath::root().key("params");
     Some(match variant {
@@ -368,7 +368,7 @@ fn load_typed<T: serde::de::DeserializeOwned>(
     site: Option<(&Loaded, &KeyPath)>,
     rewrite: &dyn Fn(&mut Value, &Path),
     check: &dyn Fn(&mut Checker, &T, &Loaded),
-) -> Result<(T, Loaded), Vec<Diagnostic>> {
+) -> Result<(T, Loaded), Vec<ConfigError>> {
     let doc = load_with_extends(path, site, rewrite)?;
     let mut diags = Vec::new();
     let Some(t) = deserialize_collect::<T>(&doc, &KeyPath::root(), &mut diags) else {
@@ -390,7 +390,7 @@ fn load_typed<T: serde::de::DeserializeOwned>(
 pub fn load_scenario(
     path: &Path,
     site: Option<(&Loaded, &KeyPath)>,
-) -> Result<Scenario, Vec<Diagnostic>> {
+) -> Result<Scenario, Vec<ConfigError>> {
     load_typed(path, site, &no_rewrite, &|c, s, _| {
         validate::check_scenario(c, s)
     })
@@ -401,7 +401,7 @@ pub fn load_scenario(
 pub fn load_mmo_file(
     path: &Path,
     site: Option<(&Loaded, &KeyPath)>,
-) -> Result<MmoFile, Vec<Diagnostic>> {
+) -> Result<MmoFile, Vec<ConfigError>> {
     load_typed(path, site, &no_rewrite, &|c, m, _| {
         validate::check_mmos(c, m)
     })
@@ -412,7 +412,7 @@ pub fn load_mmo_file(
 pub fn load_observation(
     path: &Path,
     site: Option<(&Loaded, &KeyPath)>,
-) -> Result<ObservationMapping, Vec<Diagnostic>> {
+) -> Result<ObservationMapping, Vec<ConfigError>> {
     load_typed(path, site, &no_rewrite, &|c, o, _| {
         validate::check_observation(c, o)
     })
@@ -423,7 +423,7 @@ pub fn load_observation(
 pub fn load_medium(
     path: &Path,
     site: Option<(&Loaded, &KeyPath)>,
-) -> Result<MediumPreset, Vec<Diagnostic>> {
+) -> Result<MediumPreset, Vec<ConfigError>> {
     load_typed(path, site, &no_rewrite, &|c, p: &MediumPreset, d| {
         validate::check_preset(c, &d.value, p.fidelity, Some(Fidelity::Medium));
         if p.weather.stay + p.weather.displace > 1.0 {
@@ -444,7 +444,7 @@ pub fn load_medium(
 pub fn load_high(
     path: &Path,
     site: Option<(&Loaded, &KeyPath)>,
-) -> Result<HighPreset, Vec<Diagnostic>> {
+) -> Result<HighPreset, Vec<ConfigError>> {
     load_typed(path, site, &no_rewrite, &|c, p: &HighPreset, d| {
         validate::check_preset(c, &d.value, p.fidelity, Some(Fidelity::High));
         let k = &p.kinematics;
@@ -470,7 +470,7 @@ pub fn load_high(
 pub fn load_route(
     path: &Path,
     scenario: Option<&Scenario>,
-) -> Result<route::RouteFile, Vec<Diagnostic>> {
+) -> Result<route::RouteFile, Vec<ConfigError>> {
     load_typed(path, None, &no_rewrite, &|c, r, _| {
         route::check_route_file(c, r, scenario)
     })
@@ -481,7 +481,7 @@ pub fn load_route(
 pub fn load_domain(
     dir: &Path,
     site: Option<(&Loaded, &KeyPath)>,
-) -> Result<Domain, Vec<Diagnostic>> {
+) -> Result<Domain, Vec<ConfigError>> {
     let manifest_path = dir.join("domain.yaml");
     let (manifest, doc) =
         load_typed::<DomainManifest>(&manifest_path, site, &rewrite_manifest_paths, &|_, _, _| {})?;
@@ -648,7 +648,7 @@ pub fn detect_kind(path: &Path) -> FileKind {
 }
 
 /// Validates one file of any kind; `overrides` apply to experiments only.
-pub fn validate_path(path: &Path, overrides: &[String]) -> Result<FileKind, Vec<Diagnostic>> {
+pub fn validate_path(path: &Path, overrides: &[String]) -> Result<FileKind, Vec<ConfigError>> {
     let kind = detect_kind(path);
     match kind {
         FileKind::Experiment => load_experiment(path, overrides).map(|_| kind),

@@ -1,11 +1,11 @@
 //! Semantic checks of typed configuration: ranges, references, geometry. Each check adds a
-//! located [`Diagnostic`]; all checks of a document run, so every error is reported.
+//! located [`ConfigError`]; all checks of a document run, so every error is reported.
 //!
 //! Invariant: checks only read; they never fix a value silently.
 
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
-use super::diag::{did_you_mean, Diagnostic, KeyPath};
+use super::diag::{did_you_mean, ConfigError, KeyPath};
 use super::domain::{
     Cell, EnemyKind, Engager, Mmo, MmoFile, MmoKind, ObservationMapping, Scenario,
 };
@@ -19,12 +19,12 @@ pub struct Checker<'a> {
     /// Where the checked value sits inside the document.
     at: KeyPath,
     /// The diagnostics found so far.
-    pub diags: &'a mut Vec<Diagnostic>,
+    pub diags: &'a mut Vec<ConfigError>,
 }
 
 impl<'a> Checker<'a> {
     /// A checker for the value at `at` in `doc`.
-    pub fn new(doc: &'a Loaded, at: KeyPath, diags: &'a mut Vec<Diagnostic>) -> Self {
+    pub fn new(doc: &'a Loaded, at: KeyPath, diags: &'a mut Vec<ConfigError>) -> Self {
         Checker { doc, at, diags }
     }
 

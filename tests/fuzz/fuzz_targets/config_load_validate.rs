@@ -54,7 +54,7 @@ fn with_file(rel: &str, text: &[u8], f: impl FnOnce(&Path)) {
     }
 }
 
-fn show<T>(r: Result<T, Vec<config::Diagnostic>>) {
+fn show<T>(r: Result<T, Vec<config::ConfigError>>) {
     if let Err(d) = r {
         let _ = config::diag::render_all(&d);
     }
