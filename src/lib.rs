@@ -6,6 +6,7 @@ pub mod atomic;
 pub mod campaign;
 pub mod cli;
 pub mod config;
+pub mod diagnostic;
 pub mod metrics;
 pub mod novelty;
 pub mod pddl;

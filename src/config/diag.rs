@@ -1,10 +1,14 @@
-//! Diagnostics for configuration files: what went wrong, where (file, line, column, key
-//! path), what was expected, and a "did you mean" hint, rendered like a compiler error.
+//! Errors in configuration files ([`ConfigError`]): what went wrong, where (file, line,
+//! column, key path), what was expected, and a "did you mean" hint
+//! ([`did_you_mean`](crate::diagnostic::did_you_mean)), rendered like a compiler error. The
+//! source excerpt and its caret are drawn by [`crate::diagnostic::Snippet`], as for PDDL.
 //!
 //! Invariant: a [`ConfigError`] never depends on the wall clock, the machine or hash
 //! order, so rendered diagnostics are stable enough for snapshot tests.
 
 use std::fmt::{self, Write as _};
+
+use crate::diagnostic::Snippet;
 
 /// One segment of a key path inside a YAML document.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
@@ -155,7 +159,8 @@ impl ConfigError {
         self
     }
 
-    /// Renders the diagnostic like a compiler error, with a caret under the column.
+    /// Renders the error like a compiler error: `error: path: message`, the `-->` location,
+    /// the source line with a caret under the column, then the `=` notes.
     pub fn render(&self) -> String {
         let mut out = String::new();
         let _ = write!(out, "error: ");
@@ -178,19 +183,8 @@ impl ConfigError {
             }
         }
         if let (Some(text), true) = (&loc.excerpt, loc.line > 0) {
-            let num = loc.line.to_string();
-            let pad = " ".repeat(num.len());
-            let shown: String = text.chars().take(160).collect();
-            let _ = writeln!(out, " {pad} |");
-            let _ = writeln!(out, " {num} | {shown}");
-            if loc.column > 0 {
-                let caret_pad: String = shown
-                    .chars()
-                    .take(loc.column - 1)
-                    .map(|c| if c == '\t' { '\t' } else { ' ' })
-                    .collect();
-                let _ = writeln!(out, " {pad} | {caret_pad}^");
-            }
+            // One column in, under the `  -->` arrow.
+            out.push_str(&Snippet::at_column(loc.line, text, loc.column).render(1));
         }
         if let Some(e) = &self.expected {
             let _ = writeln!(out, "  = expected: {e}");
@@ -218,26 +212,6 @@ pub fn render_all(diags: &[ConfigError]) -> String {
     out
 }
 
-/// The closest candidate to `word`, if it is close enough to be a plausible typo.
-pub fn did_you_mean<'a>(
-    word: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-) -> Option<&'a str> {
-    let lower = word.to_ascii_lowercase();
-    let mut best: Option<(&str, usize)> = None;
-    for c in candidates {
-        let d = strsim::damerau_levenshtein(&lower, &c.to_ascii_lowercase());
-        let limit = (c.len().max(word.len()) / 3).max(1);
-        // The first three characters (not bytes: identifiers are user text, `SAé`).
-        let head: String = c.to_ascii_lowercase().chars().take(3).collect();
-        let prefix_hit = c.chars().count() >= 3 && lower.starts_with(&head);
-        if (d <= limit || (prefix_hit && d <= limit + 2)) && best.is_none_or(|(_, bd)| d < bd) {
-            best = Some((c, d));
-        }
-    }
-    best.map(|(c, _)| c)
-}
-
 /// Extracts the backticked names from a serde message such as
 /// "unknown field `gama`, expected one of `gamma`, `threshold`".
 pub fn backticked(msg: &str) -> Vec<&str> {
@@ -255,24 +229,6 @@ mod tests {
         assert!(KeyPath::parse_dotted("a..b").is_none());
         assert!(KeyPath::parse_dotted("a[x]").is_none());
         assert!(KeyPath::parse_dotted("").is_none());
-    }
-
-    #[test]
-    fn suggestions_find_typos_only() {
-        let c = ["gamma", "threshold", "weights"];
-        assert_eq!(did_you_mean("gama", c), Some("gamma"));
-        assert_eq!(did_you_mean("treshold", c), Some("threshold"));
-        assert_eq!(did_you_mean("zebra", c), None);
-        assert_eq!(did_you_mean("medum", ["medium", "high"]), Some("medium"));
-    }
-
-    /// Identifiers are user text: a candidate whose third byte is inside a multi-byte
-    /// character (`SAé`) once panicked the prefix test.
-    #[test]
-    fn suggestions_take_non_ascii_identifiers() {
-        assert_eq!(did_you_mean("SAx", ["SAé", "TGT"]), Some("SAé"));
-        assert_eq!(did_you_mean("éé", ["ééé"]), Some("ééé"));
-        assert_eq!(did_you_mean("zzzzzz", ["SAéé", "é"]), None);
     }
 
     #[test]

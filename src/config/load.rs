@@ -18,7 +18,8 @@ use serde::de::{
 };
 use yaml_serde::{Mapping, Value};
 
-use super::diag::{backticked, did_you_mean, ConfigError, KeyPath, Location, Seg};
+use super::diag::{backticked, ConfigError, KeyPath, Location, Seg};
+use crate::diagnostic::did_you_mean;
 
 /// Configuration files larger than this are refused before they are read.
 pub const MAX_FILE_BYTES: u64 = 4 * 1024 * 1024;

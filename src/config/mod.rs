@@ -212,7 +212,9 @@ fn resolve_experiment(
                                             .collect::<Vec<_>>()
                                             .join(", ")
                                     ));
-                                if let Some(s) = diag::did_you_mean(id, ids.iter().copied()) {
+                                if let Some(s) =
+                                    crate::diagnostic::did_you_mean(id, ids.iter().copied())
+                                {
                                     dg = dg.help(format!("did you mean `{s}`?"));
                                 }
                                 diags.push(dg);

@@ -8,9 +8,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::diag::{did_you_mean, KeyPath};
+use super::diag::KeyPath;
 use super::domain::{Cell, Scenario};
 use super::validate::{parse_route, Checker};
+use crate::diagnostic::did_you_mean;
 
 /// A route file as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

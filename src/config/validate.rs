@@ -5,13 +5,14 @@
 
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
-use super::diag::{did_you_mean, ConfigError, KeyPath};
+use super::diag::{ConfigError, KeyPath};
 use super::domain::{
     Cell, EnemyKind, Engager, Mmo, MmoFile, MmoKind, ObservationMapping, Scenario,
 };
 use super::experiment::{ExperimentFile, Fidelity, Onset};
 use super::load::Loaded;
 use super::novelty::{NoveltyFile, NoveltyParams};
+use crate::diagnostic::did_you_mean;
 
 /// Collects diagnostics against one document.
 pub struct Checker<'a> {

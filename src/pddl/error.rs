@@ -2,13 +2,16 @@
 //!
 //! Owns [`Span`] (file, line, column, byte range) and [`Diagnostic`] (severity, kind,
 //! message, span). Every later stage reports through these values; nothing here panics on
-//! input. Invariant: a `Span`'s byte range always lies inside the text it was made from, and
+//! input. The excerpt under the first line is drawn by [`crate::diagnostic::Snippet`], the
+//! renderer configuration errors use too. Invariant: a `Span`'s byte range always lies inside the text it was made from, and
 //! rendering copes with a span that does not (it then shows no excerpt). Spans compare equal
 //! to each other unconditionally, so deriving `PartialEq` on the model ignores positions
 //! (that is what makes `parse(print(m)) == m` meaningful).
 
 use std::fmt;
 use std::sync::Arc;
+
+use crate::diagnostic::Snippet;
 
 /// A position in a source file: 1-based line and column (in characters), and the byte
 /// range `start..end` of the text it covers.
@@ -165,40 +168,19 @@ impl Diagnostic {
     }
 
     /// Render as `file:line:col: error: message` followed by the source line and a caret
-    /// line under the offending text. `source` must be the text the span was made from;
-    /// if the span lies outside it, only the first line is produced.
+    /// line under the offending text ([`Snippet`]). `source` must be the text the span was
+    /// made from; if the span lies outside it, only the first line is produced.
     pub fn render(&self, source: &str) -> String {
         let mut out = format!("{self}\n");
-        let start = self.span.start as usize;
-        if self.span.line == 0 || start > source.len() || !source.is_char_boundary(start) {
+        if self.span.line == 0 {
             return out;
         }
-        let line_start = source[..start].rfind('\n').map_or(0, |i| i + 1);
-        let line_end = source[start..]
-            .find('\n')
-            .map_or(source.len(), |i| start + i);
-        let line_text = source[line_start..line_end].trim_end_matches('\r');
-        // Long lines (minified input) are cut so the excerpt stays readable.
-        const MAX_EXCERPT: usize = 120;
-        let col0 = source[line_start..start].chars().count();
-        let skip = col0.saturating_sub(MAX_EXCERPT / 2);
-        let shown: String = line_text
-            .chars()
-            .skip(skip)
-            .take(MAX_EXCERPT)
-            .map(|c| if c == '\t' { ' ' } else { c })
-            .collect();
-        let end = (self.span.end as usize).clamp(start, line_end.max(start));
-        let width = source
-            .get(start..end)
-            .map_or(1, |s| s.chars().count())
-            .clamp(1, MAX_EXCERPT.saturating_sub(col0 - skip).max(1));
-        let gutter = self.span.line.to_string();
-        let pad = " ".repeat(gutter.len());
-        out.push_str(&format!("{pad} |\n{gutter} | {shown}\n{pad} | "));
-        out.push_str(&" ".repeat(col0 - skip));
-        out.push_str(&"^".repeat(width));
-        out.push('\n');
+        let (line, start, end) = (self.span.line, self.span.start, self.span.end);
+        if let Some(snippet) =
+            Snippet::in_source(source, line as usize, start as usize, end as usize)
+        {
+            out.push_str(&snippet.render(0));
+        }
         out
     }
 }
