@@ -1,7 +1,8 @@
 //! The layering of src/ (ARCHITECTURE.md): no import cycle among the top-level modules,
-//! `campaign` and `report` apart (both read the results schema of `results`), and the
-//! planner's two searches joined only by its driver. A source scan: `crate::<module>` paths
-//! outside `#[cfg(test)]` code count as imports.
+//! `campaign` and `report` apart (both read the results schema of `results`), `pddl` and
+//! `planner` on `diagnostic` alone, and the planner's two searches joined only by its
+//! driver. A source scan: `crate::<module>` paths outside `#[cfg(test)]` code count as
+//! imports.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -101,6 +102,21 @@ fn no_import_cycle_among_the_top_level_modules() {
     }
     for (a, b) in [("campaign", "report"), ("report", "campaign")] {
         assert!(!g[a].contains(b), "`{a}` imports `{b}`");
+    }
+}
+
+/// `pddl` and `planner` know nothing of YAML, simulators or experiments: `pddl` uses only
+/// `diagnostic` (the caret renderer, which uses no module of ours), `planner` only `pddl`.
+#[test]
+fn pddl_and_planner_know_only_the_renderer_below_them() {
+    let g = graph();
+    assert!(g["diagnostic"].is_empty(), "{:?}", g["diagnostic"]);
+    for (m, allowed) in [("pddl", &["diagnostic"][..]), ("planner", &["pddl"])] {
+        let extra: Vec<_> = g[m]
+            .iter()
+            .filter(|t| !allowed.contains(&t.as_str()))
+            .collect();
+        assert!(extra.is_empty(), "`{m}` imports {extra:?}");
     }
 }
 

@@ -66,6 +66,36 @@ fn corpus_files_give_located_errors() {
     }
 }
 
+/// Multi-byte text before the offending token (`prêt`, and `holding` after it): the header's
+/// column and the caret both count characters, so the carets sit exactly under the token.
+#[test]
+fn carets_count_characters_after_non_ascii_text() {
+    let name = "tests/data/pddl/bad/31-non-ascii-before-error.pddl";
+    let bytes = std::fs::read(repo_root().join(name)).unwrap_or_default();
+    let diags = diagnose(&bytes, name);
+    let text = String::from_utf8_lossy(&bytes);
+    let tokens: Vec<_> = diags.iter().map(|d| (d.span.line, d.span.col)).collect();
+    assert_eq!(tokens, [(7, 36), (7, 46)], "{diags:?}");
+    for (d, token) in diags.iter().zip(["prêt", "holding"]) {
+        let out = d.render(&text);
+        let lines: Vec<&str> = out.lines().collect();
+        assert!(
+            lines[0].starts_with(&format!("{name}:7:{}: error", d.span.col)),
+            "{out}"
+        );
+        let source = lines[2].trim_start_matches("7 | ");
+        let carets = lines[3].trim_start_matches("  | ");
+        let col = carets.chars().take_while(|&c| c == ' ').count();
+        assert_eq!(col + 1, d.span.col as usize, "{out}");
+        let under: String = source
+            .chars()
+            .skip(col)
+            .take(carets.trim_start().len())
+            .collect();
+        assert_eq!(under, token, "{out}");
+    }
+}
+
 #[test]
 fn deep_nesting_100k_is_an_error_not_a_crash() {
     let n = 100_000;
