@@ -1,10 +1,14 @@
-//! Diagnostics for configuration files: what went wrong, where (file, line, column, key
-//! path), what was expected, and a "did you mean" hint, rendered like a compiler error.
+//! Errors in configuration files ([`ConfigError`]): what went wrong, where (file, line,
+//! column, key path), what was expected, and a "did you mean" hint
+//! ([`did_you_mean`](crate::diagnostic::did_you_mean)), rendered like a compiler error. The
+//! source excerpt and its caret are drawn by [`crate::diagnostic::Snippet`], as for PDDL.
 //!
-//! Invariant: a [`Diagnostic`] never depends on the wall clock, the machine or hash
+//! Invariant: a [`ConfigError`] never depends on the wall clock, the machine or hash
 //! order, so rendered diagnostics are stable enough for snapshot tests.
 
 use std::fmt::{self, Write as _};
+
+use crate::diagnostic::Snippet;
 
 /// One segment of a key path inside a YAML document.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
@@ -111,9 +115,9 @@ pub struct Location {
     pub excerpt: Option<String>,
 }
 
-/// One configuration error.
+/// One configuration error (a YAML file, a route file or a `--set` override).
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Diagnostic {
+pub struct ConfigError {
     /// Where it is.
     pub location: Location,
     /// The key path inside the document, if any.
@@ -126,10 +130,10 @@ pub struct Diagnostic {
     pub help: Option<String>,
 }
 
-impl Diagnostic {
-    /// A diagnostic about a whole file (line 0).
+impl ConfigError {
+    /// An error about a whole file (line 0).
     pub fn file_level(file: &str, message: impl Into<String>) -> Self {
-        Diagnostic {
+        ConfigError {
             location: Location {
                 file: file.to_string(),
                 line: 0,
@@ -155,7 +159,8 @@ impl Diagnostic {
         self
     }
 
-    /// Renders the diagnostic like a compiler error, with a caret under the column.
+    /// Renders the error like a compiler error: `error: path: message`, the `-->` location,
+    /// the source line with a caret under the column, then the `=` notes.
     pub fn render(&self) -> String {
         let mut out = String::new();
         let _ = write!(out, "error: ");
@@ -178,19 +183,8 @@ impl Diagnostic {
             }
         }
         if let (Some(text), true) = (&loc.excerpt, loc.line > 0) {
-            let num = loc.line.to_string();
-            let pad = " ".repeat(num.len());
-            let shown: String = text.chars().take(160).collect();
-            let _ = writeln!(out, " {pad} |");
-            let _ = writeln!(out, " {num} | {shown}");
-            if loc.column > 0 {
-                let caret_pad: String = shown
-                    .chars()
-                    .take(loc.column - 1)
-                    .map(|c| if c == '\t' { '\t' } else { ' ' })
-                    .collect();
-                let _ = writeln!(out, " {pad} | {caret_pad}^");
-            }
+            // One column in, under the `  -->` arrow.
+            out.push_str(&Snippet::at_column(loc.line, text, loc.column).render(1));
         }
         if let Some(e) = &self.expected {
             let _ = writeln!(out, "  = expected: {e}");
@@ -203,7 +197,7 @@ impl Diagnostic {
 }
 
 /// Renders a list of diagnostics followed by a one-line summary.
-pub fn render_all(diags: &[Diagnostic]) -> String {
+pub fn render_all(diags: &[ConfigError]) -> String {
     let mut out = String::new();
     for d in diags {
         out.push_str(&d.render());
@@ -216,26 +210,6 @@ pub fn render_all(diags: &[Diagnostic]) -> String {
         if n == 1 { "" } else { "s" }
     );
     out
-}
-
-/// The closest candidate to `word`, if it is close enough to be a plausible typo.
-pub fn did_you_mean<'a>(
-    word: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-) -> Option<&'a str> {
-    let lower = word.to_ascii_lowercase();
-    let mut best: Option<(&str, usize)> = None;
-    for c in candidates {
-        let d = strsim::damerau_levenshtein(&lower, &c.to_ascii_lowercase());
-        let limit = (c.len().max(word.len()) / 3).max(1);
-        // The first three characters (not bytes: identifiers are user text, `SAé`).
-        let head: String = c.to_ascii_lowercase().chars().take(3).collect();
-        let prefix_hit = c.chars().count() >= 3 && lower.starts_with(&head);
-        if (d <= limit || (prefix_hit && d <= limit + 2)) && best.is_none_or(|(_, bd)| d < bd) {
-            best = Some((c, d));
-        }
-    }
-    best.map(|(c, _)| c)
 }
 
 /// Extracts the backticked names from a serde message such as
@@ -258,26 +232,8 @@ mod tests {
     }
 
     #[test]
-    fn suggestions_find_typos_only() {
-        let c = ["gamma", "threshold", "weights"];
-        assert_eq!(did_you_mean("gama", c), Some("gamma"));
-        assert_eq!(did_you_mean("treshold", c), Some("threshold"));
-        assert_eq!(did_you_mean("zebra", c), None);
-        assert_eq!(did_you_mean("medum", ["medium", "high"]), Some("medium"));
-    }
-
-    /// Identifiers are user text: a candidate whose third byte is inside a multi-byte
-    /// character (`SAé`) once panicked the prefix test.
-    #[test]
-    fn suggestions_take_non_ascii_identifiers() {
-        assert_eq!(did_you_mean("SAx", ["SAé", "TGT"]), Some("SAé"));
-        assert_eq!(did_you_mean("éé", ["ééé"]), Some("ééé"));
-        assert_eq!(did_you_mean("zzzzzz", ["SAéé", "é"]), None);
-    }
-
-    #[test]
     fn caret_points_at_column() {
-        let d = Diagnostic {
+        let d = ConfigError {
             location: Location {
                 file: "x.yaml".into(),
                 line: 3,

@@ -8,8 +8,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::diag::{did_you_mean, KeyPath};
+use super::diag::KeyPath;
 use super::validate::{parse_route, Checker};
+use crate::diagnostic::did_you_mean;
 use crate::world::{Cell, Scenario};
 
 /// A route file as written.
