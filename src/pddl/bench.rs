@@ -5,7 +5,7 @@
 
 use super::check::{check_domain, check_problem, has_errors, CheckOptions};
 use super::error::{Diagnostic, ErrorKind, Span};
-use super::ground::{ground, GroundOptions};
+use super::grounder::{ground, GroundOptions};
 use super::parse::{parse_domain, parse_problem};
 use std::time::{Duration, Instant};
 

@@ -3,7 +3,7 @@
 //! Pipeline: [`sexpr`] (text → spanned s-expressions) → [`parse`] (→ [`ast`] model) →
 //! [`check`] (names, arities, types, requirements) → [`durative`] (durative actions and
 //! timed literals compiled to PDDL+, inside grounding and validation) →
-//! [`ground`](mod@ground) (indexed form for a planner) → [`validate`] (timed plans under discretised time, plans read by [`plan`]).
+//! [`grounder`] (the indexed [`ground`](mod@ground) model a planner searches) → [`validate`] (timed plans under discretised time, plans read by [`plan`]).
 //! [`print`](mod@print) turns the model back into PDDL text. Errors are [`error::Diagnostic`] values
 //! with file:line:column and a caret excerpt.
 //!
@@ -16,6 +16,7 @@ pub mod check;
 pub mod durative;
 pub mod error;
 pub mod ground;
+pub mod grounder;
 pub mod parse;
 pub mod plan;
 pub mod print;
@@ -24,7 +25,8 @@ pub mod validate;
 
 pub use ast::{Domain, Problem};
 pub use error::{Diagnostic, ErrorKind, Severity, Span};
-pub use ground::{ground, GroundOptions, Grounded, State};
+pub use ground::{Grounded, State};
+pub use grounder::{ground, GroundOptions};
 pub use parse::{parse_domain, parse_file, parse_problem, PddlFile};
 pub use plan::{parse_plan, Plan};
 pub use validate::{validate_plan, ValidationReport};

@@ -18,7 +18,8 @@
 use super::ast::{CmpOp, Domain, Problem};
 use super::check::{check_domain, check_problem, has_errors, CheckOptions};
 use super::durative;
-use super::ground::{ground, Condition, ExprId, ExprNode, GroundOptions, Grounded, Scratch, State};
+use super::ground::{Condition, ExprId, ExprNode, Grounded, Scratch, State};
+use super::grounder::{ground, GroundOptions};
 use super::plan::Plan;
 
 /// Options for validation.

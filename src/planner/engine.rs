@@ -1594,7 +1594,7 @@ mod tests {
             .expect("domain parses");
         let p = crate::pddl::parse::parse_problem(&read("tests/data/military/reference.pddl"), "p")
             .expect("problem parses");
-        let mut g = crate::pddl::ground::ground(&d, &p, &Default::default()).expect("grounds");
+        let mut g = crate::pddl::grounder::ground(&d, &p, &Default::default()).expect("grounds");
         let compared = cross_check(&g, 1.0, 3000).expect("engine matches the library");
         assert!(compared > 3000);
         // Near the SAM (engaged), in range of the target (fire, enemy-destroyed) and low on

@@ -25,7 +25,8 @@ pub mod search;
 pub mod space;
 
 use crate::pddl::check::{check_domain, check_problem, has_errors, CheckOptions};
-use crate::pddl::ground::{ground, FluentId, GroundOptions, Grounded};
+use crate::pddl::ground::{FluentId, Grounded};
+use crate::pddl::grounder::{ground, GroundOptions};
 use crate::pddl::plan::{print_plan, Plan, PlanStep};
 use crate::pddl::{Diagnostic, Domain, Problem, Span};
 use std::time::Duration;

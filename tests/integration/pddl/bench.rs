@@ -46,7 +46,7 @@ fn pipeline_timings_table() {
 #[test]
 #[ignore]
 fn successor_throughput() {
-    use hydra_exp::pddl::ground::{ground, GroundOptions};
+    use hydra_exp::pddl::grounder::{ground, GroundOptions};
     use hydra_exp::pddl::{parse_domain, parse_problem};
     for (domain, problem, dt) in [
         ("cartpole", "p01", 0.02),

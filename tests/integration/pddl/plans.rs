@@ -7,7 +7,7 @@
 //! the plan executes but the goal does not hold).
 
 use super::{benchmark_domains, benchmarks_dir, repo_root};
-use hydra_exp::pddl::ground::{ground, GroundOptions};
+use hydra_exp::pddl::grounder::{ground, GroundOptions};
 use hydra_exp::pddl::plan::{parse_plan, print_plan};
 use hydra_exp::pddl::validate::validate_plan;
 use hydra_exp::pddl::{parse_domain, parse_problem, Domain, Problem};

@@ -1,7 +1,8 @@
 //! The execution semantics documented in docs/pddl.md: static folding, reachability
 //! pruning, summed process effects, event cascades, effect conflicts.
 
-use hydra_exp::pddl::ground::{ground, GroundOptions, Grounded};
+use hydra_exp::pddl::ground::Grounded;
+use hydra_exp::pddl::grounder::{ground, GroundOptions};
 use hydra_exp::pddl::validate::validate_plan;
 use hydra_exp::pddl::{parse_domain, parse_plan, parse_problem, Domain, Problem};
 

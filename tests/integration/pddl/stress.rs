@@ -2,7 +2,7 @@
 //! check, print, ground, evaluate, validate) on an ordinary test thread without overflow.
 
 use hydra_exp::pddl::check::{check_domain, check_problem, has_errors, CheckOptions};
-use hydra_exp::pddl::ground::{ground, GroundOptions};
+use hydra_exp::pddl::grounder::{ground, GroundOptions};
 use hydra_exp::pddl::parse::MAX_DEPTH;
 use hydra_exp::pddl::print::print_domain;
 use hydra_exp::pddl::{parse_domain, parse_plan, parse_problem, validate_plan};
