@@ -18,7 +18,7 @@ use crate::world::{Briefing, Cell, EnemyKind};
 /// A zone slot of the model; inactive while its radius is 0 and it lies off the grid.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Zone {
-    /// Kind.
+    /// What the zone does to plans: environment (unreliable moves, no fire, no link) or no-fly.
     pub kind: ZoneKind,
     /// Centre x, cells.
     pub x: f64,
@@ -54,7 +54,7 @@ pub struct ModelAircraft {
     pub cell: Cell,
     /// Fuel, ticks.
     pub fuel: f64,
-    /// Missiles.
+    /// Missiles left on board.
     pub missiles: f64,
     /// Weapon range, cells.
     pub weapon_range: f64,
@@ -63,11 +63,11 @@ pub struct ModelAircraft {
 /// An enemy ground entity as modelled.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelEnemy {
-    /// Entity id.
+    /// The scenario id, unique among entities (routes, MMOs and reports name it).
     pub id: String,
-    /// Kind.
+    /// What the entity is (`sam_site`, `target_radar_station`, …).
     pub kind: EnemyKind,
-    /// Cell.
+    /// Its cell, `[x, y]` (x east, y north).
     pub cell: Cell,
     /// Believed HP.
     pub hp: f64,

@@ -29,7 +29,7 @@ pub enum Aspect {
         mmo: String,
         /// Model variable.
         variable: String,
-        /// Entity id.
+        /// The scenario id of the entity it changes.
         entity: String,
         /// Step.
         delta: f64,
@@ -44,7 +44,7 @@ pub enum Aspect {
         mmo: String,
         /// Model variable.
         variable: String,
-        /// Entity id.
+        /// The scenario id of the entity it changes.
         entity: String,
     },
     /// A zone slot's position along x (`axis` 0) or y (`axis` 1), `step` cells per step.

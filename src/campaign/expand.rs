@@ -60,7 +60,7 @@ pub struct Run {
     pub novelty: String,
     /// Novelty class name, or `none`.
     pub class: String,
-    /// Agent.
+    /// The agent flying the campaign.
     pub agent: AgentKind,
     /// Trial (campaign index within the matrix cell).
     pub trial: u32,

@@ -1,6 +1,6 @@
 //! Novelty generators (SIMULATION.md §5): turn a typed [`Novelty`] and a trial into the
 //! [`NoveltyInstance`] the simulators apply from battle t_N on, and the corridor
-//! construction ([`corridor`]) that corridor-relative placements use.
+//! construction ([`corridor`](mod@corridor)) that corridor-relative placements use.
 //!
 //! Invariants: the trial stream (`Stream::Trial` of the trial-level key) is drawn in the
 //! order onset, strength, placement; onset and strength come from one function, [`draw`],
@@ -29,7 +29,7 @@ pub enum NoveltyError {
         novelty: String,
         /// What kind of entity was expected.
         what: &'static str,
-        /// The id.
+        /// The id the novelty names.
         id: String,
     },
     /// The scenario has no corridor (needed for corridor-relative placement).

@@ -417,7 +417,7 @@ impl OperatorKind {
 pub struct Operator {
     /// Action, process or event.
     pub kind: OperatorKind,
-    /// Name.
+    /// The declared name, with its span in the source.
     pub name: Name,
     /// Parameters.
     pub params: Vec<Typed>,
@@ -498,7 +498,7 @@ pub struct DurationConstraint {
 /// A `:durative-action` (PDDL 2.1 level 3-4).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DurativeAction {
-    /// Name.
+    /// The declared name, with its span in the source.
     pub name: Name,
     /// Parameters.
     pub params: Vec<Typed>,

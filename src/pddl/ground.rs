@@ -11,7 +11,7 @@
 //! - *static predicates* (never added or deleted by any operator) are evaluated against the
 //!   initial facts and disappear; they get no atom id;
 //! - *static functions* (never the target of a numeric effect) are replaced by their initial
-//!   values. Name a function in [`GroundOptions::keep_fluents`] to keep it as a fluent so
+//!   values. Name a function in [`GroundOptions::keep_fluents`](super::grounder::GroundOptions::keep_fluents) to keep it as a fluent so
 //!   its initial value can be changed later with [`Grounded::set_initial_fluent`];
 //! - relaxed reachability (from the initial facts, ignoring negative and numeric
 //!   conditions and delete effects) removes operators that can never apply and atoms that
@@ -285,7 +285,7 @@ pub struct Scratch {
     b: State,
 }
 
-/// The grounded model. Build with [`ground`].
+/// The grounded model. Build with [`ground`](super::grounder::ground).
 #[derive(Debug, Clone)]
 pub struct Grounded {
     /// Atom names by id.
@@ -308,7 +308,7 @@ pub struct Grounded {
     pub nodes: Vec<CondNode>,
     /// Children lists of `And`/`Or` nodes.
     pub kids: Vec<NodeId>,
-    /// Tolerance for numeric `=` (see [`GroundOptions::eq_tolerance`]).
+    /// Tolerance for numeric `=` (see [`GroundOptions::eq_tolerance`](super::grounder::GroundOptions::eq_tolerance)).
     pub eq_tolerance: f64,
     // Name lookups, kept in step with `atoms`, `fluents` and `actions` by the grounder.
     pub(super) atom_index: HashMap<GroundName, AtomId>,

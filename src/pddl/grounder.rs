@@ -2,7 +2,7 @@
 //! (objects and fluent symbols, the initial state, operators and goal over candidate
 //! atoms, relaxed reachability, compact ids, compiled operators).
 //!
-//! Invariants: what grounding folds away is listed in [`super::ground`]; the result is a
+//! Invariants: what grounding folds away is listed in [`super::ground`](mod@super::ground); the result is a
 //! pure function of the domain, the problem and the options (candidates in declaration
 //! order, maps only for lookups), so the same input gives the same ids on any machine.
 

@@ -52,7 +52,7 @@ impl Agreement {
 /// One numeric cell of the paper's tables.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PaperCell {
-    /// The id.
+    /// The cell id, e.g. `T2.high.agent.hydra.detection`.
     pub id: String,
     /// 1, 2 or 3.
     pub table: u8,

@@ -140,7 +140,7 @@ pub struct AgentCell<'a> {
 
 /// A column: one fidelity × one novelty, its agents and its resamples.
 pub struct Column<'a> {
-    /// Fidelity.
+    /// The fidelity's name (`medium` or `high`).
     pub fidelity: &'a str,
     /// Novelty label.
     pub novelty: &'a str,

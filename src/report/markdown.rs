@@ -546,7 +546,7 @@ pub fn plots(rows: &[BattleRow], title: &str) -> Vec<(String, String, String)> {
 
 /// The report text for a set of battle rows; `sensitivity`: the rows of the same
 /// experiment run with the novelty strengths' original bounds, and that run's seed. Returns
-/// the text and the plots it shows ([`plots`]: file name, SVG, caption).
+/// the text and the plots it shows ([`plots()`]: file name, SVG, caption).
 pub fn report(
     rows: &[BattleRow],
     title: &str,

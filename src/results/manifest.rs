@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 pub struct Manifest {
     /// Layout version.
     pub schema_version: u32,
-    /// Experiment name.
+    /// The experiment's `name:` in its YAML file.
     pub experiment: String,
     /// SHA-256 of the canonical resolved configuration.
     pub config_hash: String,

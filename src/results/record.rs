@@ -34,7 +34,7 @@ impl Status {
 pub struct BattleRow {
     /// Run id (see `campaign::expand`).
     pub run_id: String,
-    /// Experiment name.
+    /// The experiment's `name:` in its YAML file.
     pub experiment: String,
     /// The simulator preset.
     pub fidelity: Fidelity,
@@ -50,7 +50,7 @@ pub struct BattleRow {
     pub novelty_applied: Option<f64>,
     /// Onset battle t_N.
     pub t_n: Option<u32>,
-    /// Trial.
+    /// Trial index within the run (0-based; it keys the novelty draw).
     pub trial: u32,
     /// Battle (0-based).
     pub battle: u32,
@@ -158,7 +158,7 @@ impl BattleRow {
 pub struct TimingRow {
     /// Run id.
     pub run_id: String,
-    /// Battle.
+    /// Battle index within the campaign (0-based).
     pub battle: u32,
     /// Planning time, seconds.
     pub planning_s: f64,

@@ -1,6 +1,6 @@
 //! Battle simulators (SIMULATION.md §1, §3): the [`Simulator`] contract, the agent's
 //! restricted [`AgentView`], ground truth ([`truth`]), observations ([`observation`]),
-//! grid geometry ([`grid`]), the medium- and high-fidelity presets ([`medium`], [`high`])
+//! the medium- and high-fidelity presets ([`medium`], [`high`])
 //! with their scripted route executors, trajectory recording ([`trace`]) and the
 //! battlefield map of a recorded battle ([`map`]).
 //!
@@ -8,7 +8,7 @@
 //! never the wall clock; the same `(key, scenario, novelty, preset)` gives bit-identical
 //! observations and outcome on any machine: entities in id order, `Vec`/`BTreeMap` only,
 //! no threads inside a battle, transcendental functions from `libm`, every random draw
-//! from the battle's [`BattleKey`](crate::rng::BattleKey) streams.
+//! from the battle's [`crate::rng::BattleKey`] streams.
 //! Must not know: PDDL, planning, the agent's internals, YAML.
 
 pub mod high;
@@ -104,7 +104,7 @@ impl<'a, S: Simulator> AgentView<'a, S> {
 #[cfg(test)]
 mod tests {
     /// The information boundary (SIMULATION.md §1): no agent source file may name ground
-    /// truth. Passes trivially until `src/agent/` exists.
+    /// truth.
     #[test]
     fn agent_sources_never_name_ground_truth() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/agent");

@@ -40,7 +40,7 @@ pub struct SurveyEntity {
     pub entity: EntityId,
     /// Its scenario id.
     pub id: String,
-    /// Kind.
+    /// Enemy or known neutral, and its kind.
     pub kind: SurveyKind,
     /// Cell (MF: exact).
     pub cell: Cell,
@@ -61,7 +61,7 @@ pub struct SurveyAircraft {
     pub cell: Cell,
     /// Fuel, ticks.
     pub fuel: u32,
-    /// Missiles.
+    /// Missiles left on board.
     pub missiles: u32,
     /// Weapon range, cells.
     pub weapon_range: f64,
@@ -111,15 +111,15 @@ pub enum FireResult {
 pub struct AircraftRecord {
     /// Which aircraft.
     pub aircraft: AircraftId,
-    /// Cell.
+    /// Its cell, `[x, y]` (x east, y north).
     pub cell: Cell,
     /// HF: reported position in metres (bias + noise); MF: `None`.
     pub position_m: Option<[f64; 2]>,
     /// Fuel, ticks (HF: kg, rounded down).
     pub fuel: u32,
-    /// Missiles.
+    /// Missiles left on board.
     pub missiles: u32,
-    /// Status.
+    /// Airborne, returning, landed, destroyed or diverted.
     pub status: AircraftStatus,
     /// Covered by communications this tick.
     pub linked: bool,

@@ -69,9 +69,9 @@ impl EntityRole {
 /// A ground entity as laid out at battle start (entity order, hidden ones last).
 #[derive(Debug, Clone, PartialEq)]
 pub struct EntityInfo {
-    /// Its id.
+    /// The entity's scenario id.
     pub id: String,
-    /// Its kind.
+    /// Whose it is and what it is (own aircraft, enemy, neutral, hidden).
     pub role: EntityRole,
     /// The mission objective.
     pub objective: bool,
@@ -199,7 +199,7 @@ pub struct AircraftState {
     pub cell: Cell,
     /// HF position, m.
     pub position_m: Option<[f64; 2]>,
-    /// Status.
+    /// Airborne, returning, landed, destroyed or diverted.
     pub status: FlightStatus,
     /// Fuel: MF ticks, HF kg.
     pub fuel: f64,
@@ -542,9 +542,9 @@ pub struct TraceHeader {
     pub fidelity: String,
     /// Campaign seed.
     pub seed: u64,
-    /// Trial.
+    /// Trial index within the run (0-based; it keys the novelty draw).
     pub trial: u32,
-    /// Battle.
+    /// Battle index within the campaign (0-based).
     pub battle: u32,
     /// The novelty's name, if any.
     pub novelty: Option<String>,

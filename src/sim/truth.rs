@@ -157,7 +157,7 @@ pub enum Fate {
 /// One aircraft's truth at the end of a battle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AircraftOutcome {
-    /// Its id.
+    /// The entity's scenario id.
     pub id: String,
     /// Landed, destroyed or diverted.
     pub fate: Fate,

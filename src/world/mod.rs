@@ -1,7 +1,7 @@
 //! The battlefield vocabulary every layer shares: grid geometry and the move notation
-//! ([`geometry`]), the scenario and its entity kinds ([`scenario`]), the agent's
-//! [`Briefing`], the novelty kinds ([`novelty`]) and the fidelities with their simulator
-//! presets ([`preset`]).
+//! ([`Cell`], [`Grid`], [`Dir8`], [`parse_moves`]), the [`Scenario`] and its entity kinds,
+//! the agent's [`Briefing`], the novelty kinds ([`NoveltyVariant`]), why missions abort
+//! ([`AbortReason`]) and the fidelities with their simulator presets ([`preset`]).
 //!
 //! Invariants: plain data and pure geometry; no randomness, no I/O. Knows nothing of YAML
 //! (`config` deserialises into these types), of the simulators, the agent, PDDL or the

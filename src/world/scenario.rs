@@ -44,9 +44,9 @@ pub struct Scenario {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Home {
-    /// Entity id.
+    /// The scenario id, unique among entities (routes, MMOs and reports name it).
     pub id: String,
-    /// Its cell.
+    /// Where it stands, `[x, y]` (x east, y north).
     pub cell: Cell,
 }
 
@@ -62,9 +62,9 @@ pub enum AircraftKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Aircraft {
-    /// Entity id.
+    /// The scenario id, unique among entities (routes, MMOs and reports name it).
     pub id: String,
-    /// Kind.
+    /// The aircraft type (`f35`).
     pub kind: AircraftKind,
     /// Missiles carried.
     pub missiles: u32,
@@ -86,9 +86,9 @@ pub enum DroneKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Drone {
-    /// Entity id.
+    /// The scenario id, unique among entities (routes, MMOs and reports name it).
     pub id: String,
-    /// Kind.
+    /// The drone type (`surveillance_drone`).
     pub kind: DroneKind,
     /// The relay cell it flies to (commandable).
     pub relay: Cell,
@@ -140,11 +140,11 @@ impl EnemyKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EnemyEntity {
-    /// Entity id.
+    /// The scenario id, unique among entities (routes, MMOs and reports name it).
     pub id: String,
-    /// Kind.
+    /// What the entity is (`sam_site`, `target_radar_station`, …).
     pub kind: EnemyKind,
-    /// Its cell.
+    /// Where it stands, `[x, y]` (x east, y north).
     pub cell: Cell,
     /// Hit points.
     #[serde(default = "one_hp")]
@@ -191,11 +191,11 @@ pub enum NeutralKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Neutral {
-    /// Entity id.
+    /// The scenario id, unique among entities (routes, MMOs and reports name it).
     pub id: String,
-    /// Kind.
+    /// What the neutral is (`village`, `hospital`, `school`).
     pub kind: NeutralKind,
-    /// Its cell.
+    /// Where it stands, `[x, y]` (x east, y north).
     pub cell: Cell,
 }
 
@@ -211,9 +211,9 @@ pub enum EnemyAircraftKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EnemyAircraft {
-    /// Entity id.
+    /// The scenario id, unique among entities (routes, MMOs and reports name it).
     pub id: String,
-    /// Kind.
+    /// The aircraft type (`patrol_fighter`).
     pub kind: EnemyAircraftKind,
     /// Ring centre.
     pub center: Cell,
