@@ -14,7 +14,7 @@ use std::ops::Range;
 /// Longest excerpt shown, in characters. A longer line (minified or generated input) is
 /// cut after this many characters, or, when the caret would fall beyond them, to a window
 /// that puts the caret in its middle.
-pub const MAX_EXCERPT: usize = 160;
+const MAX_EXCERPT: usize = 160;
 
 /// One source line, and the characters of it a diagnostic points at.
 #[derive(Debug, Clone, PartialEq, Eq)]

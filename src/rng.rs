@@ -66,7 +66,7 @@ pub enum Stream {
 }
 
 /// The splitmix64 finaliser (wrapping arithmetic).
-pub fn splitmix64(x: u64) -> u64 {
+fn splitmix64(x: u64) -> u64 {
     let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
@@ -90,7 +90,7 @@ impl BattleKey {
     }
 
     /// The 32-byte ChaCha20 key (SIMULATION.md §1).
-    pub fn chacha_key(&self) -> [u8; 32] {
+    fn chacha_key(&self) -> [u8; 32] {
         let mut key = [0u8; 32];
         let mut s = self.seed;
         let words = [

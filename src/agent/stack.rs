@@ -128,7 +128,7 @@ impl Watch {
     }
 
     /// The cells where aircraft reported a weather abort, first seen first, each once.
-    pub fn weather_abort_cells(&self) -> Vec<Cell> {
+    fn weather_abort_cells(&self) -> Vec<Cell> {
         let mut out: Vec<Cell> = Vec::new();
         for c in &self.weather_aborts {
             if !out.contains(c) {
@@ -145,7 +145,7 @@ impl Watch {
     /// earliest on the route).
     /// Holds from actuation slips are rare and scattered; a weather zone holds and displaces
     /// every aircraft that moves into or out of it.
-    pub fn route_obstruction(&self, home: Cell, route: &[Cell], min_count: u32) -> Option<Cell> {
+    fn route_obstruction(&self, home: Cell, route: &[Cell], min_count: u32) -> Option<Cell> {
         let mut cells = vec![home];
         cells.extend_from_slice(route);
         let index = |c: Cell| cells.iter().position(|x| *x == c);
@@ -249,7 +249,7 @@ impl Agent {
     }
 
     /// The battle's model: the current model with the survey's positions.
-    pub fn model_for(&self, survey: &Survey) -> Model {
+    fn model_for(&self, survey: &Survey) -> Model {
         let mut m = self.model.clone();
         for e in &mut m.enemies {
             if let Some(s) = survey.entities.iter().find(|s| s.id == e.id) {
@@ -373,7 +373,7 @@ impl Agent {
     /// was grounded for only in the values repair changes ([`REPAIRABLE_FLUENTS`]): the
     /// grounding keeps those as fluents and only their initial values are rewritten.
     /// Identical results to a fresh grounding (tested), several times cheaper.
-    pub fn expected_cached(
+    fn expected_cached(
         &self,
         cache: &mut Option<(Model, Grounded)>,
         m: &Model,
@@ -611,7 +611,7 @@ impl Agent {
 
 /// The functions repair changes (MMO variables and zone fluents): kept as fluents in a
 /// repair's grounding so that candidates re-use it ([`Agent::expected_cached`]).
-pub const REPAIRABLE_FLUENTS: [&str; 7] = [
+const REPAIRABLE_FLUENTS: [&str; 7] = [
     "red_weapon_range",
     "enemy_hp",
     "zx",

@@ -24,7 +24,7 @@ use crate::world::Scenario;
 
 /// Version of the run-config canonical form; bump when its meaning changes. 2: the battle
 /// key takes the novelty column (SIMULATION.md §1 decision 3), so every outcome moved.
-pub const RUN_CONFIG_SCHEMA: u32 = 2;
+const RUN_CONFIG_SCHEMA: u32 = 2;
 
 /// A run's stable id: the first 16 hex digits of SHA-256 of its canonical config.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]

@@ -24,7 +24,7 @@ use crate::results::parquet::{self, ParquetError};
 use crate::results::record::{BattleRow, Status, TimingRow};
 
 /// Version of the results directory layout and run.json.
-pub const RESULTS_SCHEMA_VERSION: u32 = 1;
+const RESULTS_SCHEMA_VERSION: u32 = 1;
 
 /// What one campaign produced.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -238,7 +238,7 @@ impl RunError {
 
 /// The per-run record file (`OUT/runs/<id>.json`), written when a run finishes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunRecord {
+struct RunRecord {
     /// Run id.
     pub run_id: String,
     /// Matrix index.
@@ -250,7 +250,7 @@ pub struct RunRecord {
 }
 
 /// The canonical resolved configuration of an experiment, as stored in run.json.
-pub fn resolved_config(exp: &Experiment) -> serde_json::Value {
+fn resolved_config(exp: &Experiment) -> serde_json::Value {
     let mut file = exp.file.clone();
     // Names of the novelty files are spelling; their resolved content is below.
     file.novelties.clear();
@@ -294,7 +294,7 @@ fn hash_json(v: &serde_json::Value) -> String {
 }
 
 /// Key paths where two JSON values differ (at most `limit`).
-pub fn json_diff(
+fn json_diff(
     a: &serde_json::Value,
     b: &serde_json::Value,
     path: &str,
@@ -353,7 +353,7 @@ fn record_path(out: &Path, id: &str) -> PathBuf {
 }
 
 /// Reads the record of run `id`, if present and intact.
-pub fn read_record(out: &Path, id: &str) -> Result<Option<RunRecord>, RunError> {
+fn read_record(out: &Path, id: &str) -> Result<Option<RunRecord>, RunError> {
     let p = record_path(out, id);
     let bytes = match std::fs::read(&p) {
         Ok(b) => b,
@@ -390,7 +390,7 @@ pub fn manifest(exp: &Experiment, runs: &[Run]) -> Manifest {
 
 /// Checks that `out` may receive `m`'s results: creates it, refuses another experiment or a
 /// changed configuration, and refuses existing results unless resuming.
-pub fn prepare_out(out: &Path, m: &Manifest, resume: bool) -> Result<(), RunError> {
+fn prepare_out(out: &Path, m: &Manifest, resume: bool) -> Result<(), RunError> {
     let shown = out.display().to_string();
     std::fs::create_dir_all(runs_dir(out)).map_err(|source| RunError::OutDir {
         path: shown.clone(),
@@ -438,7 +438,7 @@ fn failed_output(exp: &Experiment, run: &Run, f: CampaignFailure) -> (CampaignOu
 }
 
 /// A battles.parquet row for a battle that failed.
-pub fn failed_row(exp: &Experiment, run: &Run, battle: u32, error: &str) -> BattleRow {
+fn failed_row(exp: &Experiment, run: &Run, battle: u32, error: &str) -> BattleRow {
     BattleRow {
         status: Status::Failed,
         error: Some(error.to_string()),
@@ -575,7 +575,7 @@ pub fn run_experiment(
 }
 
 /// Writes battles.parquet and timings.parquet from the records of `ids`, in that order.
-pub fn assemble(out: &Path, ids: &[String]) -> Result<(), RunError> {
+fn assemble(out: &Path, ids: &[String]) -> Result<(), RunError> {
     let mut battles = Vec::new();
     let mut timings = Vec::new();
     for id in ids {

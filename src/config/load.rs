@@ -24,7 +24,7 @@ use crate::diagnostic::did_you_mean;
 /// Configuration files larger than this are refused before they are read.
 pub const MAX_FILE_BYTES: u64 = 4 * 1024 * 1024;
 /// `extends:` chains longer than this are refused (cycles are caught before that).
-pub const MAX_EXTENDS_DEPTH: usize = 16;
+const MAX_EXTENDS_DEPTH: usize = 16;
 /// At most this many structural errors are collected from one document.
 const MAX_ERRORS_PER_DOCUMENT: usize = 50;
 
@@ -93,7 +93,7 @@ pub struct Loaded {
 
 impl Loaded {
     /// The primary file of the document (the one the user named).
-    pub fn primary(&self) -> Option<&Arc<Source>> {
+    fn primary(&self) -> Option<&Arc<Source>> {
         self.origins.iter().find_map(|o| match o {
             Origin::File { source, .. } => Some(source),
             Origin::Overrides(_) => None,
@@ -824,7 +824,7 @@ fn expected_of(raw: &str) -> Option<String> {
 /// Finds the line and column of the node at `path` in a YAML text (of its key when
 /// `on_key`), by asking the parser itself: a probe walks to the node and stops there with
 /// a marker error, whose location the parser fills in.
-pub fn locate_in_text(text: &str, path: &[Seg], on_key: bool) -> Option<(usize, usize)> {
+fn locate_in_text(text: &str, path: &[Seg], on_key: bool) -> Option<(usize, usize)> {
     let de = yaml_serde::Deserializer::from_str(text);
     match (Probe { path, on_key }).deserialize(de) {
         Ok(()) => None,

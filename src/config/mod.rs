@@ -413,7 +413,7 @@ pub fn load_mmo_file(
 }
 
 /// Loads and checks an observation mapping.
-pub fn load_observation(
+fn load_observation(
     path: &Path,
     site: Option<(&Loaded, &KeyPath)>,
 ) -> Result<ObservationMapping, Vec<ConfigError>> {
@@ -592,7 +592,7 @@ impl FileKind {
 /// Decides what kind of file `path` is: by its name and folder first (domain.yaml,
 /// scenario.yaml, mmo.yaml, observation.yaml, fidelity/, novelties/, experiments/, routes/), then
 /// by a distinctive top-level key. A directory is a domain folder.
-pub fn detect_kind(path: &Path) -> FileKind {
+fn detect_kind(path: &Path) -> FileKind {
     if path.is_dir() {
         return FileKind::Domain;
     }

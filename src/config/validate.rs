@@ -640,7 +640,7 @@ fn check_route(route: &str, s: &Scenario) -> Result<(), String> {
 
 /// Whether an 8-neighbour route exists from HOME to a cell within an aircraft's weapon
 /// range of an objective, avoiding every engager's nominal range.
-pub fn corridor_exists(s: &Scenario) -> bool {
+fn corridor_exists(s: &Scenario) -> bool {
     let reach = s
         .aircraft
         .iter()

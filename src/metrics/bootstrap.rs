@@ -40,7 +40,7 @@ impl Resamples {
     }
 
     /// `b` resamples (tests and benchmarks; reports use [`Resamples::new`]).
-    pub fn with_count(seed: u64, label: &str, n: usize, b: usize) -> Self {
+    fn with_count(seed: u64, label: &str, n: usize, b: usize) -> Self {
         let mut rng = bootstrap_rng(seed, label);
         let top = u32::try_from(n.saturating_sub(1)).unwrap_or(u32::MAX);
         let draws = if n == 0 {
@@ -115,7 +115,7 @@ fn pooled_percent(parts: &[Rate], draw: &[u32]) -> Option<f64> {
 
 /// The 95 % percentile interval of `values`: the ⌈0.025·B′⌉-th and ⌈0.975·B′⌉-th smallest
 /// (1-based); `None` for no values.
-pub fn percentile_interval(mut values: Vec<f64>) -> Option<(f64, f64)> {
+fn percentile_interval(mut values: Vec<f64>) -> Option<(f64, f64)> {
     if values.is_empty() {
         return None;
     }

@@ -469,7 +469,7 @@ pub struct SailOn {
 }
 
 /// The asymptotic window m: 10 % of the campaign (WSU's rule), at least 1.
-pub fn asymptotic_window(battles: usize) -> usize {
+fn asymptotic_window(battles: usize) -> usize {
     (battles / 10).max(1)
 }
 

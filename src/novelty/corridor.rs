@@ -44,7 +44,7 @@ pub fn in_nominal_sam_range(scenario: &Scenario, c: Cell) -> bool {
 }
 
 /// Perpendicular distance from `c` to the line through `a` and `b`, in cells.
-pub fn line_distance(a: Cell, b: Cell, c: Cell) -> f64 {
+fn line_distance(a: Cell, b: Cell, c: Cell) -> f64 {
     let (dx, dy) = ((b.x - a.x) as f64, (b.y - a.y) as f64);
     let len = libm::sqrt(dx * dx + dy * dy);
     if len == 0.0 {

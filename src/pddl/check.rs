@@ -50,12 +50,12 @@ impl TypeTable {
     }
 
     /// Whether `name` is a declared type (or `object`).
-    pub fn is_type(&self, name: &str) -> bool {
+    fn is_type(&self, name: &str) -> bool {
         name == "object" || self.parents.contains_key(name)
     }
 
     /// Whether `sub` equals `sup` or descends from it. Cycles terminate (visited set).
-    pub fn is_subtype(&self, sub: &str, sup: &str) -> bool {
+    fn is_subtype(&self, sub: &str, sup: &str) -> bool {
         if sup == "object" || sub == sup {
             return true;
         }

@@ -35,12 +35,12 @@ use super::plan::{Plan, PlanStep};
 use std::collections::BTreeSet;
 
 /// Name of the compiled start action of durative action `a`.
-pub fn start_name(a: &str) -> String {
+fn start_name(a: &str) -> String {
     format!("{a}@start")
 }
 
 /// Name of the compiled end action of durative action `a`.
-pub fn end_name(a: &str) -> String {
+fn end_name(a: &str) -> String {
     format!("{a}@end")
 }
 
@@ -56,19 +56,19 @@ pub fn overran_name(a: &str) -> String {
 
 /// The 0-ary atom true from an instantaneous action or a start until time next passes: an
 /// end may not follow them at the same time point (ends come first, see [`expand_plan`]).
-pub const ACTED_NOW: &str = "happening@now";
+const ACTED_NOW: &str = "happening@now";
 
 /// The 0-ary atom true from an end until time next passes, when the model is compiled for
 /// planning ([`compile`]): then at most one durative action ends per time point, so that
 /// no plan depends on the order of simultaneous ends (Kairos and VAL treat simultaneous
 /// happenings differently from a discretised sequence; docs/pddl.md).
-pub const ENDED_NOW: &str = "ending@now";
+const ENDED_NOW: &str = "ending@now";
 
 /// The 0-ary atom true from a timed initial literal until time next passes, when the model
 /// is compiled for planning: no action may happen at a literal's time point, as a plan that
 /// needs one there depends on how simultaneous happenings are ordered (VAL requires them
 /// non-interfering; Kairos applies the literal's consequences after the action).
-pub const TIMED_NOW: &str = "til@now";
+const TIMED_NOW: &str = "til@now";
 
 /// Whether the model uses anything this module compiles away.
 pub fn needs_compilation(domain: &Domain, problem: &Problem) -> bool {

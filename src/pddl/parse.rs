@@ -72,7 +72,7 @@ pub fn parse_file(bytes: &[u8], file: &str) -> R<PddlFile> {
 }
 
 /// Parse one `(define ...)` s-expression.
-pub fn parse_define(e: &SExpr) -> R<PddlFile> {
+fn parse_define(e: &SExpr) -> R<PddlFile> {
     let items = match e.list() {
         Some(items) if e.head() == Some("define") => items,
         _ => return err(&e.span, "expected `(define ...)`"),
@@ -658,7 +658,7 @@ fn quantified<'a>(items: &'a [SExpr], span: &Span) -> R<(Vec<Typed>, &'a SExpr)>
 }
 
 /// Parse a formula; `depth` is the current nesting level.
-pub fn parse_formula(e: &SExpr, depth: usize) -> R<Formula> {
+fn parse_formula(e: &SExpr, depth: usize) -> R<Formula> {
     if depth > MAX_DEPTH {
         return too_deep(&e.span);
     }
@@ -740,7 +740,7 @@ fn assign_op(s: &str) -> Option<AssignOp> {
 }
 
 /// Parse an effect; `depth` is the current nesting level.
-pub fn parse_effect(e: &SExpr, depth: usize) -> R<Effect> {
+fn parse_effect(e: &SExpr, depth: usize) -> R<Effect> {
     if depth > MAX_DEPTH {
         return too_deep(&e.span);
     }
@@ -815,7 +815,7 @@ fn arith_op(s: &str) -> Option<ArithOp> {
 }
 
 /// Parse a numeric expression; `depth` is the current nesting level.
-pub fn parse_expr(e: &SExpr, depth: usize) -> R<Expr> {
+fn parse_expr(e: &SExpr, depth: usize) -> R<Expr> {
     if depth > MAX_DEPTH {
         return too_deep(&e.span);
     }

@@ -63,7 +63,7 @@ pub fn print_domain(d: &Domain) -> String {
 }
 
 /// Print a durative action (every part as an `(and ...)`, so it re-parses to the same lists).
-pub fn durative_action(da: &DurativeAction) -> String {
+fn durative_action(da: &DurativeAction) -> String {
     let mut o = String::new();
     let _ = writeln!(o, "  (:durative-action {}", da.name.text);
     let _ = writeln!(o, "    :parameters ({})", typed_list(&da.params));
@@ -151,7 +151,7 @@ fn type_ref(t: &TypeRef) -> String {
 
 /// Print a typed list `a - t b - u c`. Parsed lists only have untyped (`object`) entries
 /// at the end, so printing entries in order re-parses to the same list.
-pub fn typed_list(items: &[Typed]) -> String {
+fn typed_list(items: &[Typed]) -> String {
     let parts: Vec<String> = items
         .iter()
         .map(|t| match &t.ty {

@@ -16,7 +16,7 @@ pub const MAX_INPUT_BYTES: usize = 16 * 1024 * 1024;
 /// Deepest bracket nesting the reader accepts. Far beyond any real file (the parser
 /// itself stops at `parse::MAX_DEPTH`); it only bounds the memory of the explicit stack
 /// for adversarial input such as 16 MiB of `(`.
-pub const MAX_READER_DEPTH: usize = 1_000_000;
+const MAX_READER_DEPTH: usize = 1_000_000;
 
 /// One node of the tree.
 #[derive(Debug)]

@@ -115,7 +115,7 @@ pub fn validate_plan(
 }
 
 /// [`validate_plan`] with explicit options.
-pub fn validate_plan_with(
+fn validate_plan_with(
     domain: &Domain,
     problem: &Problem,
     plan: &Plan,
@@ -485,7 +485,7 @@ fn cmp_symbol(op: CmpOp) -> &'static str {
 }
 
 /// Print a ground expression with fluent names (depth-limited for readability).
-pub fn expr_text(g: &Grounded, e: ExprId) -> String {
+fn expr_text(g: &Grounded, e: ExprId) -> String {
     fn go(g: &Grounded, e: ExprId, depth: usize) -> String {
         if depth > 8 {
             return "…".to_string();

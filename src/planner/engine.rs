@@ -1107,7 +1107,7 @@ impl<'g> Engine<'g> {
 
     /// Whether action `i`'s precondition holds in `s`.
     #[inline]
-    pub fn action_holds(&mut self, i: usize, s: &State) -> bool {
+    fn action_holds(&mut self, i: usize, s: &State) -> bool {
         let mut actions = std::mem::take(&mut self.actions);
         let ok = actions.get_mut(i).is_some_and(|op| self.op_holds(op, s));
         self.actions = actions;

@@ -150,7 +150,7 @@ fn div(a: Iv, b: Iv) -> Iv {
 }
 
 /// Relaxed-reachability heuristic (h_add or h_max; see the module docs).
-pub struct Relaxation {
+struct Relaxation {
     additive: bool,
     /// While false, comparisons count as satisfiable (the cheap atoms-only pre-pass).
     numeric: bool,

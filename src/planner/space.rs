@@ -705,7 +705,7 @@ impl Store {
     }
 
     /// The key sum of `s` (the time is added by [`Store::finish`]).
-    pub fn key_sum(&self, s: &State) -> u64 {
+    fn key_sum(&self, s: &State) -> u64 {
         let mut sum = 0u64;
         for (j, &w) in s.atoms.iter().enumerate() {
             sum = sum.wrapping_add(Self::term(j, w));

@@ -83,7 +83,7 @@ pub fn judge(ours: Option<&Estimate>, paper: f64, percent: bool) -> Agreement {
 }
 
 /// Our estimate of a Table 2 or 3 cell.
-pub fn table_estimate(
+fn table_estimate(
     columns: &Columns,
     fid: &str,
     col: usize,

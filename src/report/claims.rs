@@ -270,7 +270,7 @@ fn battles_to_repair_claim(c: &Column, limit: u32, (id, statement): (String, Str
 
 /// The measures "beats the baseline" is judged on for a class (METRICS.md §2c), each with
 /// whether higher is better.
-pub fn class_measures(class: &str) -> &'static [(Measure, bool)] {
+fn class_measures(class: &str) -> &'static [(Measure, bool)] {
     match class {
         "object" => &[
             (Measure::NoFireEntityDestroyedPost, false),

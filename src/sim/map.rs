@@ -58,7 +58,7 @@ impl Frame {
 }
 
 /// Escapes text for XML content and attribute values.
-pub fn escape(s: &str) -> String {
+fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for ch in s.chars() {
         match ch {

@@ -92,7 +92,7 @@ pub fn snr_with_gain(snr0: f64, rcs: f64, rcs0: f64, r0: f64, range: f64, gain: 
 }
 
 /// Swerling I: `P_d = P_fa^{1/(1+SNR)}`.
-pub fn detection_probability(pfa: f64, snr: f64) -> f64 {
+fn detection_probability(pfa: f64, snr: f64) -> f64 {
     libm::pow(pfa, 1.0 / (1.0 + snr))
 }
 

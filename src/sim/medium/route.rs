@@ -121,7 +121,7 @@ struct Flight {
 
 /// Executes a [`ScriptedPlan`] tick by tick from observations.
 #[derive(Debug, Clone)]
-pub struct ScriptedExecutor {
+struct ScriptedExecutor {
     shots: Vec<Shot>,
     shot: usize,
     failures: u32,
