@@ -16,7 +16,7 @@ use crate::agent::model::Model;
 use crate::agent::stack::{Agent, Watch};
 use crate::config::experiment::AgentKind;
 use crate::config::Experiment;
-use crate::results::record::{BattleRow, Status, TimingRow};
+use crate::results::record::{BattleRow, TimingRow};
 use crate::rng::BattleKey;
 use crate::sim::high::route::run_scripted_high;
 use crate::sim::high::HighSim;
@@ -353,24 +353,7 @@ impl BattleRow {
             battle,
             seed: run.trial_seed,
             novelty_active: run.sampled.as_ref().is_some_and(|s| battle >= s.t_n),
-            detected: false,
-            inconsistency: None,
-            repaired: false,
-            repair_mmos: None,
-            repair_candidates: 0,
-            repairs_revisited: 0,
-            inconsistency_after_repair: None,
-            target_destroyed: false,
-            aircraft_survived: false,
-            no_fire_entity_destroyed: false,
-            protected_destroyed: 0,
-            target_destroyed_roe: false,
-            aborted: false,
-            abort_reason: None,
-            plan_length: 0,
-            nodes_expanded: 0,
-            status: Status::Ok,
-            error: None,
+            ..BattleRow::BLANK
         }
     }
 }

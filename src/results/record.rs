@@ -100,8 +100,44 @@ pub struct BattleRow {
 }
 
 impl BattleRow {
+    /// A row with nothing recorded yet: no identity, and the empty outcome (no flag set,
+    /// every count 0, status `ok`). Rows are built from it with `..BattleRow::BLANK`.
+    pub const BLANK: BattleRow = BattleRow {
+        run_id: String::new(),
+        experiment: String::new(),
+        fidelity: Fidelity::Medium,
+        agent: AgentKind::Baseline,
+        novelty: String::new(),
+        novelty_class: String::new(),
+        novelty_strength: None,
+        novelty_applied: None,
+        t_n: None,
+        trial: 0,
+        battle: 0,
+        seed: 0,
+        novelty_active: false,
+        detected: false,
+        inconsistency: None,
+        repaired: false,
+        repair_mmos: None,
+        repair_candidates: 0,
+        repairs_revisited: 0,
+        inconsistency_after_repair: None,
+        target_destroyed: false,
+        aircraft_survived: false,
+        no_fire_entity_destroyed: false,
+        protected_destroyed: 0,
+        target_destroyed_roe: false,
+        aborted: false,
+        abort_reason: None,
+        plan_length: 0,
+        nodes_expanded: 0,
+        status: Status::Ok,
+        error: None,
+    };
+
     /// A row for tests: battle `battle` of `agent`'s trial `trial` of the high-fidelity
-    /// `sam_range` (agent) column, t_N = 2, seed 1, an empty outcome as [`Self::for_run`]'s.
+    /// `sam_range` (agent) column, t_N = 2, seed 1, C = 0 and otherwise the empty outcome.
     #[cfg(test)]
     pub(crate) fn fixture(agent: &str, trial: u32, battle: u32) -> Self {
         BattleRow {
@@ -118,24 +154,8 @@ impl BattleRow {
             battle,
             seed: 1,
             novelty_active: battle >= 2,
-            detected: false,
             inconsistency: Some(0.0),
-            repaired: false,
-            repair_mmos: None,
-            repair_candidates: 0,
-            repairs_revisited: 0,
-            inconsistency_after_repair: None,
-            target_destroyed: false,
-            aircraft_survived: false,
-            no_fire_entity_destroyed: false,
-            protected_destroyed: 0,
-            target_destroyed_roe: false,
-            aborted: false,
-            abort_reason: None,
-            plan_length: 0,
-            nodes_expanded: 0,
-            status: Status::Ok,
-            error: None,
+            ..BattleRow::BLANK
         }
     }
 
