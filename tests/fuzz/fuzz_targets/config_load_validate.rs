@@ -9,9 +9,15 @@
 #[path = "../../../src/config/mod.rs"]
 #[allow(dead_code, unused_imports)]
 mod config;
+#[path = "../../../src/diagnostic.rs"]
+#[allow(dead_code, unused_imports)]
+mod diagnostic;
 #[path = "../../../src/rng.rs"]
 #[allow(dead_code, unused_imports)]
 mod rng;
+#[path = "../../../src/world/mod.rs"]
+#[allow(dead_code, unused_imports)]
+mod world;
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;

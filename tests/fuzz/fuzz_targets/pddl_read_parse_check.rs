@@ -5,13 +5,16 @@
 //! is a bug.
 #![no_main]
 
+#[path = "../../../src/diagnostic.rs"]
+#[allow(dead_code, unused_imports)]
+mod diagnostic;
 #[path = "../../../src/pddl/mod.rs"]
 #[allow(dead_code, unused_imports)]
 mod pddl;
 
 use libfuzzer_sys::fuzz_target;
 use pddl::check::{check_domain, check_problem, CheckOptions};
-use pddl::ground::{ground, GroundOptions};
+use pddl::grounder::{ground, GroundOptions};
 use pddl::{parse_file, PddlFile};
 
 fuzz_target!(|data: &[u8]| {
