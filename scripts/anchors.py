@@ -6,10 +6,9 @@ Installs the anchors from PyPI into a cache outside the clone (`$HYDRA_ANCHORS`,
 `java` on the PATH), then runs, on the same problems with the same wall-clock and memory
 limits, one after the other:
 
-- ours: `hydra-exp plan` as a fixed portfolio, the same on every problem: GBFS with h_add
-  for at most `--first` seconds, then weighted A* (w = 2) with h_add (the CLI default)
-  for at most `--first` seconds, then GBFS with h_max for the rest of the limit (the
-  whole-process time counts every stage);
+- ours: `hydra-exp plan` once, with its default: the in-process portfolio (GBFS/h_add,
+  weighted A*/h_add, GBFS/h_max, each within an expansion budget; docs/planner.md,
+  "Portfolio"), the same on every problem, `--timeout` the limit;
 - ENHSP `-planner sat-aibr` and ENHSP `-h blind`, at the problem's Δt (`-d`);
 - Kairos `solve --no-anytime --threads 1` (adaptive time steps: it has no Δt).
 
@@ -105,28 +104,20 @@ def plan_lines(text):
     return [l for l in text.splitlines() if PLAN_LINE.match(l) and "waiting" not in l]
 
 
-def ours(bin_, d, p, delta, limit, first, memory):
-    total, search, out = 0.0, None, ""
-    stages = [("gbfs", "hadd", first), ("wastar", "hadd", first), ("gbfs", "hmax", None)]
-    for search_kind, h, budget in stages:
-        left = limit - total
-        if left <= 0.05:
-            break
-        t = left if budget is None else min(budget, left)
-        wall, rc, text, stdout = run(
-            [bin_, "plan", str(d), str(p), "--delta", delta, "--search", search_kind,
-             "--heuristic", h, "--timeout", f"{t:.3f}", "--memory-mb", str(memory)],
-            t + 5,
-        )
-        total += wall
-        m = re.search(r"; search time ([0-9.]+) s", text)
-        if m:
-            search = (search or 0.0) + float(m.group(1))
-        if rc == 0:
-            return dict(solved=True, wall=total, search=search, plan=stdout,
-                        length=len(plan_lines(stdout)), how=f"{search_kind}/{h}")
-        out = text
-    return dict(solved=False, wall=total, search=search, plan="", length=None, how=out[-80:])
+def ours(bin_, d, p, delta, limit, memory):
+    """One run of `hydra-exp plan` with its default (the in-process portfolio)."""
+    wall, rc, text, stdout = run(
+        [bin_, "plan", str(d), str(p), "--delta", delta, "--timeout", f"{limit:.3f}",
+         "--memory-mb", str(memory)],
+        limit + 5,
+    )
+    m = re.search(r"; search time ([0-9.]+) s", text)
+    search = float(m.group(1)) if m else None
+    how = re.search(r"; search (\S+)", text)
+    if rc == 0:
+        return dict(solved=True, wall=wall, search=search, plan=stdout,
+                    length=len(plan_lines(stdout)), how=how.group(1) if how else "")
+    return dict(solved=False, wall=wall, search=search, plan="", length=None, how=text[-80:])
 
 
 def enhsp(jar, d, p, delta, limit, memory, flags):
@@ -176,7 +167,6 @@ def cell(r):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--limit", type=float, default=60.0, help="seconds per planner run")
-    ap.add_argument("--first", type=float, default=1.0, help="seconds for each of our first two stages")
     ap.add_argument("--memory", type=int, default=2048, help="MiB per planner run")
     ap.add_argument("--folder", action="append", choices=["pddlplus", "pddlplus-dino"])
     ap.add_argument("--bin", default=os.environ.get("HYDRA_BIN", str(ROOT / "target/release/hydra-exp")))
@@ -202,7 +192,7 @@ def main():
         results, disagreements = [], []
         for label, d, p, delta in rows:
             r = {
-                "ours": ours(a.bin, d, p, delta, a.limit, a.first, a.memory),
+                "ours": ours(a.bin, d, p, delta, a.limit, a.memory),
                 "enhsp-aibr": enhsp(jar, d, p, delta, a.limit, a.memory, ["-planner", "sat-aibr"]),
                 "enhsp-blind": enhsp(jar, d, p, delta, a.limit, a.memory, ["-h", "blind"]),
                 "kairos": kairos_solve(kairos, d, p, a.limit, a.memory),

@@ -141,12 +141,15 @@ enum Command {
         /// Time step Δt.
         #[arg(long, default_value_t = 1.0)]
         delta: f64,
-        /// Search algorithm: bfs, dfs, gbfs, astar, wastar (w = 2) or wastar:W.
-        #[arg(long, default_value = "wastar")]
-        search: String,
-        /// Heuristic: blind, goal_count, hadd, hmax, or domain (the military domain's own, as the agent plans).
-        #[arg(long, default_value = "hadd")]
-        heuristic: String,
+        /// Search algorithm: bfs, dfs, gbfs, astar, wastar (w = 2) or wastar:W. Without
+        /// it (and without --heuristic) the default portfolio runs: GBFS/hadd, then
+        /// wastar/hadd, then GBFS/hmax, each within an expansion budget (docs/planner.md).
+        #[arg(long)]
+        search: Option<String>,
+        /// Heuristic: blind, goal_count, hadd, hmax, or domain (the military domain's own, as
+        /// the agent plans); default hadd (with --heuristic alone the search is wastar).
+        #[arg(long)]
+        heuristic: Option<String>,
         /// Wall-clock limit in seconds.
         #[arg(long, default_value_t = 60.0)]
         timeout: f64,
@@ -316,8 +319,8 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 problem: &problem,
                 validate: validate.as_ref(),
                 delta,
-                search: &search,
-                heuristic: &heuristic,
+                search: search.as_deref(),
+                heuristic: heuristic.as_deref(),
                 timeout,
                 json,
                 node_limit,

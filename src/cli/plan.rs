@@ -24,8 +24,9 @@ pub(super) struct PlanArgs<'a> {
     pub problem: &'a Path,
     pub validate: Option<&'a PathBuf>,
     pub delta: f64,
-    pub search: &'a str,
-    pub heuristic: &'a str,
+    /// `None` with `heuristic` also `None`: the default portfolio.
+    pub search: Option<&'a str>,
+    pub heuristic: Option<&'a str>,
     pub timeout: f64,
     pub json: bool,
     pub node_limit: Option<u64>,
@@ -110,26 +111,29 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
     if let Some(plan_path) = a.validate {
         return validate(a, plan_path, &domain, &problem, out, err);
     }
-    let Some(search) = SearchKind::parse(a.search) else {
+    // No --search and no --heuristic: the portfolio. --heuristic alone keeps the single
+    // search that was the default before the portfolio (weighted A*).
+    let portfolio = a.search.is_none() && a.heuristic.is_none();
+    let search_name = a.search.unwrap_or("wastar");
+    let Some(search) = SearchKind::parse(search_name) else {
         let _ = writeln!(
             err,
-            "unknown --search `{}` (expected bfs, dfs, gbfs, astar, wastar or wastar:W)",
-            a.search
+            "unknown --search `{search_name}` (expected bfs, dfs, gbfs, astar, wastar or wastar:W)"
         );
         return super::EXIT_BAD_INPUT;
     };
+    let heuristic_name = a.heuristic.unwrap_or("hadd");
     // `domain`: the military domain's own heuristic, bound from the problem alone (as the
     // agent plans); the others are the planner's.
-    let domain_heuristic = a.heuristic.trim().eq_ignore_ascii_case("domain");
+    let domain_heuristic = heuristic_name.trim().eq_ignore_ascii_case("domain");
     let Some(heuristic) = (if domain_heuristic {
         Some(HeuristicKind::Hadd)
     } else {
-        HeuristicKind::parse(a.heuristic)
+        HeuristicKind::parse(heuristic_name)
     }) else {
         let _ = writeln!(
             err,
-            "unknown --heuristic `{}` (expected blind, goal_count, hadd, hmax, domain)",
-            a.heuristic
+            "unknown --heuristic `{heuristic_name}` (expected blind, goal_count, hadd, hmax, domain)"
         );
         return super::EXIT_BAD_INPUT;
     };
@@ -159,7 +163,22 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
         prune_commuting: !a.keep_commuting,
         ..PlanOptions::default()
     };
-    let planned = if domain_heuristic {
+    let mut configuration = format!("{}/{}", search_label(search), heuristic_name.trim());
+    let planned = if portfolio {
+        let stages = &crate::planner::portfolio::DEFAULT;
+        planner.plan_portfolio(&opts, stages).map(|r| {
+            configuration = stages.get(r.stage).map_or_else(String::new, |st| {
+                format!(
+                    "{}/{} (portfolio stage {} of {})",
+                    search_label(st.search),
+                    heuristic_label(st.heuristic),
+                    r.stage + 1,
+                    stages.len()
+                )
+            });
+            r.result
+        })
+    } else if domain_heuristic {
         use crate::agent::heuristic::{plan_with_domain_heuristic, NOT_BOUND};
         match plan_with_domain_heuristic(&planner, &opts) {
             Some(r) => r,
@@ -185,9 +204,9 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
         }
     }
     if a.json {
-        let _ = writeln!(out, "{}", json(&result, &opts));
+        let _ = writeln!(out, "{}", json(&result, &opts, &configuration));
     } else {
-        print_text(&result, out, err);
+        print_text(&result, &configuration, out, err);
     }
     match result.outcome {
         Outcome::Solved(_) => super::EXIT_OK,
@@ -195,9 +214,28 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
     }
 }
 
-fn stats_lines(s: &Stats) -> String {
+fn search_label(s: SearchKind) -> String {
+    match s {
+        SearchKind::Bfs => "bfs".into(),
+        SearchKind::Dfs => "dfs".into(),
+        SearchKind::Gbfs => "gbfs".into(),
+        SearchKind::Astar => "astar".into(),
+        SearchKind::WeightedAstar(w) => format!("wastar:{w}"),
+    }
+}
+
+fn heuristic_label(h: HeuristicKind) -> &'static str {
+    match h {
+        HeuristicKind::Blind => "blind",
+        HeuristicKind::GoalCount => "goal_count",
+        HeuristicKind::Hadd => "hadd",
+        HeuristicKind::Hmax => "hmax",
+    }
+}
+
+fn stats_lines(s: &Stats, configuration: &str) -> String {
     format!(
-        "; expanded {}\n; generated {}\n; evaluated {}\n; search time {:.6} s\n; expansions/s {:.0}\n",
+        "; search {configuration}\n; expanded {}\n; generated {}\n; evaluated {}\n; search time {:.6} s\n; expansions/s {:.0}\n",
         s.expanded,
         s.generated,
         s.evaluated,
@@ -206,7 +244,7 @@ fn stats_lines(s: &Stats) -> String {
     )
 }
 
-fn print_text(r: &SearchResult, out: &mut dyn Write, err: &mut dyn Write) {
+fn print_text(r: &SearchResult, configuration: &str, out: &mut dyn Write, err: &mut dyn Write) {
     match &r.outcome {
         Outcome::Solved(p) => {
             let _ = write!(out, "{}", p.text());
@@ -216,7 +254,7 @@ fn print_text(r: &SearchResult, out: &mut dyn Write, err: &mut dyn Write) {
                 p.length(),
                 p.actions(),
                 p.makespan,
-                stats_lines(&r.stats)
+                stats_lines(&r.stats, configuration)
             );
         }
         Outcome::Unsolvable => {
@@ -224,19 +262,20 @@ fn print_text(r: &SearchResult, out: &mut dyn Write, err: &mut dyn Write) {
                 err,
                 "no plan: the goal is unreachable (search space exhausted)"
             );
-            let _ = write!(err, "{}", stats_lines(&r.stats));
+            let _ = write!(err, "{}", stats_lines(&r.stats, configuration));
         }
         Outcome::LimitReached(l) => {
             let _ = writeln!(err, "no plan within limits ({l} reached)");
-            let _ = write!(err, "{}", stats_lines(&r.stats));
+            let _ = write!(err, "{}", stats_lines(&r.stats, configuration));
         }
     }
 }
 
-fn json(r: &SearchResult, opts: &PlanOptions) -> serde_json::Value {
+fn json(r: &SearchResult, opts: &PlanOptions, configuration: &str) -> serde_json::Value {
     let s = &r.stats;
     let mut v = serde_json::json!({
         "delta": opts.delta,
+        "search": configuration,
         "stats": {
             "expanded": s.expanded,
             "generated": s.generated,
@@ -244,6 +283,7 @@ fn json(r: &SearchResult, opts: &PlanOptions) -> serde_json::Value {
             "duplicates": s.duplicates,
             "pruned": s.pruned,
             "stored": s.stored,
+            "heuristic_work": s.heuristic_work,
             "memory_bytes": s.memory_bytes,
             "search_time_s": s.search_time.as_secs_f64(),
             "expansions_per_s": s.expansions_per_second(),

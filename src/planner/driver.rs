@@ -15,7 +15,19 @@ pub(super) fn run(
     opts: &PlanOptions,
     h: &mut dyn Heuristic,
 ) -> Result<SearchResult, PlanError> {
+    run_within(g, opts, h, None)
+}
+
+/// [`run`], a best-first search ending with [`super::Limit::Nodes`] once the heuristic
+/// did `work_limit` work ([`Heuristic::work`]).
+pub(super) fn run_within(
+    g: &Grounded,
+    opts: &PlanOptions,
+    h: &mut dyn Heuristic,
+    work_limit: Option<u64>,
+) -> Result<SearchResult, PlanError> {
     let mut s = search::start(g, opts);
+    s.work_limit = work_limit;
     let found = s.space.initial().map(|init| {
         let id = search::root(&mut s, &init);
         if opts.search.uses_heuristic() {

@@ -32,6 +32,13 @@ use crate::pddl::ground::{CondNode, Condition, ExprNode, Grounded, NodeId, State
 pub trait Heuristic {
     /// Estimate for state `s` of model `g`.
     fn estimate(&mut self, g: &Grounded, s: &State) -> Option<f64>;
+
+    /// Work done by all estimates so far, in units roughly proportional to time but counted,
+    /// never timed (the relaxation counts the operators it visits), so that a budget over
+    /// it is deterministic ([`super::portfolio`]). 0 for a heuristic that does not count.
+    fn work(&self) -> u64 {
+        0
+    }
 }
 
 /// Built-in heuristics.
@@ -171,6 +178,21 @@ pub struct Relaxation {
     /// Compiled actions, processes, events (in that order, as `enabled`).
     ops: Vec<COp>,
     regs: Vec<Iv>,
+    /// Per operator (as `ops`): the fluents its effect values depend on (what its effect
+    /// program loads, and the targets of its scaling effects), or `None` when a
+    /// conditional effect has a sub-condition outside the program (then it is never
+    /// extrapolated over). See [`Relaxation::skip`].
+    effect_reads: Vec<Option<Vec<u32>>>,
+    /// Scratch of [`Relaxation::skip`]: the last layer's bound changes, and the intervals
+    /// it extrapolates from.
+    step: Vec<Iv>,
+    base: Vec<Iv>,
+    /// [`Heuristic::work`]: operators visited (one per operator per layer, event round or
+    /// extrapolation test).
+    work: u64,
+    /// Whether steady layers are jumped over ([`Relaxation::skip`]); off only to check
+    /// that jumping changes no value ([`Relaxation::layer_by_layer`]).
+    extrapolate: bool,
 }
 
 impl Relaxation {
@@ -195,9 +217,54 @@ impl Relaxation {
             join: vec![None; n_fl],
             snapshot: vec![Iv::point(f64::NAN); n_fl],
             goal_layer: vec![None; n_goal],
+            effect_reads: Vec::new(),
+            step: vec![Iv::point(0.0); n_fl],
+            base: vec![Iv::point(0.0); n_fl],
+            work: 0,
+            extrapolate: true,
             ops: compile_all(g),
             regs: Vec::new(),
         }
+        .with_effect_reads()
+    }
+
+    /// The same relaxation building every layer one by one (no jump over steady layers):
+    /// slower, and the same values, which is what it is for (tests compare the two).
+    pub fn layer_by_layer(mut self) -> Relaxation {
+        self.extrapolate = false;
+        self
+    }
+
+    fn with_effect_reads(mut self) -> Relaxation {
+        self.effect_reads = self
+            .ops
+            .iter()
+            .map(|op| {
+                if op.conditional.iter().any(|(c, _)| !c.complex.is_empty()) {
+                    return None;
+                }
+                let mut reads: Vec<u32> = op
+                    .eff_prog
+                    .instrs
+                    .iter()
+                    .filter_map(|i| match *i {
+                        Instr::Fluent(f) => Some(f),
+                        _ => None,
+                    })
+                    .collect();
+                for e in std::iter::once(&op.effect).chain(op.conditional.iter().map(|(_, e)| e)) {
+                    for &(f, aop, _) in &e.numeric {
+                        if matches!(aop, AssignOp::ScaleUp | AssignOp::ScaleDown) {
+                            reads.push(f);
+                        }
+                    }
+                }
+                reads.sort_unstable();
+                reads.dedup();
+                Some(reads)
+            })
+            .collect();
+        self
     }
 
     fn eval(&self, g: &Grounded, e: u32, dt: f64) -> Iv {
@@ -509,6 +576,7 @@ impl Relaxation {
             self.snapshot.clone_from(&self.iv);
             let mut changed = false;
             let ops = std::mem::take(&mut self.ops);
+            self.work += (ops.len() - base.min(ops.len())) as u64;
             for (idx, e) in ops.iter().enumerate().skip(base) {
                 if !self.enabled[idx] {
                     if !self.enabled_c(g, e) {
@@ -654,7 +722,147 @@ impl Relaxation {
     }
 }
 
+impl Relaxation {
+    /// Layers that can be jumped over after a *steady* layer, already applied to the
+    /// intervals (0 when the layer was not steady). Why: a process that must run for a
+    /// long time (a clock reaching a duration of 1000 at Δt = 1) made every evaluation
+    /// build one layer per time step, 12 ms per state on DiNo's linear-generator.
+    ///
+    /// A layer is steady when it enabled no operator, changed no atom flag, the events
+    /// before it changed nothing, its bound changes `D` are finite, and every enabled
+    /// operator's effect values depend on no fluent that moved. Then the next layers, as
+    /// long as they enable nothing new, apply the same effects with the same values (the
+    /// increases add the same `D`, the assignments join the same values, which the
+    /// intervals already hold): layer `n + m` is `iv + m·D` exactly (up to rounding). Bounds
+    /// only widen, and relaxed satisfiability only grows as they do, so "something new
+    /// becomes satisfiable at `iv + m·D`" (an operator's precondition or an unreached goal
+    /// conjunct; the enabled operators' conditional effects read only constant values) is
+    /// monotone in `m`: the first such `m` is found by doubling and bisection, and the
+    /// `m − 1` layers before it are skipped. The layer count, and so h_max and h_add, is
+    /// the one layer-by-layer building gives.
+    fn skip(&mut self, g: &Grounded, layer: usize) -> usize {
+        let room = self.max_layers.saturating_sub(layer);
+        if room < 2 {
+            return 0;
+        }
+        let mut moving = false;
+        for ((d, &now), &before) in self.step.iter_mut().zip(&self.iv).zip(&self.snapshot) {
+            // (An undefined value that stays undefined does not move; one that becomes
+            // defined is not a steady change.)
+            let delta = |a: f64, b: f64| {
+                if a == b || (a.is_nan() && b.is_nan()) {
+                    Some(0.0)
+                } else {
+                    Some(a - b).filter(|x| x.is_finite())
+                }
+            };
+            match (delta(now.lo, before.lo), delta(now.hi, before.hi)) {
+                (Some(lo), Some(hi)) => {
+                    moving |= lo != 0.0 || hi != 0.0;
+                    *d = Iv { lo, hi };
+                }
+                _ => return 0,
+            }
+        }
+        if !moving {
+            return 0;
+        }
+        let step = &self.step;
+        let moved = |f: u32| {
+            step.get(f as usize)
+                .is_none_or(|d| d.lo != 0.0 || d.hi != 0.0)
+        };
+        for (reads, &on) in self.effect_reads.iter().zip(&self.enabled) {
+            if on && reads.as_ref().is_none_or(|r| r.iter().any(|&f| moved(f))) {
+                return 0;
+            }
+        }
+        self.base.clone_from(&self.iv);
+        // (m = 0: the events and the goal test before the next layer see `base` itself.)
+        if self.something_new(g, 0) {
+            return 0;
+        }
+        let mut m = 1usize;
+        let mut found = self.something_new(g, m);
+        while !found && m < room {
+            m = (m * 2).min(room);
+            found = self.something_new(g, m);
+        }
+        let jump = if found {
+            // The first m with something new lies in (m / 2, m].
+            let (mut lo, mut hi) = (m / 2 + 1, m);
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if self.something_new(g, mid) {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            hi - 1
+        } else {
+            room
+        };
+        self.extrapolate(jump);
+        jump
+    }
+
+    /// Sets the intervals to `base + m·step`.
+    fn extrapolate(&mut self, m: usize) {
+        let m = m as f64;
+        for ((iv, &b), &d) in self.iv.iter_mut().zip(&self.base).zip(&self.step) {
+            *iv = Iv {
+                lo: b.lo + m * d.lo,
+                hi: b.hi + m * d.hi,
+            };
+        }
+    }
+
+    /// Whether, at `base + m·step`, an operator not yet enabled or a goal conjunct not yet
+    /// reached becomes relaxed-satisfiable.
+    fn something_new(&mut self, g: &Grounded, m: usize) -> bool {
+        self.extrapolate(m);
+        let ops = std::mem::take(&mut self.ops);
+        self.work += ops.len() as u64;
+        let mut new = false;
+        for (i, op) in ops.iter().enumerate() {
+            if !self.enabled.get(i).copied().unwrap_or(true) && self.enabled_c(g, op) {
+                new = true;
+                break;
+            }
+        }
+        self.ops = ops;
+        if !new {
+            let c = &g.goal;
+            let skip = c.pos.len() + c.neg.len();
+            let mut at = skip;
+            for n in &c.numeric {
+                if self.goal_layer.get(at).is_some_and(|l| l.is_none()) && self.cmp(g, n) {
+                    new = true;
+                    break;
+                }
+                at += 1;
+            }
+            if !new {
+                for &n in &c.complex {
+                    if self.goal_layer.get(at).is_some_and(|l| l.is_none()) && self.node(g, n) {
+                        new = true;
+                        break;
+                    }
+                    at += 1;
+                }
+            }
+        }
+        self.iv.clone_from(&self.base);
+        new
+    }
+}
+
 impl Heuristic for Relaxation {
+    fn work(&self) -> u64 {
+        self.work
+    }
+
     fn estimate(&mut self, g: &Grounded, s: &State) -> Option<f64> {
         if !self.atoms_reachable(g, s) {
             return None;
@@ -683,6 +891,7 @@ impl Heuristic for Relaxation {
             let mut changed = false;
             let ops = std::mem::take(&mut self.ops);
             let n_timed = g.actions.len() + g.processes.len();
+            self.work += n_timed.min(ops.len()) as u64;
             for (i, op) in ops.iter().enumerate().take(n_timed) {
                 if !self.enabled[i] {
                     if !self.enabled_c(g, op) {
@@ -695,8 +904,13 @@ impl Heuristic for Relaxation {
                 changed |= self.apply_c(g, op, dt);
             }
             self.ops = ops;
+            // `changed` so far: an operator enabled or an atom flag set.
+            let flags_changed = changed;
             changed |= self.commit(widen);
             layer += 1;
+            if self.extrapolate && changed && !flags_changed && !events_moved && !widen {
+                layer += self.skip(g, layer);
+            }
             if !changed && !events_moved {
                 // Nothing moved: events may still move once more (they ran before this
                 // layer), so require two quiet layers before declaring a dead end.

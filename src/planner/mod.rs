@@ -21,6 +21,7 @@ mod driver;
 pub mod engine;
 pub mod heuristic;
 pub mod parallel;
+pub mod portfolio;
 pub mod search;
 pub mod space;
 
@@ -31,6 +32,7 @@ use crate::pddl::{Diagnostic, Domain, Problem, Span};
 use std::time::Duration;
 
 pub use heuristic::{Heuristic, HeuristicKind};
+pub use portfolio::{PortfolioResult, Stage};
 pub use search::SearchKind;
 
 /// The most `threads` a user may ask for: helpers beyond the machine's cores only add
@@ -203,6 +205,8 @@ pub struct Stats {
     pub search_time: Duration,
     /// Heuristic value of the initial state (`None` if none was used or a dead end).
     pub initial_h: Option<f64>,
+    /// The heuristic's counted work ([`Heuristic::work`]) during the search.
+    pub heuristic_work: u64,
 }
 
 impl Stats {
@@ -305,6 +309,25 @@ impl Planner {
         validate_options(opts)?;
         let mut h = heuristic::build(opts.heuristic, &self.grounded, opts);
         driver::run(&self.grounded, opts, h.as_mut())
+    }
+
+    /// Search for a plan with a portfolio: `stages` one after the other
+    /// ([`portfolio::DEFAULT`] is `hydra-exp plan`'s default). `opts.search` and
+    /// `opts.heuristic` are ignored; `opts.node_limit` bounds all stages together and
+    /// `opts.time_limit` is one deadline for all of them.
+    pub fn plan_portfolio(
+        &self,
+        opts: &PlanOptions,
+        stages: &[Stage],
+    ) -> Result<PortfolioResult, PlanError> {
+        validate_options(opts)?;
+        for st in stages {
+            validate_options(&PlanOptions {
+                search: st.search,
+                ..opts.clone()
+            })?;
+        }
+        portfolio::run(&self.grounded, opts, stages)
     }
 
     /// Search for a plan with a domain-supplied heuristic (used by GBFS, A*, weighted A*;

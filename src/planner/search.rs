@@ -160,6 +160,9 @@ pub(super) struct Search<'a, 'g> {
     quiet: VecDeque<u64>,
     /// The entry of `quiet` the last [`Search::inherit_for`] found (a hint only).
     quiet_hint: std::cell::Cell<usize>,
+    /// Most heuristic work ([`Heuristic::work`]) a best-first search may do before it ends
+    /// with [`Limit::Nodes`] (a portfolio stage's budget); `None` = unbounded.
+    pub(super) work_limit: Option<u64>,
 }
 
 impl Search<'_, '_> {
@@ -320,6 +323,7 @@ pub(super) fn start<'a, 'g>(g: &'g Grounded, opts: &'a PlanOptions) -> Search<'a
         quiet_words: 0,
         quiet: VecDeque::new(),
         quiet_hint: std::cell::Cell::new(0),
+        work_limit: None,
     };
     if opts.prune_commuting && opts.search == SearchKind::Bfs && s.space.prune_commuting() {
         s.quiet_words = g.actions.len().div_ceil(64);
@@ -677,12 +681,26 @@ pub(super) fn best_first(
     init: u32,
     init_state: &State,
 ) -> Result<u32, Option<Limit>> {
+    let before = h.work();
+    let r = best_first_search(s, g, h, init, init_state);
+    s.stats.heuristic_work = h.work().saturating_sub(before);
+    r
+}
+
+fn best_first_search(
+    s: &mut Search<'_, '_>,
+    g: &Grounded,
+    h: &mut dyn Heuristic,
+    init: u32,
+    init_state: &State,
+) -> Result<u32, Option<Limit>> {
     let (wg, wh, goal_on_generation) = match s.opts.search {
         super::SearchKind::Gbfs => (0.0, 1.0, true),
         super::SearchKind::Astar => (1.0, 1.0, false),
         super::SearchKind::WeightedAstar(w) => (1.0, w, false),
         _ => (0.0, 1.0, true),
     };
+    let work0 = h.work();
     s.stats.evaluated += 1;
     let h0 = h.estimate(g, init_state);
     s.stats.initial_h = h0;
@@ -711,6 +729,11 @@ pub(super) fn best_first(
         }
         if let Some(l) = s.check_limits() {
             return Err(Some(l));
+        }
+        if s.work_limit
+            .is_some_and(|w| h.work().saturating_sub(work0) >= w)
+        {
+            return Err(Some(Limit::Nodes));
         }
         succ.clear();
         let open_len = open.capacity();

@@ -791,3 +791,122 @@ fn plan_cli_limits_from_user_input_do_not_panic() {
     assert!(out.is_empty(), "{out}");
     assert!(err.contains("--threads"), "{err}");
 }
+
+/// The default portfolio (issue #20): car/p06 defeats GBFS/h_add (a plateau of hundreds of
+/// thousands of states) and weighted A* solves it, so the first stage spends its budget
+/// and the second finds the plan; twice the same plan and counts (the budgets count, they
+/// do not time); a node limit bounds all stages together; and `hydra-exp plan` without
+/// `--search` runs the portfolio and says which stage solved.
+#[test]
+fn portfolio_hands_over_deterministically() {
+    use hydra_exp::planner::portfolio::DEFAULT;
+    let dir = benchmarks_dir().join("car");
+    let (d, p) = load(&dir.join("domain.pddl"), &dir.join("p06.pddl"));
+    let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+    // (The search and heuristic of the options are the stages'.)
+    let mut o = opts(1.0, SearchKind::Bfs, HeuristicKind::Blind);
+    let run = |o: &PlanOptions| {
+        let mut r = pl
+            .plan_portfolio(o, &DEFAULT)
+            .unwrap_or_else(|e| panic!("{e}"));
+        r.result.stats.search_time = Duration::ZERO;
+        r
+    };
+    let a = run(&o);
+    assert_eq!(a.stage, 1, "{:?}", a.result.stats);
+    assert!(a.result.stats.expanded > 5_000, "{:?}", a.result.stats);
+    assert_valid(&d, &p, &a.result, 1.0, "car/p06 portfolio");
+    assert_eq!(a, run(&o));
+    o.node_limit = Some(5_000);
+    let limited = run(&o);
+    assert_eq!(limited.result.outcome, Outcome::LimitReached(Limit::Nodes));
+    assert_eq!(limited.result.stats.expanded, 5_000);
+    let (d, p) = (dir.join("domain.pddl"), dir.join("p06.pddl"));
+    let (d, p) = (d.to_string_lossy(), p.to_string_lossy());
+    let (code, out, err) = crate::pipeline::hydra(&["plan", &d, &p]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    assert!(
+        out.contains("; search wastar:2/hadd (portfolio stage 2 of 3)"),
+        "{out}"
+    );
+    // An explicit --search is that search alone (which does not solve p06 in a second).
+    let (code, out, err) =
+        crate::pipeline::hydra(&["plan", &d, &p, "--search", "gbfs", "--timeout", "1"]);
+    assert_eq!(code, 1, "{out}\n{err}");
+    assert!(err.contains("; search gbfs/hadd\n"), "{err}");
+}
+
+/// The relaxation's jump over steady layers (docs/planner.md, "Heuristics") gives the
+/// values of building every layer, on every state a short GBFS evaluates in domains with
+/// long waits (DiNo linear-generator, whose `generate` runs 1000 steps, and solar-rover)
+/// and with several processes (descent, linear-car).
+#[test]
+fn steady_layer_jumps_change_no_heuristic_value() {
+    use hydra_exp::planner::heuristic::Relaxation;
+    struct Both {
+        fast: Relaxation,
+        slow: Relaxation,
+        compared: u64,
+        what: String,
+    }
+    impl Heuristic for Both {
+        fn estimate(&mut self, g: &Grounded, s: &State) -> Option<f64> {
+            let (a, b) = (self.fast.estimate(g, s), self.slow.estimate(g, s));
+            assert_eq!(a, b, "{}: state {:?}", self.what, s.fluents);
+            self.compared += 1;
+            a
+        }
+    }
+    let dino = repo_root().join("../shared/benchmarks/pddlplus-dino");
+    let cases = [
+        (
+            dino.join("linear-generator/generator.pddl"),
+            dino.join("linear-generator/prob03.pddl"),
+            30,
+        ),
+        (
+            dino.join("linear-generator/generator.pddl"),
+            dino.join("linear-generator/prob01.pddl"),
+            30,
+        ),
+        (
+            dino.join("solar-rover/solarrover.pddl"),
+            dino.join("solar-rover/prob02.pddl"),
+            200,
+        ),
+        (
+            benchmarks_dir().join("descent/domain.pddl"),
+            benchmarks_dir().join("descent/p02.pddl"),
+            300,
+        ),
+        (
+            benchmarks_dir().join("linear-car/domain.pddl"),
+            benchmarks_dir().join("linear-car/p02.pddl"),
+            300,
+        ),
+    ];
+    for (dom, prob, nodes) in cases {
+        let (d, p) = load(&dom, &prob);
+        let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+        for additive in [true, false] {
+            let mut o = opts(1.0, SearchKind::Gbfs, HeuristicKind::Hadd);
+            o.node_limit = Some(nodes);
+            let g = pl.grounded();
+            let mut h = Both {
+                fast: Relaxation::new(g, &o, additive),
+                slow: Relaxation::new(g, &o, additive).layer_by_layer(),
+                compared: 0,
+                what: prob.display().to_string(),
+            };
+            pl.plan_with(&o, &mut h).unwrap_or_else(|e| panic!("{e}"));
+            assert!(h.compared > 10, "{}: {}", h.what, h.compared);
+            assert!(
+                h.fast.work() < h.slow.work() || !h.what.contains("linear-generator"),
+                "{}: no layer jumped ({} vs {})",
+                h.what,
+                h.fast.work(),
+                h.slow.work()
+            );
+        }
+    }
+}
