@@ -9,10 +9,9 @@
 //! p05/p06); GBFS on h_max is not misled by the refuels (docs/planner.md, "Portfolio").
 //!
 //! Invariant: deterministic. The budgets count expansions and heuristic work, never
-//! seconds, so the same
-//! model and options give the same plan and the same statistics on any machine and under
-//! any load; the caller's wall-clock limit is one deadline over the whole sequence (it
-//! only ends the search, as everywhere in the planner).
+//! seconds, so the same model and options give the same plan and the same statistics on
+//! any machine and under any load; the caller's wall-clock limit is one deadline over the
+//! whole sequence (it only ends the search, as everywhere in the planner).
 
 use super::heuristic::{self, HeuristicKind};
 use super::search::SearchKind;
@@ -36,10 +35,10 @@ pub struct Stage {
 }
 
 /// The default portfolio (`hydra-exp plan` without `--search`): GBFS/h_add, then weighted
-/// A* (w = 2)/h_add, then GBFS/h_max until the caller's limits. The budgets, on this
-/// machine about 25 ms of expansions or 0.25 s of heuristic work for the first stage and
-/// four times that for the second, were chosen on the benchmark folders (docs/planner.md,
-/// "Portfolio").
+/// A* (w = 2)/h_add, then GBFS/h_max until the caller's limits. The budgets (on the
+/// development VM about 25 ms of expansions or 0.25 s of heuristic work for the first
+/// stage, four times the expansions and twice the work for the second) were chosen on the
+/// benchmark folders (docs/planner.md, "Portfolio").
 pub const DEFAULT: [Stage; 3] = [
     Stage {
         search: SearchKind::Gbfs,
