@@ -5,8 +5,11 @@
 //! other; the result is the one the selected algorithm alone gives.
 
 use super::heuristic::Heuristic;
-use super::search::{self, SearchKind};
-use super::{parallel, PlanError, PlanOptions, SearchResult};
+use super::parallel;
+use super::request::SearchKind;
+use super::request::{PlanError, PlanOptions};
+use super::result::SearchResult;
+use super::search;
 use crate::pddl::ground::Grounded;
 
 /// Runs the search selected by `opts` with heuristic `h` (unused by BFS and DFS).

@@ -23,7 +23,7 @@
 //! sub-expressions once per operator), over intervals instead of points.
 
 use super::engine::{compile_all, CCond, CEff, COp, Instr, Prog};
-use super::PlanOptions;
+use super::request::{HeuristicKind, PlanOptions};
 use crate::pddl::ast::{AssignOp, CmpOp};
 use crate::pddl::ground::{CondNode, Condition, ExprNode, Grounded, NodeId, State};
 
@@ -38,32 +38,6 @@ pub trait Heuristic {
     /// it is deterministic ([`super::portfolio`]). 0 for a heuristic that does not count.
     fn work(&self) -> u64 {
         0
-    }
-}
-
-/// Built-in heuristics.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum HeuristicKind {
-    /// 0 everywhere.
-    Blind,
-    /// Number of unsatisfied goal conjuncts.
-    GoalCount,
-    /// Interval relaxation, sum of the conjuncts' first layers.
-    Hadd,
-    /// Interval relaxation, first layer in which the whole goal is satisfiable.
-    Hmax,
-}
-
-impl HeuristicKind {
-    /// Parse `blind`, `goal_count` (or `goalcount`, `gc`), `hadd`, `hmax`.
-    pub fn parse(s: &str) -> Option<HeuristicKind> {
-        match s.trim().to_lowercase().replace('-', "_").as_str() {
-            "blind" | "none" => Some(HeuristicKind::Blind),
-            "goal_count" | "goalcount" | "gc" => Some(HeuristicKind::GoalCount),
-            "hadd" | "h_add" => Some(HeuristicKind::Hadd),
-            "hmax" | "h_max" => Some(HeuristicKind::Hmax),
-            _ => None,
-        }
     }
 }
 

@@ -23,11 +23,11 @@
 //! If every helper has ended (they end when the search does, or by a panic), the owner
 //! generates what is missing itself.
 
+use super::request::{Limit, PlanOptions};
 use super::search::{
     expand_hashed, generate_now, insert_batch, prefetch_rows, prefetch_slots, Generated, Search,
 };
 use super::space::{Batch, Diffs, Inherit, Rebuild, Space, Store};
-use super::{Limit, PlanOptions};
 use crate::pddl::ground::{Grounded, State};
 use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};

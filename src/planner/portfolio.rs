@@ -13,9 +13,12 @@
 //! any machine and under any load; the caller's wall-clock limit is one deadline over the
 //! whole sequence (it only ends the search, as everywhere in the planner).
 
-use super::heuristic::{self, HeuristicKind};
-use super::search::SearchKind;
-use super::{driver, Limit, Outcome, PlanError, PlanOptions, SearchResult, Stats};
+use super::driver;
+use super::heuristic;
+use super::request::HeuristicKind;
+use super::request::SearchKind;
+use super::request::{Limit, PlanError, PlanOptions};
+use super::result::{Outcome, SearchResult, Stats};
 use crate::pddl::ground::Grounded;
 use std::time::Instant;
 

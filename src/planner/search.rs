@@ -14,49 +14,13 @@
 //! table), checked before each insertion.
 
 use super::heuristic::Heuristic;
+use super::request::{Limit, PlanOptions, SearchKind};
+use super::result::{make_plan, Happening, Outcome, SearchResult, Stats};
 use super::space::{Batch, Inherit, Quiet, Space, Store, Successor, Successors, QUIET_WORDS, WAIT};
-use super::{make_plan, Happening, Limit, Outcome, PlanOptions, SearchResult, Stats};
 use crate::pddl::ground::{Grounded, State};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, VecDeque};
 use std::time::Instant;
-
-/// Search algorithm.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum SearchKind {
-    /// Breadth-first (fewest steps; Nyx's default).
-    Bfs,
-    /// Depth-first (first successor first: actions in index order, then the wait).
-    Dfs,
-    /// Greedy best-first on h.
-    Gbfs,
-    /// A* on g + h.
-    Astar,
-    /// Weighted A* on g + w·h (w ≥ 1).
-    WeightedAstar(f64),
-}
-
-impl SearchKind {
-    /// Parse `bfs`, `dfs`, `gbfs`, `astar`, `wastar` (weight 2) or `wastar:W`.
-    pub fn parse(s: &str) -> Option<SearchKind> {
-        let s = s.trim().to_lowercase();
-        match s.as_str() {
-            "bfs" => Some(SearchKind::Bfs),
-            "dfs" => Some(SearchKind::Dfs),
-            "gbfs" => Some(SearchKind::Gbfs),
-            "astar" | "a*" => Some(SearchKind::Astar),
-            "wastar" | "wa*" => Some(SearchKind::WeightedAstar(2.0)),
-            _ => s
-                .strip_prefix("wastar:")
-                .and_then(|w| w.parse::<f64>().ok())
-                .map(SearchKind::WeightedAstar),
-        }
-    }
-
-    pub(super) fn uses_heuristic(self) -> bool {
-        !matches!(self, SearchKind::Bfs | SearchKind::Dfs)
-    }
-}
 
 /// A stored state's node: its parent, the happening that made it, its depth. `action` is
 /// [`WAIT`], or an action index with [`QUIET`] set when the action's cascade fired nothing
@@ -695,9 +659,9 @@ fn best_first_search(
     init_state: &State,
 ) -> Result<u32, Option<Limit>> {
     let (wg, wh, goal_on_generation) = match s.opts.search {
-        super::SearchKind::Gbfs => (0.0, 1.0, true),
-        super::SearchKind::Astar => (1.0, 1.0, false),
-        super::SearchKind::WeightedAstar(w) => (1.0, w, false),
+        SearchKind::Gbfs => (0.0, 1.0, true),
+        SearchKind::Astar => (1.0, 1.0, false),
+        SearchKind::WeightedAstar(w) => (1.0, w, false),
         _ => (0.0, 1.0, true),
     };
     let work0 = h.work();

@@ -1,8 +1,9 @@
-//! The layering of src/ (ARCHITECTURE.md): no import cycle among the top-level modules,
-//! `campaign` and `report` apart (both read the results schema of `results`), `pddl` and
-//! `planner` on `diagnostic` alone, and the planner's two searches joined only by its
-//! driver. A source scan: `crate::<module>` paths outside `#[cfg(test)]` code count as
-//! imports.
+//! The layering of src/ (ARCHITECTURE.md): no import cycle among the top-level modules nor
+//! among the files, `campaign` and `report` apart (both read the results schema of
+//! `results`), `pddl` and `planner` on `diagnostic` alone, `world` at the bottom and `sim`
+//! free of `config`, and the planner's two searches joined only by its driver. A source
+//! scan: paths outside `#[cfg(test)]` code count as imports (`crate::` paths for modules;
+//! for files also `super::`, `self::` and a child module by name, comments left out).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -125,6 +126,174 @@ fn world_is_at_the_bottom_and_sim_knows_no_configuration() {
     let g = graph();
     assert!(g["world"].is_empty(), "`world` imports {:?}", g["world"]);
     assert!(!g["sim"].contains("config"), "`sim` imports `config`");
+}
+
+/// The module path of a source file (`sim/high/battle.rs` → `sim::high::battle`,
+/// `sim/mod.rs` → `sim`); `None` for the crate roots.
+fn module_of(src: &Path, p: &Path) -> Option<Vec<String>> {
+    let rel = p.strip_prefix(src).ok()?.with_extension("");
+    let mut parts: Vec<String> = rel
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    if parts.last().is_some_and(|l| l == "mod") {
+        parts.pop();
+    }
+    (parts != ["lib"] && parts != ["main"] && !parts.is_empty()).then_some(parts)
+}
+
+/// `text` without `//` comments.
+fn uncommented(text: &str) -> String {
+    text.lines()
+        .map(|l| l.find("//").map_or(l, |i| &l[..i]))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Tokens of Rust paths: identifiers, `::`, braces and commas.
+fn path_tokens(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let cs: Vec<char> = text.chars().collect();
+    let mut i = 0;
+    while i < cs.len() {
+        let c = cs[i];
+        if c.is_alphanumeric() || c == '_' {
+            let j = (i..cs.len())
+                .find(|&j| !(cs[j].is_alphanumeric() || cs[j] == '_'))
+                .unwrap_or(cs.len());
+            out.push(cs[i..j].iter().collect());
+            i = j;
+        } else if c == ':' && cs.get(i + 1) == Some(&':') {
+            out.push("::".into());
+            i += 2;
+        } else {
+            if matches!(c, '{' | '}' | ',' | ';') {
+                out.push(c.to_string());
+            } else if !c.is_whitespace() {
+                out.push(" ".into());
+            }
+            i += 1;
+        }
+    }
+    out
+}
+
+/// Every path a token stream names: `a::b::c` runs, with `use` groups expanded.
+fn named_paths(toks: &[String]) -> Vec<Vec<String>> {
+    fn group(toks: &[String], i: &mut usize, prefix: &[String], out: &mut Vec<Vec<String>>) {
+        let mut cur = prefix.to_vec();
+        while *i < toks.len() {
+            let t = toks[*i].as_str();
+            *i += 1;
+            match t {
+                "::" => {}
+                "{" => group(toks, i, &cur, out),
+                "," => {
+                    out.push(std::mem::replace(&mut cur, prefix.to_vec()));
+                }
+                "}" | ";" => break,
+                " " => {}
+                id => cur.push(id.to_string()),
+            }
+        }
+        out.push(cur);
+    }
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < toks.len() {
+        if toks[i] == "use" {
+            i += 1;
+            group(toks, &mut i, &[], &mut out);
+            continue;
+        }
+        if toks.get(i + 1).is_some_and(|t| t == "::")
+            && (i == 0 || toks[i - 1] != "::")
+            && toks[i].chars().next().is_some_and(|c| !c.is_ascii_digit())
+        {
+            let mut path = vec![toks[i].clone()];
+            let mut j = i + 1;
+            while toks.get(j).is_some_and(|t| t == "::")
+                && toks.get(j + 1).is_some_and(|t| t != "{" && t != "::")
+            {
+                path.push(toks[j + 1].clone());
+                j += 2;
+            }
+            out.push(path);
+            i = j;
+            continue;
+        }
+        i += 1;
+    }
+    out
+}
+
+#[test]
+fn no_import_cycle_among_the_files() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    sources(&src, &mut files);
+    let mods: BTreeMap<Vec<String>, &PathBuf> = files
+        .iter()
+        .filter_map(|p| module_of(&src, p).map(|m| (m, p)))
+        .collect();
+    let mut g: BTreeMap<&Vec<String>, BTreeSet<&Vec<String>>> = BTreeMap::new();
+    for (m, p) in &mods {
+        let toks = path_tokens(&uncommented(&code(p)));
+        let mut edges = BTreeSet::new();
+        for path in named_paths(&toks) {
+            let mut cur: Vec<String> = match path.first().map(String::as_str) {
+                Some("crate") => Vec::new(),
+                Some("super") | Some("self") => m.clone(),
+                Some(first) if mods.contains_key(&[m.clone(), vec![first.into()]].concat()) => {
+                    m.clone()
+                }
+                _ => continue,
+            };
+            let mut rest = &path[..];
+            if rest.first().is_some_and(|t| t == "crate") {
+                rest = &rest[1..];
+            }
+            while let Some(t) = rest.first() {
+                match t.as_str() {
+                    "super" => {
+                        cur.pop();
+                    }
+                    "self" => {}
+                    _ => break,
+                }
+                rest = &rest[1..];
+            }
+            cur.extend(rest.iter().cloned());
+            let hit = (1..=cur.len())
+                .rev()
+                .find_map(|k| mods.get_key_value(&cur[..k]).map(|(key, _)| key));
+            if let Some(to) = hit {
+                if to != m {
+                    edges.insert(to);
+                }
+            }
+        }
+        g.insert(m, edges);
+    }
+    for (a, edges) in &g {
+        for b in edges {
+            let mut seen = BTreeSet::new();
+            let mut stack = vec![*b];
+            while let Some(x) = stack.pop() {
+                for y in g.get(x).into_iter().flatten() {
+                    if seen.insert(*y) {
+                        stack.push(*y);
+                    }
+                }
+            }
+            assert!(
+                !seen.contains(a),
+                "import cycle through `{}` and `{}`",
+                a.join("::"),
+                b.join("::")
+            );
+        }
+    }
 }
 
 #[test]
