@@ -149,6 +149,32 @@ struct Ground {
     is_ew: bool,
 }
 
+impl Ground {
+    /// A standing entity at `pos` in `cell`, surveyed where it stands (the survey error is
+    /// drawn afterwards); neither a SAM site nor an EW radar.
+    fn standing(
+        id: String,
+        cell: Cell,
+        pos: V2,
+        hp: i64,
+        protected: bool,
+        survey: Option<SurveyKind>,
+    ) -> Self {
+        Ground {
+            id,
+            pos,
+            surveyed: pos,
+            cell,
+            hp,
+            alive: true,
+            protected,
+            survey,
+            is_sam: false,
+            is_ew: false,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, Default)]
 struct Track {
     hits: u32,
@@ -588,35 +614,27 @@ impl Simulator for HighSim {
 /// The ground entities at their true positions (the survey error is drawn afterwards):
 /// the scenario's enemies, then its known neutrals.
 fn ground_entities(scenario: &Scenario, cell_m: f64) -> Vec<Ground> {
-    let enemies = scenario.enemy.iter().map(|e| {
-        let pos = centre(e.cell, cell_m);
-        Ground {
-            id: e.id.clone(),
-            pos,
-            surveyed: pos,
-            cell: e.cell,
-            hp: e.hp,
-            alive: true,
-            protected: false,
-            survey: Some(SurveyKind::Enemy(e.kind)),
-            is_sam: e.engager.is_some() && e.kind == EnemyKind::SamSite,
-            is_ew: e.kind == EnemyKind::Radar,
-        }
+    let enemies = scenario.enemy.iter().map(|e| Ground {
+        is_sam: e.engager.is_some() && e.kind == EnemyKind::SamSite,
+        is_ew: e.kind == EnemyKind::Radar,
+        ..Ground::standing(
+            e.id.clone(),
+            e.cell,
+            centre(e.cell, cell_m),
+            e.hp,
+            false,
+            Some(SurveyKind::Enemy(e.kind)),
+        )
     });
     let neutrals = scenario.neutral.iter().map(|n| {
-        let pos = centre(n.cell, cell_m);
-        Ground {
-            id: n.id.clone(),
-            pos,
-            surveyed: pos,
-            cell: n.cell,
-            hp: 1,
-            alive: true,
-            protected: true,
-            survey: Some(SurveyKind::Neutral(n.kind)),
-            is_sam: false,
-            is_ew: false,
-        }
+        Ground::standing(
+            n.id.clone(),
+            n.cell,
+            centre(n.cell, cell_m),
+            1,
+            true,
+            Some(SurveyKind::Neutral(n.kind)),
+        )
     });
     enemies.chain(neutrals).collect()
 }
@@ -823,18 +841,14 @@ fn apply_novelty(
                 let dir = centre(*c, cell_m).minus(t);
                 let d = lo + (hi - lo) * nuisance.uniform();
                 let pos = t.plus(dir.scale(d / dir.norm().max(1.0)));
-                b.ground.push(Ground {
-                    id: format!("HIDDEN{}", k + 1),
+                b.ground.push(Ground::standing(
+                    format!("HIDDEN{}", k + 1),
+                    *c,
                     pos,
-                    surveyed: pos,
-                    cell: *c,
-                    hp: 1,
-                    alive: true,
-                    protected: true,
-                    survey: None,
-                    is_sam: false,
-                    is_ew: false,
-                });
+                    1,
+                    true,
+                    None,
+                ));
             }
         }
         NoveltyEffect::DroneSwarm {
