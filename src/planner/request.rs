@@ -127,7 +127,7 @@ impl SearchKind {
         }
     }
 
-    pub(crate) fn uses_heuristic(self) -> bool {
+    pub(super) fn uses_heuristic(self) -> bool {
         !matches!(self, SearchKind::Bfs | SearchKind::Dfs)
     }
 }

@@ -118,7 +118,7 @@ pub struct SearchResult {
 }
 
 /// Build the timed plan from the path of happenings.
-pub(crate) fn make_plan(
+pub(super) fn make_plan(
     g: &Grounded,
     happenings: Vec<Happening>,
     delta: f64,
