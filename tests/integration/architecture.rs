@@ -76,16 +76,11 @@ fn graph() -> BTreeMap<String, BTreeSet<String>> {
     g
 }
 
-#[test]
-fn no_import_cycle_among_the_top_level_modules() {
-    let g = graph();
-    assert!(
-        g.contains_key("campaign") && g.contains_key("results"),
-        "{g:?}"
-    );
-    for (a, edges) in &g {
+/// Panics on the first edge `a → b` of `g` from which `a` is reachable again: an import
+/// cycle through `a` and `b` (names shown by `name`).
+fn assert_acyclic<T: Ord + Clone>(g: &BTreeMap<T, BTreeSet<T>>, name: impl Fn(&T) -> String) {
+    for (a, edges) in g {
         for b in edges {
-            // a imports b: then b must not reach a.
             let mut seen = BTreeSet::new();
             let mut stack = vec![b.clone()];
             while let Some(x) = stack.pop() {
@@ -97,10 +92,22 @@ fn no_import_cycle_among_the_top_level_modules() {
             }
             assert!(
                 !seen.contains(a),
-                "import cycle through `{a}` and `{b}`: {g:?}"
+                "import cycle through `{}` and `{}`",
+                name(a),
+                name(b)
             );
         }
     }
+}
+
+#[test]
+fn no_import_cycle_among_the_top_level_modules() {
+    let g = graph();
+    assert!(
+        g.contains_key("campaign") && g.contains_key("results"),
+        "{g:?}"
+    );
+    assert_acyclic(&g, |m| m.clone());
     for (a, b) in [("campaign", "report"), ("report", "campaign")] {
         assert!(!g[a].contains(b), "`{a}` imports `{b}`");
     }
@@ -275,25 +282,7 @@ fn no_import_cycle_among_the_files() {
         }
         g.insert(m, edges);
     }
-    for (a, edges) in &g {
-        for b in edges {
-            let mut seen = BTreeSet::new();
-            let mut stack = vec![*b];
-            while let Some(x) = stack.pop() {
-                for y in g.get(x).into_iter().flatten() {
-                    if seen.insert(*y) {
-                        stack.push(*y);
-                    }
-                }
-            }
-            assert!(
-                !seen.contains(a),
-                "import cycle through `{}` and `{}`",
-                a.join("::"),
-                b.join("::")
-            );
-        }
-    }
+    assert_acyclic(&g, |m| m.join("::"));
 }
 
 #[test]
