@@ -100,20 +100,39 @@ pub struct DomainFileError {
 
 /// Runs campaigns on the simulators with the agent stack.
 pub struct StackExecutor {
-    domain_text: String,
+    /// The PDDL+ domain text of every domain file the sweep's points name.
+    domains: std::collections::BTreeMap<std::path::PathBuf, String>,
     keep_pddl: Option<std::path::PathBuf>,
 }
 
 impl StackExecutor {
     /// An executor for an experiment: reads the domain's PDDL+ file.
     pub fn new(exp: &Experiment) -> Result<Self, DomainFileError> {
-        let path = &exp.domain.pddl_path;
-        let domain_text = std::fs::read_to_string(path).map_err(|source| DomainFileError {
-            path: path.clone(),
-            source,
-        })?;
+        Self::for_experiments(std::iter::once(exp))
+    }
+
+    /// An executor for every point of a sweep: reads each distinct PDDL+ domain file once.
+    pub fn for_sweep(sweep: &crate::config::sweep::Sweep) -> Result<Self, DomainFileError> {
+        Self::for_experiments(sweep.points.iter().map(|p| &p.experiment))
+    }
+
+    fn for_experiments<'a>(
+        exps: impl Iterator<Item = &'a Experiment>,
+    ) -> Result<Self, DomainFileError> {
+        let mut domains = std::collections::BTreeMap::new();
+        for exp in exps {
+            let path = &exp.domain.pddl_path;
+            if domains.contains_key(path) {
+                continue;
+            }
+            let text = std::fs::read_to_string(path).map_err(|source| DomainFileError {
+                path: path.clone(),
+                source,
+            })?;
+            domains.insert(path.clone(), text);
+        }
         Ok(StackExecutor {
-            domain_text,
+            domains,
             keep_pddl: None,
         })
     }
@@ -234,9 +253,18 @@ impl CampaignExecutor for StackExecutor {
         )
         .with_comms(preset.comms.home_radius, preset.comms.relay_radius)
         .with_fuel_reserve(f64::from(preset.fuel.bingo_margin + SLIP_RESERVE_TICKS));
+        let domain_text = self.domains.get(&exp.domain.pddl_path).ok_or_else(|| {
+            fail(
+                &out,
+                format!(
+                    "the executor was not given the domain {}",
+                    exp.domain.pddl_path.display()
+                ),
+            )
+        })?;
         let mut agent = Agent::new(
             run.agent,
-            &self.domain_text,
+            domain_text,
             prior.clone(),
             exp.mmos.clone(),
             f.inconsistency.clone(),
@@ -353,6 +381,7 @@ impl BattleRow {
             battle,
             seed: run.trial_seed,
             novelty_active: run.sampled.as_ref().is_some_and(|s| battle >= s.t_n),
+            sweep: run.sweep.clone(),
             ..BattleRow::BLANK
         }
     }

@@ -1,12 +1,14 @@
-//! Matrix expansion: a pure function from a resolved experiment to its list of runs
-//! (fidelity × novelty × agent × trial), each with a stable id, its trial seed, its sampled
-//! novelty strength and its onset battle t_N.
+//! Matrix expansion: a pure function from a resolved sweep to its list of runs
+//! (sweep point × fidelity × novelty × agent × trial), each with a stable id, its trial
+//! seed, its sampled novelty strength and its onset battle t_N.
 //!
 //! Invariants: pure (no I/O, no clock); same resolved config ⇒ same runs and ids on any
 //! machine, whatever the key order in the YAML (ids hash the typed, canonically serialised
 //! run config, never the text); t_N and strength come from the trial-level stream of the
 //! (seed, trial) key, which ignores agent and fidelity, so baseline and HYDRA face the same
-//! novelty at the same battle (the paired design of METRICS.md).
+//! novelty at the same battle (the paired design of METRICS.md); a swept run's id also
+//! hashes its axis keys and value labels, so the points of a sweep never share a run, and
+//! an experiment without a sweep keeps the ids it had before sweeps existed.
 
 use serde::Serialize;
 use sha2::{Digest, Sha256};
@@ -16,6 +18,7 @@ use crate::config::experiment::{
     AgentKind, InconsistencySettings, PlannerSettings, RepairSettings,
 };
 use crate::config::novelty::Novelty;
+use crate::config::sweep::{AxisValue, Sweep};
 use crate::config::Experiment;
 use crate::rng::trial_seed;
 use crate::world::preset::{HighPreset, MediumPreset};
@@ -54,6 +57,12 @@ pub struct Run {
     pub id: RunId,
     /// Position in the expansion order.
     pub index: usize,
+    /// The sweep point (index into [`Sweep::points`]) whose experiment the run uses.
+    #[serde(skip)]
+    pub point: usize,
+    /// The point's axis keys and values (empty without a sweep).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub sweep: Vec<(String, AxisValue)>,
     /// Fidelity preset.
     pub fidelity: Fidelity,
     /// Novelty label (`none` for a control campaign).
@@ -90,6 +99,9 @@ struct RunConfig<'a> {
     planner: &'a PlannerSettings,
     repair: &'a RepairSettings,
     pddl_sha256: Option<&'a str>,
+    /// The axis keys and value labels of the run's sweep point.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    sweep: Vec<(&'a str, String)>,
 }
 
 #[derive(Serialize)]
@@ -120,10 +132,35 @@ pub enum ExpandError {
     DuplicateNovelty(String, String),
 }
 
-/// Expands the matrix in the order fidelity × novelty × agent × trial.
-pub fn expand(exp: &Experiment) -> Result<Vec<Run>, ExpandError> {
-    let f = &exp.file;
+/// Expands the matrix in the order sweep point × fidelity × novelty × agent × trial.
+pub fn expand(sweep: &Sweep) -> Result<Vec<Run>, ExpandError> {
     let mut runs = Vec::new();
+    for (point, p) in sweep.points.iter().enumerate() {
+        let labelled = sweep.labelled(point);
+        let labels: Vec<(&str, String)> = labelled
+            .iter()
+            .map(|(k, v)| (k.as_str(), v.label()))
+            .collect();
+        expand_point(&p.experiment, point, &labelled, &labels, &mut runs);
+    }
+    let mut seen = std::collections::BTreeMap::new();
+    for r in &runs {
+        if let Some(other) = seen.insert(r.id.clone(), r.novelty.clone()) {
+            return Err(ExpandError::DuplicateNovelty(other, r.novelty.clone()));
+        }
+    }
+    Ok(runs)
+}
+
+/// Appends the runs of one sweep point (fidelity × novelty × agent × trial).
+fn expand_point(
+    exp: &Experiment,
+    point: usize,
+    labelled: &[(String, AxisValue)],
+    labels: &[(&str, String)],
+    runs: &mut Vec<Run>,
+) {
+    let f = &exp.file;
     let canon: Vec<Option<NoveltyCanon>> = exp
         .novelties
         .iter()
@@ -158,10 +195,13 @@ pub fn expand(exp: &Experiment) -> Result<Vec<Run>, ExpandError> {
                         planner: &f.planner,
                         repair: &f.repair,
                         pddl_sha256: exp.domain.pddl_sha256.as_deref(),
+                        sweep: labels.to_vec(),
                     };
                     runs.push(Run {
                         id: run_id(&config),
                         index: runs.len(),
+                        point,
+                        sweep: labelled.to_vec(),
                         fidelity,
                         novelty: entry.name.clone(),
                         class: entry
@@ -181,13 +221,6 @@ pub fn expand(exp: &Experiment) -> Result<Vec<Run>, ExpandError> {
             }
         }
     }
-    let mut seen = std::collections::BTreeMap::new();
-    for r in &runs {
-        if let Some(other) = seen.insert(r.id.clone(), r.novelty.clone()) {
-            return Err(ExpandError::DuplicateNovelty(other, r.novelty.clone()));
-        }
-    }
-    Ok(runs)
 }
 
 fn run_id(config: &RunConfig) -> RunId {

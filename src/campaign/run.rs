@@ -18,8 +18,9 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use super::expand::Run;
+use crate::config::sweep::{column_of, Sweep};
 use crate::config::Experiment;
-use crate::results::manifest::{read_manifest, Manifest, ManifestError};
+use crate::results::manifest::{read_manifest, AxisRecord, Manifest, ManifestError};
 use crate::results::parquet::{self, ParquetError};
 use crate::results::record::{BattleRow, Status, TimingRow};
 
@@ -373,9 +374,18 @@ fn read_record(out: &Path, id: &str) -> Result<Option<RunRecord>, RunError> {
     Ok(Some(rec))
 }
 
-/// The manifest for `exp` and its full run list.
-pub fn manifest(exp: &Experiment, runs: &[Run]) -> Manifest {
-    let config = resolved_config(exp);
+/// The manifest for `sweep` and its full run list. Its configuration is the sweep's base
+/// with the axis keys, not their values: adding a value to an axis keeps the hash, so
+/// `--resume` runs only the new points' runs.
+pub fn manifest(sweep: &Sweep, runs: &[Run]) -> Manifest {
+    let exp = &sweep.base;
+    let mut config = resolved_config(exp);
+    if !sweep.axes.is_empty() {
+        if let Some(o) = config.as_object_mut() {
+            let keys: Vec<&str> = sweep.axes.iter().map(|a| a.key.as_str()).collect();
+            o.insert("sweep".into(), serde_json::json!(keys));
+        }
+    }
     Manifest {
         schema_version: RESULTS_SCHEMA_VERSION,
         experiment: exp.file.name.clone(),
@@ -385,6 +395,16 @@ pub fn manifest(exp: &Experiment, runs: &[Run]) -> Manifest {
         seed: exp.file.seed,
         runs: runs.iter().map(|r| r.id.0.clone()).collect(),
         config,
+        axes: sweep
+            .axes
+            .iter()
+            .map(|a| AxisRecord {
+                key: a.key.clone(),
+                column: column_of(&a.key),
+                kind: a.kind(),
+                values: a.values().cloned().collect(),
+            })
+            .collect(),
     }
 }
 
@@ -449,13 +469,13 @@ fn failed_row(exp: &Experiment, run: &Run, battle: u32, error: &str) -> BattleRo
 /// Runs the (selected) runs of an experiment into `opts.out`, then assembles the final files
 /// for the runs this process owns.
 pub fn run_experiment(
-    exp: &Experiment,
+    sweep: &Sweep,
     runs: &[Run],
     exec: &dyn CampaignExecutor,
     opts: &RunOptions,
     on_event: &(dyn Fn(RunEvent) + Sync),
 ) -> Result<RunSummary, RunError> {
-    let m = manifest(exp, runs);
+    let m = manifest(sweep, runs);
     prepare_out(&opts.out, &m, opts.resume)?;
     let mine: Vec<&Run> = runs
         .iter()
@@ -480,6 +500,7 @@ pub fn run_experiment(
     let first_error: Mutex<Option<RunError>> = Mutex::new(None);
     let counts = Mutex::new((0usize, 0usize, 0usize)); // ran, failed, not started
     let work = |r: &Run| {
+        let exp = &sweep.points[r.point].experiment;
         if stop.load(Ordering::SeqCst) {
             if let Ok(mut c) = counts.lock() {
                 c.2 += 1;

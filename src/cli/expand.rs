@@ -7,23 +7,34 @@ use std::path::Path;
 use crate::campaign::expand::{expand as expand_runs, Run};
 use crate::config::{self, diag};
 
-pub(super) fn expand(
-    file: &Path,
-    set: &[String],
-    json: bool,
-    count: bool,
-    results: Option<&Path>,
-    out: &mut dyn Write,
-    err: &mut dyn Write,
-) -> i32 {
-    let exp = match config::load_experiment(file, set) {
-        Ok(e) => e,
+/// Arguments of `expand`.
+pub(super) struct ExpandArgs<'a> {
+    pub file: &'a Path,
+    pub set: &'a [String],
+    pub sweep: &'a [String],
+    pub json: bool,
+    pub count: bool,
+    pub results: Option<&'a Path>,
+}
+
+pub(super) fn expand(a: ExpandArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
+    let ExpandArgs {
+        file,
+        set,
+        sweep: sweeps,
+        json,
+        count,
+        results,
+    } = a;
+    let sweep = match config::load_sweep(file, set, sweeps) {
+        Ok(s) => s,
         Err(d) => {
             let _ = write!(err, "{}", diag::render_all(&d));
             return exit::BAD_INPUT;
         }
     };
-    let runs = match expand_runs(&exp) {
+    let exp = &sweep.base;
+    let runs = match expand_runs(&sweep) {
         Ok(r) => r,
         Err(e) => {
             let _ = writeln!(err, "error: {}: {e}", exp.display);
@@ -66,9 +77,14 @@ pub(super) fn expand(
     } else {
         let _ = write!(out, "{}", table(&runs, states.as_deref()));
         let f = &exp.file;
+        let points: String = sweep
+            .axes
+            .iter()
+            .map(|a| format!("{} {} × ", a.values().count(), a.key))
+            .collect();
         let _ = writeln!(
             out,
-            "{} runs = {} fidelities × {} novelties × {} agents × {} trials ({} battles each)",
+            "{} runs = {points}{} fidelities × {} novelties × {} agents × {} trials ({} battles each)",
             runs.len(),
             f.fidelities.len(),
             exp.novelties.len(),
@@ -86,8 +102,13 @@ pub(super) fn expand(
 
 /// A fixed-width table of runs.
 pub fn table(runs: &[Run], states: Option<&[&str]>) -> String {
-    let mut header = vec![
-        "run_id",
+    let axes: Vec<String> = runs
+        .first()
+        .map(|r| r.sweep.iter().map(|(k, _)| k.clone()).collect())
+        .unwrap_or_default();
+    let mut header = vec!["run_id"];
+    header.extend(axes.iter().map(String::as_str));
+    header.extend([
         "fidelity",
         "novelty",
         "class",
@@ -97,7 +118,7 @@ pub fn table(runs: &[Run], states: Option<&[&str]>) -> String {
         "strength",
         "applied",
         "t_n",
-    ];
+    ]);
     if states.is_some() {
         header.push("state");
     }
@@ -113,8 +134,9 @@ pub fn table(runs: &[Run], states: Option<&[&str]>) -> String {
                 ),
                 None => ("-".into(), "-".into(), "-".into()),
             };
-            let mut row = vec![
-                r.id.to_string(),
+            let mut row = vec![r.id.to_string()];
+            row.extend(r.sweep.iter().map(|(_, v)| v.label()));
+            row.extend([
                 r.fidelity.name().into(),
                 r.novelty.clone(),
                 r.class.clone(),
@@ -124,7 +146,7 @@ pub fn table(runs: &[Run], states: Option<&[&str]>) -> String {
                 s,
                 a,
                 t,
-            ];
+            ]);
             if let Some(s) = states {
                 row.push(s.get(i).copied().unwrap_or("new").to_string());
             }

@@ -41,6 +41,10 @@ enum Command {
         /// Override a key, Hydra-style: --set trials=5 --set 'fidelities=[medium]'.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// Sweep a key over values, Hydra multirun-style: --sweep inconsistency.threshold=0.5,1,2
+        /// (adds an axis, or replaces the file's `sweep:` axis of that key).
+        #[arg(long = "sweep", value_name = "KEY=A,B,...")]
+        sweep: Vec<String>,
         /// Parallel trials (default: the number of cores).
         #[arg(long)]
         jobs: Option<usize>,
@@ -75,7 +79,8 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
     },
-    /// List the runs an experiment's matrix expands to (fidelity × novelty × agent × trial).
+    /// List the runs an experiment's matrix expands to (sweep point × fidelity × novelty ×
+    /// agent × trial).
     #[command(
         after_help = "Examples:\n  hydra-exp expand experiments/paper.yaml\n  hydra-exp expand experiments/paper.yaml --count\n  hydra-exp expand experiments/smoke.yaml --json --set trials=3"
     )]
@@ -85,6 +90,9 @@ enum Command {
         /// Overrides, as for `run`.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// Sweeps, as for `run`.
+        #[arg(long = "sweep", value_name = "KEY=A,B,...")]
+        sweep: Vec<String>,
         /// Print JSON (one array of runs) instead of a table.
         #[arg(long, conflicts_with = "count")]
         json: bool,
@@ -242,13 +250,26 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
         Command::Expand {
             file,
             set,
+            sweep,
             json,
             count,
             out: results,
-        } => expand::expand(&file, &set, json, count, results.as_deref(), out, err),
+        } => expand::expand(
+            expand::ExpandArgs {
+                file: &file,
+                set: &set,
+                sweep: &sweep,
+                json,
+                count,
+                results: results.as_deref(),
+            },
+            out,
+            err,
+        ),
         Command::Run {
             file,
             set,
+            sweep,
             jobs,
             out: dir,
             shard,
@@ -260,6 +281,7 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             run::RunArgs {
                 file: &file,
                 set: &set,
+                sweep: &sweep,
                 jobs,
                 out: dir.as_deref(),
                 shard: shard.as_deref(),

@@ -14,6 +14,7 @@ use crate::config::{self, diag};
 pub(super) struct RunArgs<'a> {
     pub file: &'a Path,
     pub set: &'a [String],
+    pub sweep: &'a [String],
     pub jobs: Option<usize>,
     pub out: Option<&'a Path>,
     pub shard: Option<&'a str>,
@@ -24,14 +25,15 @@ pub(super) struct RunArgs<'a> {
 }
 
 pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
-    let exp = match config::load_experiment(a.file, a.set) {
-        Ok(e) => e,
+    let sweep = match config::load_sweep(a.file, a.set, a.sweep) {
+        Ok(s) => s,
         Err(d) => {
             let _ = write!(err, "{}", diag::render_all(&d));
             return exit::BAD_INPUT;
         }
     };
-    let runs = match expand(&exp) {
+    let exp = &sweep.base;
+    let runs = match expand(&sweep) {
         Ok(r) => r,
         Err(e) => {
             let _ = writeln!(err, "error: {}: {e}", exp.display);
@@ -60,7 +62,7 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             return exit::BAD_INPUT;
         }
     }
-    let executor = match StackExecutor::new(&exp) {
+    let executor = match StackExecutor::for_sweep(&sweep) {
         Ok(x) => x.keep_pddl(a.keep_pddl.map(Path::to_path_buf)),
         Err(e) => {
             let _ = writeln!(err, "error: {e}");
@@ -87,11 +89,11 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     let (tx, rx) = std::sync::mpsc::channel::<String>();
     let plain = bar.is_none() && !a.quiet;
     let result = std::thread::scope(|scope| {
-        let (exp, runs, executor, opts, bar) = (&exp, &runs, &executor, &opts, bar.as_ref());
+        let (sweep, runs, executor, opts, bar) = (&sweep, &runs, &executor, &opts, bar.as_ref());
         let worker = scope.spawn(move || {
             // The handler owns the only sender: the drain below ends when it is dropped.
             let on_event = event_handler(tx, bar, plain);
-            run_experiment(exp, runs, executor, opts, &on_event)
+            run_experiment(sweep, runs, executor, opts, &on_event)
         });
         for line in rx.iter() {
             let _ = writeln!(err, "{line}");

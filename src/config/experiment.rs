@@ -87,6 +87,14 @@ pub struct ExperimentFile {
     pub novelties: Vec<yaml_serde::Value>,
     /// The domain folder (holding domain.yaml).
     pub domain: String,
+    /// A scenario file that replaces the domain's (another battlefield for the same
+    /// domain; a sweep axis over battlefields).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scenario: Option<String>,
+    /// Fixes every novelty's raw strength x at this value instead of drawing it (a
+    /// dose-response axis); it must lie in each novelty's `[min, max]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strength: Option<f64>,
     /// Which MMOs the repair may use.
     #[serde(default)]
     pub mmo: MmoSelection,

@@ -66,6 +66,11 @@ pub struct Override {
     pub value: Value,
     /// The argument as typed, for diagnostics.
     pub arg: String,
+    /// Where the value was written, when not on the command line (a `sweep:` value in a
+    /// file); errors in it point there.
+    pub site: Option<Location>,
+    /// Where its key was written (errors about the key itself point there).
+    pub key_site: Option<Location>,
 }
 
 /// Where the values of a merged document came from, highest priority first.
@@ -118,12 +123,16 @@ impl Loaded {
         for origin in &self.origins {
             if let Origin::Overrides(list) = origin {
                 if let Some(o) = list.iter().rev().find(|o| path.starts_with(&o.path)) {
-                    return Location {
+                    let site = match (on_key && *path == o.path, &o.key_site) {
+                        (true, Some(k)) => Some(k),
+                        _ => o.site.as_ref(),
+                    };
+                    return site.cloned().unwrap_or_else(|| Location {
                         file: format!("--set {}", o.arg),
                         line: 0,
                         column: 0,
                         excerpt: None,
-                    };
+                    });
                 }
             }
         }
@@ -156,6 +165,17 @@ impl Loaded {
         }
     }
 
+    /// The directory of the first file that holds `path`: relative paths written there
+    /// resolve against it.
+    pub fn holder_dir(&self, path: &KeyPath) -> Option<PathBuf> {
+        self.origins.iter().find_map(|o| match o {
+            Origin::File { source, prefix } => {
+                locate_in_text(&source.text, &prefix.join(path).0, true).map(|_| source.dir())
+            }
+            Origin::Overrides(_) => None,
+        })
+    }
+
     /// A diagnostic at `path`.
     pub fn diag(&self, path: &KeyPath, message: impl Into<String>) -> ConfigError {
         ConfigError {
@@ -186,6 +206,8 @@ impl Loaded {
                             path: KeyPath(o.path.0[path.0.len()..].to_vec()),
                             value: o.value.clone(),
                             arg: o.arg.clone(),
+                            site: o.site.clone(),
+                            key_site: o.key_site.clone(),
                         })
                         .collect();
                     (!inner.is_empty()).then_some(Origin::Overrides(inner))
@@ -555,6 +577,8 @@ pub fn parse_overrides(args: &[String]) -> Result<Vec<Override>, Vec<ConfigError
                 path,
                 value,
                 arg: arg.clone(),
+                site: None,
+                key_site: None,
             }),
             Err(e) => diags.push(
                 ConfigError::file_level(
@@ -583,7 +607,11 @@ pub fn apply_overrides(doc: &mut Loaded, overrides: &[Override]) -> Result<(), V
     let mut diags = Vec::new();
     for o in overrides {
         if let Err(msg) = set_path(&mut doc.value, &o.path.0, o.value.clone()) {
-            diags.push(ConfigError::file_level(&format!("--set {}", o.arg), msg));
+            let mut e = ConfigError::file_level(&format!("--set {}", o.arg), msg);
+            if let Some(site) = &o.site {
+                e.location = site.clone();
+            }
+            diags.push(e);
         }
     }
     doc.origins.insert(0, Origin::Overrides(overrides.to_vec()));
@@ -594,7 +622,7 @@ pub fn apply_overrides(doc: &mut Loaded, overrides: &[Override]) -> Result<(), V
     }
 }
 
-fn set_path(value: &mut Value, path: &[Seg], new: Value) -> Result<(), String> {
+pub(super) fn set_path(value: &mut Value, path: &[Seg], new: Value) -> Result<(), String> {
     let Some((first, rest)) = path.split_first() else {
         *value = new;
         return Ok(());

@@ -13,6 +13,7 @@ pub mod experiment;
 pub mod load;
 pub mod novelty;
 pub mod route;
+pub mod sweep;
 pub mod validate;
 
 use std::path::{Path, PathBuf};
@@ -87,6 +88,9 @@ fn rewrite_experiment_paths(v: &mut Value, dir: &Path) {
     if let Some(Value::String(s)) = m.get_mut("domain") {
         *s = join(dir, s);
     }
+    if let Some(Value::String(s)) = m.get_mut("scenario") {
+        *s = join(dir, s);
+    }
     if let Some(Value::Mapping(mmo)) = m.get_mut("mmo") {
         if let Some(Value::String(s)) = mmo.get_mut("file") {
             *s = join(dir, s);
@@ -129,12 +133,71 @@ fn join(dir: &Path, s: &str) -> String {
     load::normalize(&dir.join(s)).display().to_string()
 }
 
-/// Loads, resolves and checks an experiment file with its `--set` overrides.
+/// Loads, resolves and checks an experiment file with its `--set` overrides; a file with a
+/// `sweep:` section is refused (it is several experiments: [`load_sweep`]).
 pub fn load_experiment(path: &Path, overrides: &[String]) -> Result<Experiment, Vec<ConfigError>> {
+    let s = load_sweep(path, overrides, &[])?;
+    if s.axes.is_empty() {
+        return Ok(s.base);
+    }
+    Err(vec![ConfigError::file_level(
+        &s.base.display,
+        format!(
+            "this experiment sweeps {} axes ({} points); this use takes one configuration",
+            s.axes.len(),
+            s.points.len()
+        ),
+    )
+    .expected("an experiment without `sweep:`")])
+}
+
+/// Loads an experiment with its `--set` overrides and its sweep (the file's `sweep:`
+/// section, with `--sweep KEY=a,b` axes replacing or adding axes), and resolves and checks
+/// every point of the sweep (errors common to several points are reported once).
+pub fn load_sweep(
+    path: &Path,
+    overrides: &[String],
+    sweeps: &[String],
+) -> Result<sweep::Sweep, Vec<ConfigError>> {
     let overrides = load::parse_overrides(overrides)?;
     let mut doc = load_with_extends(path, None, &rewrite_experiment_paths)?;
+    let mut diags = Vec::new();
+    let file_axes = sweep::take_axes(&mut doc, &mut diags);
+    let cli_axes = sweep::parse_cli(sweeps, &mut diags);
+    // Points are resolved even after an axis error, so every error is reported at once.
+    let axes = sweep::combine(file_axes, cli_axes);
     load::apply_overrides(&mut doc, &overrides)?;
-    resolve_experiment(&doc, &overrides)
+    let choices = sweep::product(&axes)
+        .map_err(|m| vec![ConfigError::file_level(&doc.display(), m).expected("fewer values")])?;
+    let mut points = Vec::new();
+    for choice in &choices {
+        let mut point = doc.clone();
+        let set = sweep::overrides(&axes, choice);
+        let resolved =
+            load::apply_overrides(&mut point, &set).and_then(|()| resolve_experiment(&point, &set));
+        match resolved {
+            Ok(experiment) => points.push(sweep::Point {
+                values: sweep::values(&axes, choice),
+                experiment,
+            }),
+            Err(errs) => {
+                for e in errs {
+                    if !diags.contains(&e) {
+                        diags.push(e);
+                    }
+                }
+            }
+        }
+    }
+    if !diags.is_empty() {
+        return Err(diags);
+    }
+    let base = if axes.is_empty() {
+        points[0].experiment.clone()
+    } else {
+        resolve_experiment(&doc, &overrides)?
+    };
+    Ok(sweep::Sweep { base, axes, points })
 }
 
 fn resolve_experiment(
@@ -149,13 +212,20 @@ fn resolve_experiment(
     validate::check_experiment(&mut Checker::new(doc, KeyPath::root(), &mut diags), &file);
 
     let domain_at = KeyPath::root().key("domain");
-    let domain = match load_domain(Path::new(&file.domain), Some((doc, &domain_at))) {
+    let mut domain = match load_domain(Path::new(&file.domain), Some((doc, &domain_at))) {
         Ok(d) => Some(d),
         Err(mut d) => {
             diags.append(&mut d);
             None
         }
     };
+    if let (Some(path), Some(d)) = (&file.scenario, domain.as_mut()) {
+        let at = KeyPath::root().key("scenario");
+        match load_scenario(Path::new(path), Some((doc, &at))) {
+            Ok(s) => d.scenario = s,
+            Err(mut e) => diags.append(&mut e),
+        }
+    }
 
     let mut novelties = Vec::new();
     for (i, raw) in file.novelties.iter().enumerate() {
@@ -286,6 +356,20 @@ fn resolve_novelty_entry(
     if let (Some(n), true, None) = (&novelty, diags.is_empty(), file.injection) {
         let mut c = Checker::new(&ndoc, KeyPath::root(), &mut diags);
         validate::check_onset(&mut c, &KeyPath::root().key("onset"), n.onset, file.battles);
+    }
+    let mut novelty = novelty;
+    if let (Some(x), Some(n)) = (file.strength, novelty.as_mut()) {
+        let s = &mut n.strength;
+        if !(s.min..=s.max).contains(&x) {
+            diags.push(
+                doc.diag(
+                    &KeyPath::root().key("strength"),
+                    format!("strength {x} lies outside novelty `{}`'s range", n.name),
+                )
+                .expected(format!("{} ≤ strength ≤ {} ({})", s.min, s.max, s.param)),
+            );
+        }
+        s.fixed = Some(x);
     }
     match novelty {
         Some(n) if diags.is_empty() => Ok(NoveltyEntry {
@@ -655,7 +739,7 @@ fn detect_kind(path: &Path) -> FileKind {
 pub fn validate_path(path: &Path, overrides: &[String]) -> Result<FileKind, Vec<ConfigError>> {
     let kind = detect_kind(path);
     match kind {
-        FileKind::Experiment => load_experiment(path, overrides).map(|_| kind),
+        FileKind::Experiment => load_sweep(path, overrides, &[]).map(|_| kind),
         FileKind::Novelty => {
             let doc = load_with_extends(path, None, &no_rewrite)?;
             let mut diags = Vec::new();

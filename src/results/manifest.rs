@@ -25,8 +25,25 @@ pub struct Manifest {
     pub seed: u64,
     /// Every run id of the full matrix, in matrix order.
     pub runs: Vec<String>,
-    /// The resolved configuration.
+    /// The resolved configuration (of the sweep's base, before any axis value, with the
+    /// axis keys under `sweep`).
     pub config: serde_json::Value,
+    /// The sweep axes, in order (absent without a sweep).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub axes: Vec<AxisRecord>,
+}
+
+/// One sweep axis as run.json lists it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AxisRecord {
+    /// The dotted key.
+    pub key: String,
+    /// Its column in battles.parquet and trials.parquet.
+    pub column: String,
+    /// The column's type: `bool`, `int`, `float` or `text`.
+    pub kind: crate::config::sweep::AxisType,
+    /// The values, in order.
+    pub values: Vec<crate::config::sweep::AxisValue>,
 }
 
 /// run.json could not be read.

@@ -11,6 +11,7 @@ use std::path::Path;
 use polars::prelude::*;
 
 use crate::config::experiment::AgentKind;
+use crate::config::sweep::{column_of, AxisType, AxisValue};
 use crate::results::record::{BattleRow, Status, TimingRow};
 use crate::world::{AbortReason, Fidelity};
 
@@ -147,7 +148,122 @@ pub fn battles_frame(rows: &[BattleRow]) -> PolarsResult<DataFrame> {
         col("status", s(|r| r.status.name().to_string())),
         col("error", os(|r| r.error.clone())),
     ];
+    let mut columns = columns;
+    columns.extend(sweep_columns(&rows.iter().collect::<Vec<_>>()));
     DataFrame::new(rows.len(), columns)
+}
+
+/// One typed column `sweep.<key>` per sweep axis of `rows` (none without a sweep), in the
+/// axes' order: Boolean, Int64, Float64 or String, the narrowest that holds every value.
+fn sweep_columns(rows: &[&BattleRow]) -> Vec<Column> {
+    let Some(first) = rows.first() else {
+        return Vec::new();
+    };
+    first
+        .sweep
+        .iter()
+        .map(|(key, _)| {
+            let values: Vec<Option<&AxisValue>> = rows
+                .iter()
+                .map(|r| r.sweep.iter().find(|(k, _)| k == key).map(|(_, v)| v))
+                .collect();
+            let present: Vec<&AxisValue> = values.iter().flatten().copied().collect();
+            let name = column_of(key);
+            match AxisType::of(&present) {
+                AxisType::Bool => col(
+                    &name,
+                    values
+                        .iter()
+                        .map(|v| match v {
+                            Some(AxisValue::Bool(b)) => Some(*b),
+                            _ => None,
+                        })
+                        .collect::<Vec<Option<bool>>>(),
+                ),
+                AxisType::Int => col(
+                    &name,
+                    values
+                        .iter()
+                        .map(|v| match v {
+                            Some(AxisValue::Int(i)) => Some(*i),
+                            _ => None,
+                        })
+                        .collect::<Vec<Option<i64>>>(),
+                ),
+                AxisType::Float => col(
+                    &name,
+                    values
+                        .iter()
+                        .map(|v| v.and_then(AxisValue::as_f64))
+                        .collect::<Vec<Option<f64>>>(),
+                ),
+                AxisType::Text => col(
+                    &name,
+                    values
+                        .iter()
+                        .map(|v| v.map(AxisValue::label))
+                        .collect::<Vec<Option<String>>>(),
+                ),
+            }
+        })
+        .collect()
+}
+
+/// The sweep columns of a frame back as each row's axis values.
+fn sweep_from_frame(
+    df: &DataFrame,
+    path: &str,
+) -> Result<Vec<Vec<(String, AxisValue)>>, ParquetError> {
+    let mut out = vec![Vec::new(); df.height()];
+    for c in df.columns() {
+        let Some(key) = c.name().strip_prefix("sweep.") else {
+            continue;
+        };
+        let schema = |e: PolarsError| ParquetError::Schema {
+            path: path.to_string(),
+            column: c.name().to_string(),
+            problem: e.to_string(),
+        };
+        let values: Vec<Option<AxisValue>> = match c.dtype() {
+            DataType::Boolean => c
+                .bool()
+                .map_err(schema)?
+                .iter()
+                .map(|v| v.map(AxisValue::Bool))
+                .collect(),
+            DataType::Int64 => c
+                .i64()
+                .map_err(schema)?
+                .iter()
+                .map(|v| v.map(AxisValue::Int))
+                .collect(),
+            DataType::Float64 => c
+                .f64()
+                .map_err(schema)?
+                .iter()
+                .map(|v| v.map(AxisValue::Float))
+                .collect(),
+            DataType::String => c
+                .str()
+                .map_err(schema)?
+                .iter()
+                .map(|v| v.map(|s| AxisValue::Text(s.to_string())))
+                .collect(),
+            other => {
+                return Err(ParquetError::Schema {
+                    path: path.to_string(),
+                    column: c.name().to_string(),
+                    problem: format!("a sweep column of type {other}"),
+                })
+            }
+        };
+        for (row, v) in out.iter_mut().zip(values) {
+            if let Some(v) = v {
+                row.push((key.to_string(), v));
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// timings.parquet columns, in order.
@@ -235,65 +351,64 @@ pub fn trials_frame(battles: &[BattleRow]) -> PolarsResult<DataFrame> {
         c.fn_trial.push(tm.as_ref().map(|t| t.is_fn_trial));
     }
     let n = c.run_id.len();
-    DataFrame::new(
-        n,
-        vec![
-            col("run_id", c.run_id),
-            col("fidelity", c.fidelity),
-            col("agent", c.agent),
-            col("novelty", c.novelty),
-            col("novelty_class", c.class),
-            col("trial", c.trial),
-            col("t_n", c.t_n),
-            col("battles", c.battles),
-            col("status", c.status),
-            col("first_detect_battle", c.first),
-            col("false_positives", c.fp),
-            col("true_negatives", c.tn),
-            col("true_positives", c.tp),
-            col("false_negatives", c.fneg),
-            col("is_cdt", c.cdt),
-            col("is_fp_trial", c.fp_trial),
-            col("is_fn_trial", c.fn_trial),
-        ],
-    )
+    let firsts: Vec<&BattleRow> = runs.iter().map(|(first, _)| *first).collect();
+    let mut columns = vec![
+        col("run_id", c.run_id),
+        col("fidelity", c.fidelity),
+        col("agent", c.agent),
+        col("novelty", c.novelty),
+        col("novelty_class", c.class),
+        col("trial", c.trial),
+        col("t_n", c.t_n),
+        col("battles", c.battles),
+        col("status", c.status),
+        col("first_detect_battle", c.first),
+        col("false_positives", c.fp),
+        col("true_negatives", c.tn),
+        col("true_positives", c.tp),
+        col("false_negatives", c.fneg),
+        col("is_cdt", c.cdt),
+        col("is_fp_trial", c.fp_trial),
+        col("is_fn_trial", c.fn_trial),
+    ];
+    columns.extend(sweep_columns(&firsts));
+    DataFrame::new(n, columns)
 }
 
 /// repairs.parquet: one row per accepted repair.
 pub fn repairs_frame(battles: &[BattleRow]) -> PolarsResult<DataFrame> {
     let r: Vec<&BattleRow> = battles.iter().filter(|b| b.repaired).collect();
-    DataFrame::new(
-        r.len(),
-        vec![
-            col(
-                "run_id",
-                r.iter().map(|b| b.run_id.clone()).collect::<Vec<_>>(),
-            ),
-            col("battle", r.iter().map(|b| b.battle).collect::<Vec<_>>()),
-            col(
-                "novelty",
-                r.iter().map(|b| b.novelty.clone()).collect::<Vec<_>>(),
-            ),
-            col(
-                "repair_mmos",
-                r.iter().map(|b| b.repair_mmos.clone()).collect::<Vec<_>>(),
-            ),
-            col(
-                "inconsistency_before",
-                r.iter().map(|b| b.inconsistency).collect::<Vec<_>>(),
-            ),
-            col(
-                "inconsistency_after",
-                r.iter()
-                    .map(|b| b.inconsistency_after_repair)
-                    .collect::<Vec<_>>(),
-            ),
-            col(
-                "repair_candidates",
-                r.iter().map(|b| b.repair_candidates).collect::<Vec<_>>(),
-            ),
-        ],
-    )
+    let mut columns = vec![
+        col(
+            "run_id",
+            r.iter().map(|b| b.run_id.clone()).collect::<Vec<_>>(),
+        ),
+        col("battle", r.iter().map(|b| b.battle).collect::<Vec<_>>()),
+        col(
+            "novelty",
+            r.iter().map(|b| b.novelty.clone()).collect::<Vec<_>>(),
+        ),
+        col(
+            "repair_mmos",
+            r.iter().map(|b| b.repair_mmos.clone()).collect::<Vec<_>>(),
+        ),
+        col(
+            "inconsistency_before",
+            r.iter().map(|b| b.inconsistency).collect::<Vec<_>>(),
+        ),
+        col(
+            "inconsistency_after",
+            r.iter()
+                .map(|b| b.inconsistency_after_repair)
+                .collect::<Vec<_>>(),
+        ),
+        col(
+            "repair_candidates",
+            r.iter().map(|b| b.repair_candidates).collect::<Vec<_>>(),
+        ),
+    ];
+    columns.extend(sweep_columns(&r));
+    DataFrame::new(r.len(), columns)
 }
 
 /// Writes `df` to `path` atomically ([`crate::atomic`]).
@@ -413,6 +528,7 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
         strs("status")?,
         strs("error")?,
     );
+    let mut sweeps = sweep_from_frame(df, path)?.into_iter();
     let mut out = Vec::with_capacity(df.height());
     for i in 0..df.height() {
         let req = |v: &Option<String>, c: &str| {
@@ -465,6 +581,7 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
                 }
             },
             error: error[i].clone(),
+            sweep: sweeps.next().unwrap_or_default(),
         });
     }
     Ok(out)
@@ -514,7 +631,50 @@ mod tests {
             nodes_expanded: 1234,
             status: Status::Ok,
             error: None,
+            sweep: Vec::new(),
         }
+    }
+
+    #[test]
+    fn sweep_columns_are_typed_and_round_trip() {
+        let rows: Vec<BattleRow> = (0..4)
+            .map(|b| BattleRow {
+                sweep: vec![
+                    (
+                        "inconsistency.threshold".into(),
+                        AxisValue::Float(0.25 * f64::from(b)),
+                    ),
+                    ("repair.budget".into(), AxisValue::Int(100 * i64::from(b))),
+                    ("scenario".into(), AxisValue::Text(format!("s{b}.yaml"))),
+                    ("flag".into(), AxisValue::Bool(b % 2 == 0)),
+                ],
+                ..row(b)
+            })
+            .collect();
+        let df = battles_frame(&rows).expect("frame");
+        let types: Vec<String> = [
+            "inconsistency.threshold",
+            "repair.budget",
+            "scenario",
+            "flag",
+        ]
+        .iter()
+        .map(|k| {
+            df.column(&column_of(k))
+                .expect("column")
+                .dtype()
+                .to_string()
+        })
+        .collect();
+        assert_eq!(types, ["f64", "i64", "str", "bool"]);
+        let back = battles_from_frame(&df, "mem").expect("rows");
+        assert_eq!(back, rows);
+        // Without a sweep the schema is unchanged: no `sweep.` column.
+        let plain = battles_frame(&[row(0)]).expect("frame");
+        assert!(plain
+            .get_column_names()
+            .iter()
+            .all(|c| !c.starts_with("sweep.")));
     }
 
     #[test]

@@ -7,6 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::config::experiment::AgentKind;
+use crate::config::sweep::AxisValue;
 use crate::world::{AbortReason, Fidelity};
 
 /// Whether a battle ran to its end.
@@ -97,6 +98,10 @@ pub struct BattleRow {
     pub status: Status,
     /// The error of a failed battle.
     pub error: Option<String>,
+    /// The run's sweep point: each axis key with its value (empty without a sweep); one
+    /// Parquet column `sweep.<key>` per axis.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sweep: Vec<(String, AxisValue)>,
 }
 
 impl BattleRow {
@@ -134,6 +139,7 @@ impl BattleRow {
         nodes_expanded: 0,
         status: Status::Ok,
         error: None,
+        sweep: Vec::new(),
     };
 
     /// A row for tests: battle `battle` of `agent`'s trial `trial` of the high-fidelity

@@ -10,6 +10,7 @@ use hydra_exp::campaign::run::{
     merge, run_experiment, run_states, CampaignExecutor, CampaignFailure, CampaignOutput, RunError,
     RunOptions, Shard,
 };
+use hydra_exp::config::sweep::Sweep;
 use hydra_exp::config::{self, Experiment};
 use hydra_exp::results::record::{BattleRow, Status, TimingRow};
 
@@ -57,10 +58,11 @@ impl CampaignExecutor for Stand {
     }
 }
 
-fn smoke(set: &[&str]) -> (Experiment, Vec<Run>) {
+fn smoke(set: &[&str]) -> (Sweep, Vec<Run>) {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    let exp =
-        config::load_experiment(Path::new("experiments/smoke.yaml"), &set).expect("smoke loads");
+    let exp = Sweep::single(
+        config::load_experiment(Path::new("experiments/smoke.yaml"), &set).expect("smoke loads"),
+    );
     let runs = expand(&exp).expect("expands");
     (exp, runs)
 }
@@ -220,7 +222,7 @@ fn the_config_hash_ignores_path_spelling() {
     let manifests: Vec<String> = spellings
         .iter()
         .map(|p| {
-            let exp = config::load_experiment(p, &[]).expect("smoke loads");
+            let exp = Sweep::single(config::load_experiment(p, &[]).expect("smoke loads"));
             let runs = expand(&exp).expect("expands");
             serde_json::to_string(&hydra_exp::campaign::run::manifest(&exp, &runs)).expect("json")
         })

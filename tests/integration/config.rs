@@ -187,9 +187,9 @@ fn diagnostics_point_at_the_offending_line() {
 
 fn load(path: &str, set: &[&str]) -> Vec<Run> {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    let exp = config::load_experiment(Path::new(path), &set)
+    let sweep = config::load_sweep(Path::new(path), &set, &[])
         .unwrap_or_else(|d| panic!("{}", config::diag::render_all(&d)));
-    expand(&exp).expect("expands")
+    expand(&sweep).expect("expands")
 }
 
 fn ids(runs: &[Run]) -> Vec<String> {
