@@ -112,7 +112,7 @@ impl StackExecutor {
     }
 
     /// An executor for every point of a sweep: reads each distinct PDDL+ domain file once.
-    pub fn for_sweep(sweep: &crate::config::sweep::Sweep) -> Result<Self, DomainFileError> {
+    pub fn for_sweep(sweep: &crate::config::Sweep) -> Result<Self, DomainFileError> {
         Self::for_experiments(sweep.points.iter().map(|p| &p.experiment))
     }
 

@@ -18,8 +18,9 @@ use crate::config::experiment::{
     AgentKind, InconsistencySettings, PlannerSettings, RepairSettings,
 };
 use crate::config::novelty::Novelty;
-use crate::config::sweep::{AxisValue, Sweep};
+use crate::config::sweep::AxisValue;
 use crate::config::Experiment;
+use crate::config::Sweep;
 use crate::rng::trial_seed;
 use crate::world::preset::{HighPreset, MediumPreset};
 use crate::world::Fidelity;

@@ -18,8 +18,9 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use super::expand::Run;
-use crate::config::sweep::{column_of, Sweep};
+use crate::config::sweep::column_of;
 use crate::config::Experiment;
+use crate::config::Sweep;
 use crate::results::manifest::{read_manifest, AxisRecord, Manifest, ManifestError};
 use crate::results::parquet::{self, ParquetError};
 use crate::results::record::{BattleRow, Status, TimingRow};

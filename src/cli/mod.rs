@@ -78,6 +78,9 @@ enum Command {
         /// Overrides applied to experiment files, as for `run`.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// Sweeps applied to experiment files, as for `run` (every point is checked).
+        #[arg(long = "sweep", value_name = "KEY=A,B,...")]
+        sweep: Vec<String>,
     },
     /// List the runs an experiment's matrix expands to (sweep point × fidelity × novelty ×
     /// agent × trial).
@@ -246,7 +249,9 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
         }
     };
     match cli.command {
-        Command::Validate { files, set } => validate::validate(&files, &set, out, err),
+        Command::Validate { files, set, sweep } => {
+            validate::validate(&files, &set, &sweep, out, err)
+        }
         Command::Expand {
             file,
             set,

@@ -9,12 +9,13 @@ use crate::config::{self, diag};
 pub(super) fn validate(
     files: &[PathBuf],
     set: &[String],
+    sweep: &[String],
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> i32 {
     let mut all = Vec::new();
     for f in files {
-        match config::validate_path(f, set) {
+        match config::validate_path(f, set, sweep) {
             Ok(kind) => {
                 let _ = writeln!(
                     out,

@@ -82,6 +82,50 @@ pub struct Experiment {
     pub novelties: Vec<NoveltyEntry>,
 }
 
+/// One point of a sweep: one value per axis, and the experiment they make.
+#[derive(Debug, Clone)]
+pub struct Point {
+    /// One value per axis, in axis order.
+    pub values: Vec<sweep::AxisValue>,
+    /// The experiment with those values set.
+    pub experiment: Experiment,
+}
+
+/// An experiment with its sweep expanded: the base (no axis value applied), the axes, and
+/// one point per combination of their values. Without axes there is one point, the base.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The experiment as its file sets it, before any axis value.
+    pub base: Experiment,
+    /// The axes, in order.
+    pub axes: Vec<sweep::Axis>,
+    /// The points, in product order.
+    pub points: Vec<Point>,
+}
+
+impl Sweep {
+    /// The sweep of one experiment: no axes, one point.
+    pub fn single(exp: Experiment) -> Sweep {
+        Sweep {
+            base: exp.clone(),
+            axes: Vec::new(),
+            points: vec![Point {
+                values: Vec::new(),
+                experiment: exp,
+            }],
+        }
+    }
+
+    /// The axis keys and labels of point `i`.
+    pub fn labelled(&self, i: usize) -> Vec<(String, sweep::AxisValue)> {
+        self.axes
+            .iter()
+            .zip(&self.points[i].values)
+            .map(|(a, v)| (a.key.clone(), v.clone()))
+            .collect()
+    }
+}
+
 /// Rewrites relative path values of an experiment file against its directory.
 fn rewrite_experiment_paths(v: &mut Value, dir: &Path) {
     let Value::Mapping(m) = v else { return };
@@ -158,7 +202,7 @@ pub fn load_sweep(
     path: &Path,
     overrides: &[String],
     sweeps: &[String],
-) -> Result<sweep::Sweep, Vec<ConfigError>> {
+) -> Result<Sweep, Vec<ConfigError>> {
     let overrides = load::parse_overrides(overrides)?;
     let mut doc = load_with_extends(path, None, &rewrite_experiment_paths)?;
     let mut diags = Vec::new();
@@ -176,7 +220,7 @@ pub fn load_sweep(
         let resolved =
             load::apply_overrides(&mut point, &set).and_then(|()| resolve_experiment(&point, &set));
         match resolved {
-            Ok(experiment) => points.push(sweep::Point {
+            Ok(experiment) => points.push(Point {
                 values: sweep::values(&axes, choice),
                 experiment,
             }),
@@ -197,7 +241,7 @@ pub fn load_sweep(
     } else {
         resolve_experiment(&doc, &overrides)?
     };
-    Ok(sweep::Sweep { base, axes, points })
+    Ok(Sweep { base, axes, points })
 }
 
 fn resolve_experiment(
@@ -735,11 +779,16 @@ fn detect_kind(path: &Path) -> FileKind {
     }
 }
 
-/// Validates one file of any kind; `overrides` apply to experiments only.
-pub fn validate_path(path: &Path, overrides: &[String]) -> Result<FileKind, Vec<ConfigError>> {
+/// Validates one file of any kind; `overrides` and `sweeps` apply to experiments only (every
+/// point of the sweep is checked).
+pub fn validate_path(
+    path: &Path,
+    overrides: &[String],
+    sweeps: &[String],
+) -> Result<FileKind, Vec<ConfigError>> {
     let kind = detect_kind(path);
     match kind {
-        FileKind::Experiment => load_sweep(path, overrides, &[]).map(|_| kind),
+        FileKind::Experiment => load_sweep(path, overrides, sweeps).map(|_| kind),
         FileKind::Novelty => {
             let doc = load_with_extends(path, None, &no_rewrite)?;
             let mut diags = Vec::new();

@@ -1,7 +1,8 @@
 //! Sweeps: the `sweep:` section of an experiment file and `--sweep KEY=a,b,c` on the
 //! command line. Each axis is a dotted key an experiment may set with a list of values;
-//! the axes expand as a product into the points of a [`Sweep`], each point an ordinary
-//! [`Experiment`] resolved as if its file had set those values.
+//! the axes expand as a product into the points of a [`Sweep`](super::Sweep), each point
+//! an ordinary [`Experiment`](super::Experiment) resolved as if its file had set those
+//! values.
 //!
 //! Invariants:
 //! - every point is typed and checked exactly like a file that wrote its values (types,
@@ -23,7 +24,6 @@ use yaml_serde::Value;
 
 use super::diag::{ConfigError, KeyPath, Location, Seg};
 use super::load::{self, Loaded, Override};
-use super::Experiment;
 
 /// Keys (first segment) a sweep may not vary: they change no outcome, or are the sweep.
 const NOT_SWEEPABLE: [&str; 6] = [
@@ -173,50 +173,6 @@ impl Axis {
     /// The axis's Parquet type.
     pub fn kind(&self) -> AxisType {
         AxisType::of(&self.values().collect::<Vec<_>>())
-    }
-}
-
-/// One point of a sweep: one value per axis, and the experiment they make.
-#[derive(Debug, Clone)]
-pub struct Point {
-    /// One value per axis, in axis order.
-    pub values: Vec<AxisValue>,
-    /// The experiment with those values set.
-    pub experiment: Experiment,
-}
-
-/// An experiment with its sweep expanded: the base (no axis value applied), the axes, and
-/// one point per combination of their values. Without axes there is one point, the base.
-#[derive(Debug, Clone)]
-pub struct Sweep {
-    /// The experiment as its file sets it, before any axis value.
-    pub base: Experiment,
-    /// The axes, in order.
-    pub axes: Vec<Axis>,
-    /// The points, in product order.
-    pub points: Vec<Point>,
-}
-
-impl Sweep {
-    /// The sweep of one experiment: no axes, one point.
-    pub fn single(exp: Experiment) -> Sweep {
-        Sweep {
-            base: exp.clone(),
-            axes: Vec::new(),
-            points: vec![Point {
-                values: Vec::new(),
-                experiment: exp,
-            }],
-        }
-    }
-
-    /// The axis keys and labels of point `i`.
-    pub fn labelled(&self, i: usize) -> Vec<(String, AxisValue)> {
-        self.axes
-            .iter()
-            .zip(&self.points[i].values)
-            .map(|(a, v)| (a.key.clone(), v.clone()))
-            .collect()
     }
 }
 

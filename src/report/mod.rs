@@ -7,3 +7,4 @@ pub mod false_alarms;
 pub mod markdown;
 pub mod plots;
 pub mod published;
+pub mod sweep;

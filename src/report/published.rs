@@ -202,3 +202,49 @@ pub const TABLE3: [[Option<f64>; 6]; 8] = {
         [Some(5.0), None, None, None, None, None],
     ]
 };
+
+/// The paper's value of measure `m` for `agent` in column `col` of [`COLUMNS`] at `fid`
+/// (Table 2 in high fidelity, Table 3 for HYDRA in medium fidelity), if it prints one.
+pub fn value(fid: &str, col: usize, agent: &str, m: Measure) -> Option<f64> {
+    match fid {
+        "high" => {
+            let row = TABLE2_ROWS.iter().position(|r| *r == m)?;
+            let (b, h) = TABLE2.get(col)?[row];
+            match agent {
+                "baseline" => b,
+                "hydra" => h,
+                _ => None,
+            }
+        }
+        "medium" if agent == "hydra" => {
+            let row = TABLE3_ROWS.iter().position(|r| *r == m)?;
+            TABLE3[row][col]
+        }
+        _ => None,
+    }
+}
+
+/// The settings the published tables are reproduced under: experiments/paper.yaml's
+/// value of each sweepable key, by label (a test checks them against that file). The
+/// paper itself prints none of them; `scenario` is the reference battlefield.
+pub const PAPER_SETTINGS: [(&str, &str); 8] = [
+    ("inconsistency.threshold", "0.5"),
+    ("inconsistency.variant", "terminal"),
+    ("inconsistency.gamma", "0.9"),
+    ("planner.delta_t", "1"),
+    ("planner.search", "gbfs"),
+    ("planner.heuristic", "domain"),
+    ("repair.budget", "200"),
+    ("repair.max_depth", "3"),
+];
+
+/// Whether the swept `key` at `label` is the paper's setting: a key of
+/// [`PAPER_SETTINGS`] at its value, or `scenario` naming the reference battlefield
+/// (`domains/military/scenario.yaml`, however the path is spelled). Any other swept key
+/// (e.g. `strength`, fixed where the paper draws it) is not the paper's setting.
+pub fn is_paper_setting(key: &str, label: &str) -> bool {
+    if key == "scenario" {
+        return std::path::Path::new(label).ends_with("military/scenario.yaml");
+    }
+    PAPER_SETTINGS.iter().any(|(k, v)| *k == key && *v == label)
+}

@@ -10,7 +10,7 @@ use hydra_exp::campaign::run::{
     merge, run_experiment, run_states, CampaignExecutor, CampaignFailure, CampaignOutput, RunError,
     RunOptions, Shard,
 };
-use hydra_exp::config::sweep::Sweep;
+use hydra_exp::config::Sweep;
 use hydra_exp::config::{self, Experiment};
 use hydra_exp::results::record::{BattleRow, Status, TimingRow};
 

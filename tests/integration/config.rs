@@ -90,6 +90,25 @@ fn cases() -> Vec<(String, Vec<String>)> {
             vec!["experiments/smoke.yaml".into(), "--set".into(), set.into()],
         ));
     }
+    for (name, sweep) in [
+        ("sweep_cli_unknown_key", "inconsistency.treshold=0.5,1"),
+        ("sweep_cli_wrong_type", "repair.budget=50,many"),
+        ("sweep_cli_not_sweepable", "output.dir=a,b"),
+        ("sweep_cli_no_equals", "repair.budget"),
+        (
+            "sweep_cli_bad_mmo",
+            "mmo.only=[red_weapon_range],[red_wepon_range]",
+        ),
+    ] {
+        list.push((
+            name.to_string(),
+            vec![
+                "experiments/smoke.yaml".into(),
+                "--sweep".into(),
+                sweep.into(),
+            ],
+        ));
+    }
     list
 }
 

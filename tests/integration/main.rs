@@ -15,3 +15,4 @@ mod planner;
 mod reproduction;
 mod sim_calibration;
 mod sim_cli;
+mod sweep;

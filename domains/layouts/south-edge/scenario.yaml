@@ -12,9 +12,9 @@ enemy:
   - {id: TGT, kind: target_radar_station, cell: [10, 3], hp: 1, objective: true}
   - id: SAM
     kind: sam_site
-    cell: [7, 11]
+    cell: [8, 11]
     hp: 1
-    engager: {range: 2.0, magazine: 2, salvo: 2, pk: 0.2928932188134524}
+    engager: {range: 1.5, magazine: 2, salvo: 2, pk: 0.2928932188134524}
   - {id: R01, kind: radar, cell: [5, 15]}
   - {id: R02, kind: radar, cell: [4, 7]}
   - {id: R03, kind: radar, cell: [2, 2]}

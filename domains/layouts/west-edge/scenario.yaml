@@ -1,7 +1,10 @@
 # A battlefield of our own (issue #15): HOME in the east, the target due west, so the
 # shortest route (W*13) runs along one row and its fire cell (5, 9) is exactly at weapon
-# range (2.0 cells) from the target. The SAM sits 3 cells off the route (clear at range 2,
-# engaging at range 3), the patrol 7 cells south of it. Cells are [x, y], x east, y north.
+# range (2.0 cells) from the target. The SAM (range 1.5) sits 2 cells off the route: clear at
+# its range, engaging at range 2.5 (the agent novelty's +1) in both presets, as the reference's
+# SAM is at 2.24 cells of range 2 (issue #18: at 3 cells off with range 2, +1 reached the route
+# only in MF, the HF launch computer's 0.95 present-range gate kept it silent). The patrol is
+# 7 cells south of the route. Cells are [x, y], x east, y north.
 name: west-edge
 grid: {width: 20, height: 20}
 cell_km: 10.0
@@ -14,9 +17,9 @@ enemy:
   - {id: TGT, kind: target_radar_station, cell: [3, 9], hp: 1, objective: true}
   - id: SAM
     kind: sam_site
-    cell: [11, 12]
+    cell: [11, 11]
     hp: 1
-    engager: {range: 2.0, magazine: 2, salvo: 2, pk: 0.2928932188134524}
+    engager: {range: 1.5, magazine: 2, salvo: 2, pk: 0.2928932188134524}
   - {id: R01, kind: radar, cell: [15, 14]}
   - {id: R02, kind: radar, cell: [7, 15]}
   - {id: R03, kind: radar, cell: [2, 17]}

@@ -1,0 +1,245 @@
+//! Issue #18: sweeps. The matrix over any configuration key (`sweep:` and `--sweep`), run
+//! ids and resume, one typed Parquet column per axis, the report's tables and plots, and
+//! the HF threshold trade-off on a reduced run.
+
+use std::path::Path;
+
+use hydra_exp::config;
+use hydra_exp::metrics::Measure;
+use hydra_exp::report::sweep::{table_rows, MEASURES};
+use hydra_exp::results::parquet;
+
+fn hydra(args: &[&str]) -> (i32, String, String) {
+    let mut argv = vec!["hydra-exp".to_string()];
+    argv.extend(args.iter().map(|s| s.to_string()));
+    let (mut o, mut e) = (Vec::new(), Vec::new());
+    let code = hydra_exp::cli::run(&argv, &mut o, &mut e);
+    (
+        code,
+        String::from_utf8_lossy(&o).into_owned(),
+        String::from_utf8_lossy(&e).into_owned(),
+    )
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("hydra-exp-sweep-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn expand_count_is_the_product_of_the_axes() {
+    let file = "experiments/ablation-threshold.yaml";
+    let s = config::load_sweep(Path::new(file), &[], &[]).expect("loads");
+    let b = &s.base.file;
+    let per_point =
+        b.fidelities.len() * s.base.novelties.len() * b.agents.len() * b.trials as usize;
+    let points: usize = s.axes.iter().map(|a| a.values().count()).product();
+    assert_eq!(points, 7, "the threshold axis");
+    let (code, out, err) = hydra(&["expand", file, "--count"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.trim(), (points * per_point).to_string());
+    // A command-line axis multiplies; one replacing the file's axis replaces its values.
+    let (_, out, _) = hydra(&[
+        "expand",
+        file,
+        "--count",
+        "--sweep",
+        "planner.search=gbfs,astar",
+    ]);
+    assert_eq!(out.trim(), (2 * points * per_point).to_string());
+    let (_, out, _) = hydra(&[
+        "expand",
+        file,
+        "--count",
+        "--sweep",
+        "inconsistency.threshold=1,2",
+    ]);
+    assert_eq!(out.trim(), (2 * per_point).to_string());
+    // Every shipped sweep expands.
+    for f in [
+        "experiments/layouts.yaml",
+        "experiments/ablation-budget.yaml",
+    ] {
+        let (code, out, err) = hydra(&["expand", f, "--count"]);
+        assert_eq!(code, 0, "{f}: {err}");
+        assert!(
+            out.trim().parse::<usize>().is_ok_and(|n| n > 0),
+            "{f}: {out}"
+        );
+    }
+}
+
+#[test]
+fn run_ids_hash_the_swept_values_and_keep_unswept_ids() {
+    let ids = |sweeps: &[&str]| -> Vec<String> {
+        let sw: Vec<String> = sweeps.iter().map(|s| s.to_string()).collect();
+        let s = config::load_sweep(Path::new("experiments/smoke.yaml"), &[], &sw).expect("loads");
+        hydra_exp::campaign::expand::expand(&s)
+            .expect("expands")
+            .into_iter()
+            .map(|r| r.id.0)
+            .collect()
+    };
+    let plain = ids(&[]);
+    let one = ids(&["inconsistency.threshold=0.5"]);
+    let two = ids(&["inconsistency.threshold=0.5,2"]);
+    assert_eq!(plain.len(), one.len());
+    assert_ne!(plain, one, "a swept run's id names its axis");
+    assert_eq!(
+        one[..],
+        two[..one.len()],
+        "adding a value keeps the earlier points' ids"
+    );
+    let mut all = two.clone();
+    all.sort();
+    all.dedup();
+    assert_eq!(all.len(), two.len(), "points never share a run");
+}
+
+#[test]
+fn adding_a_value_and_resuming_runs_only_the_new_runs() {
+    let out = tmp("resume");
+    let o = out.display().to_string();
+    let base = [
+        "run",
+        "experiments/smoke.yaml",
+        "--quiet",
+        "--set",
+        "trials=1",
+        "--out",
+        &o,
+    ];
+    let with = |values: &str| -> Vec<String> {
+        let mut v: Vec<String> = base.iter().map(|s| s.to_string()).collect();
+        v.extend([
+            "--sweep".into(),
+            format!("inconsistency.threshold={values}"),
+        ]);
+        v
+    };
+    let run = |args: Vec<String>| {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, stdout, err) = hydra(&a);
+        assert_eq!(code, 0, "{stdout}\n{err}");
+        stdout
+    };
+    let first = run(with("0.5,2"));
+    assert!(first.starts_with("8 runs run, 0 skipped"), "{first}");
+    let mut again = with("0.5,2,4");
+    again.push("--resume".into());
+    let second = run(again);
+    assert!(second.starts_with("4 runs run, 8 skipped"), "{second}");
+
+    // One typed column per axis in battles and trials, the axes in run.json.
+    let df = parquet::read(&out.join("battles.parquet")).expect("battles");
+    let c = df
+        .column("sweep.inconsistency.threshold")
+        .expect("the axis column");
+    assert_eq!(c.dtype().to_string(), "f64");
+    let mut values: Vec<f64> = c.f64().expect("f64").into_no_null_iter().collect();
+    values.dedup();
+    assert_eq!(values, [0.5, 2.0, 4.0]);
+    let trials = parquet::read(&out.join("trials.parquet")).expect("trials");
+    assert_eq!(trials.height(), 12);
+    assert!(trials.column("sweep.inconsistency.threshold").is_ok());
+    let manifest: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("run.json")).expect("run.json"))
+            .expect("json");
+    assert_eq!(manifest["axes"][0]["key"], "inconsistency.threshold");
+    assert_eq!(
+        manifest["axes"][0]["column"],
+        "sweep.inconsistency.threshold"
+    );
+    assert_eq!(
+        manifest["axes"][0]["values"].as_array().map(Vec::len),
+        Some(3)
+    );
+
+    // The report: a table per axis and fidelity, one row per value and agent, and a plot.
+    let report = std::fs::read_to_string(out.join("report.md")).expect("report");
+    assert!(
+        report.contains("### `inconsistency.threshold`, medium fidelity"),
+        "{report}"
+    );
+    for v in ["| 0.5 | hydra |", "| 2 | hydra |", "| 4 | baseline |"] {
+        assert!(report.contains(v), "no row {v}:\n{report}");
+    }
+    let svg = std::fs::read_to_string(out.join("plots/sweep-0-inconsistency_threshold.svg"))
+        .expect("the axis plot");
+    assert!(svg.starts_with("<svg") && svg.contains("False pos %"));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn paper_settings_are_experiments_paper_yaml() {
+    let s = config::load_sweep(Path::new("experiments/paper.yaml"), &[], &[]).expect("loads");
+    let v = serde_json::to_value(&s.base.file).expect("json");
+    for (key, label) in hydra_exp::report::published::PAPER_SETTINGS {
+        let mut at = &v;
+        for part in key.split('.') {
+            at = &at[part];
+        }
+        let shown = match at {
+            serde_json::Value::String(s) => s.clone(),
+            serde_json::Value::Number(n) => n.as_f64().map(|x| x.to_string()).unwrap_or_default(),
+            other => other.to_string(),
+        };
+        assert_eq!(shown, label, "{key} in experiments/paper.yaml");
+    }
+}
+
+/// The HF detection / false-alarm trade-off, on a reduced ablation-threshold run: false
+/// positives fall and false negatives rise as the threshold grows (the measured values the
+/// report's table shows).
+#[test]
+fn hf_false_positives_fall_and_false_negatives_rise_with_the_threshold() {
+    let out = tmp("threshold");
+    let o = out.display().to_string();
+    let (code, stdout, err) = hydra(&[
+        "run",
+        "experiments/ablation-threshold.yaml",
+        "--quiet",
+        "--jobs",
+        "2",
+        "--set",
+        "trials=8",
+        "--sweep",
+        "inconsistency.threshold=0.25,1,5,20",
+        "--out",
+        &o,
+    ]);
+    assert_eq!(code, 0, "{stdout}\n{err}");
+    let rows = hydra_exp::report::markdown::read_battles(&out).expect("rows");
+    let table = table_rows(&rows, "inconsistency.threshold", 20240601);
+    let at = |m: Measure| {
+        MEASURES
+            .iter()
+            .position(|x| *x == m)
+            .expect("a sweep measure")
+    };
+    let series = |m: Measure| -> Vec<f64> {
+        table
+            .iter()
+            .filter(|r| r.agent == "hydra")
+            .map(|r| r.rates[at(m)].map_or(f64::NAN, |e| e.value))
+            .collect()
+    };
+    let fp = series(Measure::FalsePositive);
+    let fneg = series(Measure::FalseNegative);
+    eprintln!("thresholds 0.25, 1, 5, 20: false pos {fp:?}, false neg {fneg:?}");
+    assert_eq!(fp.len(), 4);
+    assert!(
+        fp.windows(2).all(|w| w[1] <= w[0]),
+        "false positives do not fall: {fp:?}"
+    );
+    assert!(
+        fneg.windows(2).all(|w| w[1] >= w[0]),
+        "false negatives do not rise: {fneg:?}"
+    );
+    assert!(
+        fp[0] > fp[3] && fneg[3] > fneg[0],
+        "no trade-off: {fp:?} {fneg:?}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
