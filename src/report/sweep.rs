@@ -485,5 +485,34 @@ mod tests {
         );
         assert_eq!(svgs.len(), 1);
         assert!(!svgs[0].1.contains("(log scale)") && svgs[0].1.starts_with("<svg"));
+        // The fixture is HF sam_range, the paper's agent column: the paper's values appear
+        // on the paper's threshold (0.5) only.
+        assert_eq!(t[0].paper[0], Some(100.0), "Table 2's HYDRA detection");
+        assert!(t[1..].iter().all(|r| r.paper.iter().all(Option::is_none)));
+    }
+
+    #[test]
+    fn two_axes_give_one_table_per_value_of_the_other() {
+        let mut rows = rows();
+        for r in &mut rows {
+            let b = if r.trial % 2 == 0 { 100 } else { 200 };
+            r.sweep.push(("repair.budget".into(), AxisValue::Int(b)));
+            r.run_id = format!("{}-{b}", r.run_id);
+        }
+        let mut o = String::new();
+        let svgs = section(&mut o, &rows, 1);
+        let heads = |needle: &str| o.matches(needle).count();
+        assert_eq!(
+            heads("### `inconsistency.threshold`, high fidelity (`repair.budget` = "),
+            2
+        );
+        assert_eq!(
+            heads("### `repair.budget`, high fidelity (`inconsistency.threshold` = "),
+            3
+        );
+        assert_eq!(svgs.len(), 5);
+        // Neither budget is alone the paper's setting with the paper's threshold off: only
+        // rows at threshold 0.5 and budget 200 may show paper values.
+        assert!(o.contains("(paper 100)"), "{o}");
     }
 }

@@ -243,3 +243,46 @@ fn hf_false_positives_fall_and_false_negatives_rise_with_the_threshold() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// README's `hydra-exp expand` examples print what the command prints.
+#[test]
+fn readme_expand_examples_are_true() {
+    let readme = std::fs::read_to_string("README.md").expect("README.md");
+    let mut checked = 0;
+    for block in readme.split("```text\n").skip(1) {
+        let block = block.split("```").next().unwrap_or_default();
+        let Some(cmd) = block
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("$ hydra-exp expand "))
+        else {
+            continue;
+        };
+        // Words, with single quotes grouping as in the shell.
+        let mut args = vec!["expand".to_string()];
+        let mut word = String::new();
+        let mut quoted = false;
+        for c in cmd.chars() {
+            match c {
+                '\'' => quoted = !quoted,
+                ' ' if !quoted => {
+                    if !word.is_empty() {
+                        args.push(std::mem::take(&mut word));
+                    }
+                }
+                c => word.push(c),
+            }
+        }
+        args.push(word);
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, out, err) = hydra(&a);
+        assert_eq!(code, 0, "{cmd}: {err}");
+        let shown: String = block.lines().skip(1).map(|l| format!("{l}\n")).collect();
+        assert_eq!(
+            out, shown,
+            "README's output of `hydra-exp expand {cmd}` is stale"
+        );
+        checked += 1;
+    }
+    assert!(checked >= 2, "README's expand examples: {checked}");
+}
