@@ -61,8 +61,9 @@ pub struct Run {
     /// The sweep point (index into [`Sweep::points`]) whose experiment the run uses.
     #[serde(skip)]
     pub point: usize,
-    /// The point's axis keys and values (empty without a sweep).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    /// The point's axis keys and values (empty without a sweep); JSON: an object, in
+    /// axis order.
+    #[serde(skip_serializing_if = "Vec::is_empty", serialize_with = "as_map")]
     pub sweep: Vec<(String, AxisValue)>,
     /// Fidelity preset.
     pub fidelity: Fidelity,
@@ -78,6 +79,10 @@ pub struct Run {
     pub trial_seed: u64,
     /// Strength and onset, if there is a novelty.
     pub sampled: Option<SampledNovelty>,
+}
+
+fn as_map<S: serde::Serializer>(v: &[(String, AxisValue)], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_map(v.iter().map(|(k, x)| (k, x)))
 }
 
 /// Everything that affects a run's outcome, in canonical form; its hash is the run id.

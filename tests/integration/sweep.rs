@@ -286,3 +286,84 @@ fn readme_expand_examples_are_true() {
     }
     assert!(checked >= 2, "README's expand examples: {checked}");
 }
+
+/// Axes beyond scalars: MMO subsets and a fixed strength (dose-response); and a sweep split
+/// into shards and merged equals the single run.
+#[test]
+fn mmo_subsets_and_strengths_are_axes_and_shards_merge() {
+    let json = |sweeps: &[&str]| -> serde_json::Value {
+        let mut a = vec![
+            "expand",
+            "experiments/smoke.yaml",
+            "--json",
+            "--set",
+            "trials=1",
+        ];
+        for s in sweeps {
+            a.extend(["--sweep", s]);
+        }
+        let (code, out, err) = hydra(&a);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str(&out).expect("json")
+    };
+    let runs = json(&["strength=0.75,1.5"]);
+    let runs = runs.as_array().expect("a list");
+    assert_eq!(runs.len(), 8);
+    for r in runs {
+        assert_eq!(r["sampled"]["strength"], r["sweep"]["strength"], "{r}");
+    }
+    let m = json(&["mmo.only=[red_weapon_range],[red_weapon_range,enemy_hp]"]);
+    let m = m.as_array().expect("a list");
+    assert_eq!(m.len(), 8);
+    assert_eq!(m[0]["sweep"]["mmo.only"], "[red_weapon_range]");
+    assert_eq!(m[4]["sweep"]["mmo.only"], "[red_weapon_range, enemy_hp]");
+    assert_ne!(m[0]["id"], m[4]["id"]);
+    assert!(m[0]["id"].is_string());
+
+    let (one, s1, s2, merged) = (tmp("one"), tmp("s1"), tmp("s2"), tmp("merged"));
+    let args = |out: &std::path::Path, shard: Option<&str>| -> Vec<String> {
+        let mut v: Vec<String> = [
+            "run",
+            "experiments/smoke.yaml",
+            "--quiet",
+            "--set",
+            "trials=1",
+            "--sweep",
+            "inconsistency.threshold=0.5,2",
+            "--sweep",
+            "strength=0.75,1.5",
+            "--out",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        v.push(out.display().to_string());
+        if let Some(s) = shard {
+            v.extend(["--shard".into(), s.into()]);
+        }
+        v
+    };
+    for (out, shard) in [(&one, None), (&s1, Some("1/2")), (&s2, Some("2/2"))] {
+        let a = args(out, shard);
+        let a: Vec<&str> = a.iter().map(String::as_str).collect();
+        let (code, o, e) = hydra(&a);
+        assert_eq!(code, 0, "{o}\n{e}");
+    }
+    let (s1s, s2s, ms) = (
+        s1.display().to_string(),
+        s2.display().to_string(),
+        merged.display().to_string(),
+    );
+    let (code, o, e) = hydra(&["merge", &s1s, &s2s, "--out", &ms]);
+    assert_eq!(code, 0, "{o}\n{e}");
+    for f in ["battles.parquet", "trials.parquet", "repairs.parquet"] {
+        assert_eq!(
+            std::fs::read(one.join(f)).expect("single"),
+            std::fs::read(merged.join(f)).expect("merged"),
+            "{f}"
+        );
+    }
+    for d in [one, s1, s2, merged] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
