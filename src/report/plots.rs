@@ -109,20 +109,7 @@ pub fn around_onset(title: &str, panels: &[Panel]) -> (String, String) {
     let rows = panels.len().div_ceil(COLS).max(1);
     let width = PANEL_W * COLS as f64;
     let height = LEGEND_H + PANEL_H * rows as f64;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif" font-size="11">"#
-    );
-    let _ = writeln!(
-        s,
-        r#"<rect width="{width:.0}" height="{height:.0}" fill="white"/>"#
-    );
-    let _ = writeln!(
-        s,
-        r#"<text x="10" y="16" font-size="13" font-weight="bold">{}</text>"#,
-        esc(title)
-    );
+    let mut s = svg_open(width, height, title);
     // Legend: agents by colour and marker, measures by dash.
     let agents: Vec<&str> = panels
         .first()
@@ -319,7 +306,27 @@ fn panel(s: &mut String, p: &Panel, ox: f64, oy: f64) {
     s.push_str("</g>\n");
 }
 
-fn esc(t: &str) -> String {
+/// The opening of an SVG of `width` × `height` on white, with `title` at the top left.
+pub(super) fn svg_open(width: f64, height: f64, title: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif" font-size="11">"#
+    );
+    let _ = writeln!(
+        s,
+        r#"<rect width="{width:.0}" height="{height:.0}" fill="white"/>"#
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="10" y="16" font-size="13" font-weight="bold">{}</text>"#,
+        esc(title)
+    );
+    s
+}
+
+/// `t` escaped for SVG text and attributes.
+pub(super) fn esc(t: &str) -> String {
     t.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

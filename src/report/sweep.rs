@@ -15,6 +15,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 use super::cells::{cells, Column, Columns, Estimate};
+use super::plots::{esc, svg_open};
 use super::published;
 use crate::config::sweep::AxisValue;
 use crate::metrics::Measure;
@@ -300,20 +301,7 @@ fn plot(title: &str, key: &str, series: &[(String, Vec<Row>)]) -> String {
     let panels = MEASURES.len() + 1;
     let rows = panels.div_ceil(cols);
     let (width, height) = (W * cols as f64, 30.0 + H * rows as f64);
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif" font-size="11">"#
-    );
-    let _ = writeln!(
-        s,
-        r#"<rect width="{width:.0}" height="{height:.0}" fill="white"/>"#
-    );
-    let _ = writeln!(
-        s,
-        r#"<text x="10" y="18" font-size="13" font-weight="bold">{}</text>"#,
-        esc(title)
-    );
+    let mut s = svg_open(width, height, title);
     for (mi, m) in MEASURES.iter().enumerate() {
         let (ox, oy) = ((mi % cols) as f64 * W, 30.0 + (mi / cols) as f64 * H);
         let (x0, y0, w, h) = (ox + ML, oy + MT, W - ML - 14.0, H - MT - MB);
@@ -430,13 +418,6 @@ fn plot(title: &str, key: &str, series: &[(String, Vec<Row>)]) -> String {
     }
     s.push_str("</svg>\n");
     s
-}
-
-fn esc(t: &str) -> String {
-    t.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
 
 #[cfg(test)]
