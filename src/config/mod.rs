@@ -236,10 +236,12 @@ pub fn load_sweep(
     if !diags.is_empty() {
         return Err(diags);
     }
+    // The base is the file without any axis value; a file that needs its axes to be
+    // complete (e.g. `domain` given only by the sweep) takes its first point as the base.
     let base = if axes.is_empty() {
         points[0].experiment.clone()
     } else {
-        resolve_experiment(&doc, &overrides)?
+        resolve_experiment(&doc, &overrides).unwrap_or_else(|_| points[0].experiment.clone())
     };
     Ok(Sweep { base, axes, points })
 }

@@ -361,7 +361,8 @@ fn resolved(a: &Axis, raw: &Value) -> Value {
         }
         other => other.clone(),
     };
-    if PATH_KEYS.contains(&key) || key.starts_with("novelties[") {
+    let one_novelty = matches!(&a.path.0[..], [Seg::Key(k), Seg::Index(_)] if k == "novelties");
+    if PATH_KEYS.contains(&key) || one_novelty {
         return join(raw);
     }
     if key == "novelties" {
