@@ -1,6 +1,7 @@
 //! The report of a sweep: for every axis, one table per fidelity (and per value of the
 //! other axes) with one row per value and agent: the paper's rows (detection, false
-//! positives, false negatives, target destroyed and aircraft survived post-novelty) and
+//! positives, false negatives, target destroyed, also within the rules of engagement, and
+//! aircraft survived post-novelty) and
 //! the repairs per campaign, each with its 95 % interval; and one SVG per table group with
 //! each measure plotted against the axis's values, bands for the intervals.
 //!
@@ -21,12 +22,16 @@ use crate::config::sweep::AxisValue;
 use crate::metrics::Measure;
 use crate::results::record::BattleRow;
 
-/// The rate columns of a sweep table, in order.
-pub const MEASURES: [Measure; 5] = [
+/// The rate columns of a sweep table, in order. Target destroyed within the rules of
+/// engagement is there because plain target destroyed rewards an agent that has not
+/// learnt a no-fire entity (METRICS.md §2c): in experiments/ablation-budget.yaml a budget
+/// too small to find that repair "wins" on target destroyed by firing anyway.
+pub const MEASURES: [Measure; 6] = [
     Measure::Detection,
     Measure::FalsePositive,
     Measure::FalseNegative,
     Measure::TargetDestroyedPost,
+    Measure::TargetDestroyedRoePost,
     Measure::AircraftSurvivedPost,
 ];
 
