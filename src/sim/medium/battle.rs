@@ -87,6 +87,38 @@ struct Plane {
 }
 
 impl Plane {
+    /// Aircraft `i` of the scenario (`a`), airborne at `home` with its full fuel and
+    /// missiles, its trail starting there.
+    fn at_home(i: usize, a: &crate::world::Aircraft, home: Cell) -> Plane {
+        Plane {
+            id: a.id.clone(),
+            cell: home,
+            prev_cell: home,
+            fuel: a.fuel,
+            missiles: a.missiles,
+            weapon_range: a.weapon_range,
+            state: PlaneState::Airborne,
+            rtb: false,
+            abort: None,
+            trail: vec![home],
+            pending: None,
+            uncovered: 0,
+            fire_failures: 0,
+            linked: true,
+            last_record: AircraftRecord {
+                aircraft: AircraftId(i as u32),
+                cell: home,
+                position_m: None,
+                fuel: a.fuel,
+                missiles: a.missiles,
+                status: AircraftStatus::Airborne,
+                linked: true,
+                stale: false,
+                fire: None,
+            },
+        }
+    }
+
     fn airborne(&self) -> bool {
         self.state == PlaneState::Airborne
     }
@@ -295,36 +327,7 @@ impl Simulator for MediumSim {
             .aircraft
             .iter()
             .enumerate()
-            .map(|(i, a)| {
-                let rec = AircraftRecord {
-                    aircraft: AircraftId(i as u32),
-                    cell: home,
-                    position_m: None,
-                    fuel: a.fuel,
-                    missiles: a.missiles,
-                    status: AircraftStatus::Airborne,
-                    linked: true,
-                    stale: false,
-                    fire: None,
-                };
-                Plane {
-                    id: a.id.clone(),
-                    cell: home,
-                    prev_cell: home,
-                    fuel: a.fuel,
-                    missiles: a.missiles,
-                    weapon_range: a.weapon_range,
-                    state: PlaneState::Airborne,
-                    rtb: false,
-                    abort: None,
-                    trail: vec![home],
-                    pending: None,
-                    uncovered: 0,
-                    fire_failures: 0,
-                    linked: true,
-                    last_record: rec,
-                }
-            })
+            .map(|(i, a)| Plane::at_home(i, a, home))
             .collect();
         let mut ground: Vec<GroundEntity> = scenario
             .enemy
@@ -1121,34 +1124,14 @@ mod tests {
     #[test]
     fn breadcrumbs_are_loop_erased_and_lead_home() {
         let home = Cell { x: 1, y: 1 };
-        let rec = AircraftRecord {
-            aircraft: AircraftId(0),
-            cell: home,
-            position_m: None,
-            fuel: 40,
-            missiles: 2,
-            status: AircraftStatus::Airborne,
-            linked: true,
-            stale: false,
-            fire: None,
-        };
-        let mut p = Plane {
+        let a1 = crate::world::Aircraft {
             id: "A1".into(),
-            cell: home,
-            prev_cell: home,
-            fuel: 40,
+            kind: crate::world::AircraftKind::F35,
             missiles: 2,
+            fuel: 40,
             weapon_range: 2.0,
-            state: PlaneState::Airborne,
-            rtb: false,
-            abort: None,
-            trail: vec![home],
-            pending: None,
-            uncovered: 0,
-            fire_failures: 0,
-            linked: true,
-            last_record: rec,
         };
+        let mut p = Plane::at_home(0, &a1, home);
         for c in [(2, 2), (3, 3), (3, 4), (2, 3), (3, 3), (4, 4)] {
             p.move_to(Cell { x: c.0, y: c.1 });
         }
