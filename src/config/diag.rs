@@ -133,13 +133,19 @@ pub struct ConfigError {
 impl ConfigError {
     /// An error about a whole file (line 0).
     pub fn file_level(file: &str, message: impl Into<String>) -> Self {
+        let whole = Location {
+            file: file.to_string(),
+            line: 0,
+            column: 0,
+            excerpt: None,
+        };
+        ConfigError::at(whole, message)
+    }
+
+    /// An error at `location`, with no key path.
+    pub fn at(location: Location, message: impl Into<String>) -> Self {
         ConfigError {
-            location: Location {
-                file: file.to_string(),
-                line: 0,
-                column: 0,
-                excerpt: None,
-            },
+            location,
             key_path: None,
             message: message.into(),
             expected: None,

@@ -73,6 +73,18 @@ pub struct Override {
     pub key_site: Option<Location>,
 }
 
+impl Override {
+    /// Where the value was written: its site, or the `--set` argument.
+    fn location(&self) -> Location {
+        self.site.clone().unwrap_or_else(|| Location {
+            file: format!("--set {}", self.arg),
+            line: 0,
+            column: 0,
+            excerpt: None,
+        })
+    }
+}
+
 /// Where the values of a merged document came from, highest priority first.
 #[derive(Debug, Clone)]
 pub enum Origin {
@@ -123,16 +135,10 @@ impl Loaded {
         for origin in &self.origins {
             if let Origin::Overrides(list) = origin {
                 if let Some(o) = list.iter().rev().find(|o| path.starts_with(&o.path)) {
-                    let site = match (on_key && *path == o.path, &o.key_site) {
-                        (true, Some(k)) => Some(k),
-                        _ => o.site.as_ref(),
+                    return match (on_key && *path == o.path, &o.key_site) {
+                        (true, Some(k)) => k.clone(),
+                        _ => o.location(),
                     };
-                    return site.cloned().unwrap_or_else(|| Location {
-                        file: format!("--set {}", o.arg),
-                        line: 0,
-                        column: 0,
-                        excerpt: None,
-                    });
                 }
             }
         }
@@ -607,11 +613,7 @@ pub fn apply_overrides(doc: &mut Loaded, overrides: &[Override]) -> Result<(), V
     let mut diags = Vec::new();
     for o in overrides {
         if let Err(msg) = set_path(&mut doc.value, &o.path.0, o.value.clone()) {
-            let mut e = ConfigError::file_level(&format!("--set {}", o.arg), msg);
-            if let Some(site) = &o.site {
-                e.location = site.clone();
-            }
-            diags.push(e);
+            diags.push(ConfigError::at(o.location(), msg));
         }
     }
     doc.origins.insert(0, Origin::Overrides(overrides.to_vec()));
@@ -622,7 +624,7 @@ pub fn apply_overrides(doc: &mut Loaded, overrides: &[Override]) -> Result<(), V
     }
 }
 
-pub(super) fn set_path(value: &mut Value, path: &[Seg], new: Value) -> Result<(), String> {
+fn set_path(value: &mut Value, path: &[Seg], new: Value) -> Result<(), String> {
     let Some((first, rest)) = path.split_first() else {
         *value = new;
         return Ok(());

@@ -216,7 +216,7 @@ pub fn load_sweep(
     let mut points = Vec::new();
     for choice in &choices {
         let mut point = doc.clone();
-        let set = sweep::overrides(&axes, choice);
+        let set = sweep::overrides(&axes, choice, &rewrite_experiment_paths);
         let resolved =
             load::apply_overrides(&mut point, &set).and_then(|()| resolve_experiment(&point, &set));
         match resolved {
@@ -406,7 +406,7 @@ fn resolve_novelty_entry(
     let mut novelty = novelty;
     if let (Some(x), Some(n)) = (file.strength, novelty.as_mut()) {
         let s = &mut n.strength;
-        if !(s.min..=s.max).contains(&x) {
+        if !s.admits(x) {
             diags.push(
                 doc.diag(
                     &KeyPath::root().key("strength"),

@@ -36,6 +36,11 @@ pub struct Strength {
 }
 
 impl Strength {
+    /// Whether `x` may be a fixed strength: finite and within `[min, max]`.
+    pub fn admits(&self, x: f64) -> bool {
+        x.is_finite() && self.min <= x && x <= self.max
+    }
+
     /// The applied parameter for raw strength `x`.
     pub fn applied(&self, x: f64) -> f64 {
         if self.round {

@@ -17,7 +17,7 @@
 //! - keys that change no outcome (`name`, `description`, `output`, `report`) cannot be
 //!   swept, so two points never differ only in spelling.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use yaml_serde::Value;
@@ -34,8 +34,6 @@ const NOT_SWEEPABLE: [&str; 6] = [
     "sweep",
     "extends",
 ];
-/// Keys whose values are paths relative to the file that writes them.
-const PATH_KEYS: [&str; 3] = ["domain", "scenario", "mmo.file"];
 /// At most this many values on one axis.
 const MAX_VALUES: usize = 1000;
 /// At most this many points in a sweep.
@@ -308,15 +306,20 @@ pub(super) fn combine(mut file: Vec<Axis>, cli: Vec<Axis>) -> Vec<Axis> {
     file
 }
 
-/// The overrides that set point `choice` (one value index per axis).
-pub(super) fn overrides(axes: &[Axis], choice: &[usize]) -> Vec<Override> {
+/// The overrides that set point `choice` (one value index per axis), their relative paths
+/// resolved by `rewrite` ([`resolved`]).
+pub(super) fn overrides(
+    axes: &[Axis],
+    choice: &[usize],
+    rewrite: &dyn Fn(&mut Value, &Path),
+) -> Vec<Override> {
     axes.iter()
         .zip(choice)
         .map(|(a, &i)| {
             let e = &a.entries[i];
             Override {
                 path: a.path.clone(),
-                value: resolved(a, &e.raw),
+                value: resolved(a, &e.raw, rewrite),
                 arg: format!("{}={}", a.key, e.value.label()),
                 site: Some(e.site.clone()),
                 key_site: Some(a.key_site.clone()),
@@ -352,25 +355,38 @@ pub(super) fn values(axes: &[Axis], choice: &[usize]) -> Vec<AxisValue> {
         .collect()
 }
 
-/// A value with its relative paths resolved against the axis's directory.
-fn resolved(a: &Axis, raw: &Value) -> Value {
-    let key = a.key.as_str();
-    let join = |v: &Value| match v {
-        Value::String(s) if s != "none" => {
-            Value::String(load::normalize(&a.dir.join(s)).display().to_string())
-        }
-        other => other.clone(),
+/// A value with its relative paths resolved against the axis's directory by `rewrite`, the
+/// rewrite an experiment file's paths get (so one list of path keys serves both): the
+/// value is placed at its key in an otherwise empty document, rewritten, and read back.
+fn resolved(a: &Axis, raw: &Value, rewrite: &dyn Fn(&mut Value, &Path)) -> Value {
+    let Some(mut doc) = placed(&a.path.0, raw.clone()) else {
+        return raw.clone();
     };
-    let one_novelty = matches!(&a.path.0[..], [Seg::Key(k), Seg::Index(_)] if k == "novelties");
-    if PATH_KEYS.contains(&key) || one_novelty {
-        return join(raw);
-    }
-    if key == "novelties" {
-        if let Value::Sequence(s) = raw {
-            return Value::Sequence(s.iter().map(join).collect());
+    rewrite(&mut doc, &a.dir);
+    load::get(&doc, &a.path.0)
+        .cloned()
+        .unwrap_or_else(|| raw.clone())
+}
+
+/// `leaf` at `path` in a document that holds nothing else (nulls before a list index);
+/// `None` for an index too large to be a real entry (the override then fails on its own).
+fn placed(path: &[Seg], leaf: Value) -> Option<Value> {
+    Some(match path.split_first() {
+        None => leaf,
+        Some((Seg::Key(k), rest)) => {
+            let mut m = yaml_serde::Mapping::new();
+            m.insert(Value::String(k.clone()), placed(rest, leaf)?);
+            Value::Mapping(m)
         }
-    }
-    raw.clone()
+        Some((Seg::Index(i), rest)) => {
+            if *i >= MAX_VALUES {
+                return None;
+            }
+            let mut v = vec![Value::Null; *i];
+            v.push(placed(rest, leaf)?);
+            Value::Sequence(v)
+        }
+    })
 }
 
 /// A key error, located later.
@@ -381,9 +397,7 @@ struct KeyError {
 
 impl KeyError {
     fn at(self, location: Location) -> ConfigError {
-        let mut e = ConfigError::file_level(&location.file, self.message).expected(self.expected);
-        e.location = location;
-        e
+        ConfigError::at(location, self.message).expected(self.expected)
     }
 }
 

@@ -285,7 +285,7 @@ pub fn check_novelty(c: &mut Checker, n: &NoveltyFile) {
         );
     }
     if let Some(x) = s.fixed {
-        if !(x.is_finite() && s.min <= x && x <= s.max) {
+        if !s.admits(x) {
             c.err(
                 &p.key("fixed"),
                 format!("strength {x} is outside its bounds [{}, {}]", s.min, s.max),
