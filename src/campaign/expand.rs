@@ -142,12 +142,7 @@ pub enum ExpandError {
 pub fn expand(sweep: &Sweep) -> Result<Vec<Run>, ExpandError> {
     let mut runs = Vec::new();
     for (point, p) in sweep.points.iter().enumerate() {
-        let labelled = sweep.labelled(point);
-        let labels: Vec<(&str, String)> = labelled
-            .iter()
-            .map(|(k, v)| (k.as_str(), v.label()))
-            .collect();
-        expand_point(&p.experiment, point, &labelled, &labels, &mut runs);
+        expand_point(&p.experiment, point, &sweep.labelled(point), &mut runs);
     }
     let mut seen = std::collections::BTreeMap::new();
     for r in &runs {
@@ -163,10 +158,13 @@ fn expand_point(
     exp: &Experiment,
     point: usize,
     labelled: &[(String, AxisValue)],
-    labels: &[(&str, String)],
     runs: &mut Vec<Run>,
 ) {
     let f = &exp.file;
+    let labels: Vec<(&str, String)> = labelled
+        .iter()
+        .map(|(k, v)| (k.as_str(), v.label()))
+        .collect();
     let canon: Vec<Option<NoveltyCanon>> = exp
         .novelties
         .iter()

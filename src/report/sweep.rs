@@ -48,7 +48,7 @@ fn value<'r>(row: &'r BattleRow, key: &str) -> Option<&'r AxisValue> {
 }
 
 /// The distinct values of axis `key`, in order of first appearance (the sweep's order).
-fn values_of<'r>(rows: &'r [BattleRow], key: &str) -> Vec<&'r AxisValue> {
+fn values_of<'r>(rows: impl IntoIterator<Item = &'r BattleRow>, key: &str) -> Vec<&'r AxisValue> {
     let mut out: Vec<&AxisValue> = Vec::new();
     for r in rows {
         if let Some(v) = value(r, key) {
@@ -139,23 +139,21 @@ pub fn section(o: &mut String, rows: &[BattleRow], seed: u64) -> Vec<(String, St
             let mut fids: Vec<&str> = group.iter().map(|r| r.fidelity.name()).collect();
             fids.sort_unstable();
             fids.dedup();
+            // ` (`repair.budget` = 200)` after a heading or caption, when there are other axes.
+            let of_group = if glabel.is_empty() {
+                String::new()
+            } else {
+                format!(" ({glabel})")
+            };
             let mut series: Vec<(String, Vec<Row>)> = Vec::new();
             for fid in &fids {
-                let of_fid: Vec<BattleRow> = group
+                let of_fid: Vec<&BattleRow> = group
                     .iter()
+                    .copied()
                     .filter(|r| r.fidelity.name() == *fid)
-                    .map(|r| (*r).clone())
                     .collect();
-                let table = table_rows(&of_fid, key, seed);
-                let _ = writeln!(
-                    o,
-                    "### `{key}`, {fid} fidelity{}\n",
-                    if glabel.is_empty() {
-                        String::new()
-                    } else {
-                        format!(" ({glabel})")
-                    }
-                );
+                let table = table_of(&of_fid, key, seed);
+                let _ = writeln!(o, "### `{key}`, {fid} fidelity{of_group}\n");
                 let _ = write!(o, "| `{key}` | agent |");
                 for m in MEASURES {
                     let _ = write!(o, " {} |", m.label());
@@ -188,16 +186,9 @@ pub fn section(o: &mut String, rows: &[BattleRow], seed: u64) -> Vec<(String, St
                     String::new()
                 }
             );
-            let title = format!(
-                "{key}{}",
-                if glabel.is_empty() {
-                    String::new()
-                } else {
-                    format!(" ({})", glabel.replace('`', ""))
-                }
-            );
+            let title = format!("{key}{}", of_group.replace('`', ""));
             let svg = plot(&title, key, &series);
-            let caption = format!("Each measure against `{key}`{}: one line per fidelity and agent, 95 % bands as in the table.", if glabel.is_empty() { String::new() } else { format!(" ({glabel})") });
+            let caption = format!("Each measure against `{key}`{of_group}: one line per fidelity and agent, 95 % bands as in the table.");
             let _ = writeln!(o, "![{title}](plots/{name})\n\n*{caption}*\n");
             svgs.push((name, svg, caption));
         }
@@ -208,11 +199,17 @@ pub fn section(o: &mut String, rows: &[BattleRow], seed: u64) -> Vec<(String, St
 /// The rows of one table (`rows` of one fidelity and one value of every other axis): per
 /// value of `key` (in order), per agent.
 pub fn table_rows(rows: &[BattleRow], key: &str, seed: u64) -> Vec<Row> {
+    table_of(&rows.iter().collect::<Vec<_>>(), key, seed)
+}
+
+fn table_of(rows: &[&BattleRow], key: &str, seed: u64) -> Vec<Row> {
     let mut out = Vec::new();
-    for v in values_of(rows, key) {
+    for v in values_of(rows.iter().copied(), key) {
+        let label = v.label();
         let point: Vec<&BattleRow> = rows
             .iter()
-            .filter(|r| value(r, key).is_some_and(|x| x.label() == v.label()))
+            .copied()
+            .filter(|r| value(r, key).is_some_and(|x| x.label() == label))
             .collect();
         let paper_setting = point.first().is_some_and(|r| {
             r.sweep
