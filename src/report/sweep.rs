@@ -42,16 +42,11 @@ pub fn axes(rows: &[BattleRow]) -> Vec<String> {
         .unwrap_or_default()
 }
 
-/// The value of axis `key` in `row`.
-fn value<'r>(row: &'r BattleRow, key: &str) -> Option<&'r AxisValue> {
-    row.sweep.iter().find(|(k, _)| k == key).map(|(_, v)| v)
-}
-
 /// The distinct values of axis `key`, in order of first appearance (the sweep's order).
 fn values_of<'r>(rows: impl IntoIterator<Item = &'r BattleRow>, key: &str) -> Vec<&'r AxisValue> {
     let mut out: Vec<&AxisValue> = Vec::new();
     for r in rows {
-        if let Some(v) = value(r, key) {
+        if let Some(v) = r.axis(key) {
             if !out.iter().any(|o| o.label() == v.label()) {
                 out.push(v);
             }
@@ -127,7 +122,7 @@ pub fn section(o: &mut String, rows: &[BattleRow], seed: u64) -> Vec<(String, St
             let label: Vec<String> = keys
                 .iter()
                 .filter(|k| *k != key)
-                .filter_map(|k| value(r, k).map(|v| format!("`{k}` = {}", v.label())))
+                .filter_map(|k| r.axis(k).map(|v| format!("`{k}` = {}", v.label())))
                 .collect();
             let label = label.join(", ");
             match groups.iter_mut().find(|(l, _)| *l == label) {
@@ -209,7 +204,7 @@ fn table_of(rows: &[&BattleRow], key: &str, seed: u64) -> Vec<Row> {
         let point: Vec<&BattleRow> = rows
             .iter()
             .copied()
-            .filter(|r| value(r, key).is_some_and(|x| x.label() == label))
+            .filter(|r| r.axis(key).is_some_and(|x| x.label() == label))
             .collect();
         let paper_setting = point.first().is_some_and(|r| {
             r.sweep

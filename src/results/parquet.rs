@@ -163,50 +163,34 @@ fn sweep_columns(rows: &[&BattleRow]) -> Vec<Column> {
         .sweep
         .iter()
         .map(|(key, _)| {
-            let values: Vec<Option<&AxisValue>> = rows
-                .iter()
-                .map(|r| r.sweep.iter().find(|(k, _)| k == key).map(|(_, v)| v))
-                .collect();
+            let values: Vec<Option<&AxisValue>> = rows.iter().map(|r| r.axis(key)).collect();
             let present: Vec<&AxisValue> = values.iter().flatten().copied().collect();
             let name = column_of(key);
             match AxisType::of(&present) {
                 AxisType::Bool => col(
                     &name,
-                    values
-                        .iter()
-                        .map(|v| match v {
-                            Some(AxisValue::Bool(b)) => Some(*b),
-                            _ => None,
-                        })
-                        .collect::<Vec<Option<bool>>>(),
+                    each(&values, |v| match v {
+                        AxisValue::Bool(b) => Some(*b),
+                        _ => None,
+                    }),
                 ),
                 AxisType::Int => col(
                     &name,
-                    values
-                        .iter()
-                        .map(|v| match v {
-                            Some(AxisValue::Int(i)) => Some(*i),
-                            _ => None,
-                        })
-                        .collect::<Vec<Option<i64>>>(),
+                    each(&values, |v| match v {
+                        AxisValue::Int(i) => Some(*i),
+                        _ => None,
+                    }),
                 ),
-                AxisType::Float => col(
-                    &name,
-                    values
-                        .iter()
-                        .map(|v| v.and_then(AxisValue::as_f64))
-                        .collect::<Vec<Option<f64>>>(),
-                ),
-                AxisType::Text => col(
-                    &name,
-                    values
-                        .iter()
-                        .map(|v| v.map(AxisValue::label))
-                        .collect::<Vec<Option<String>>>(),
-                ),
+                AxisType::Float => col(&name, each(&values, AxisValue::as_f64)),
+                AxisType::Text => col(&name, each(&values, |v| Some(v.label()))),
             }
         })
         .collect()
+}
+
+/// `f` of each present value (null where a row lacks the axis or `f` has no value).
+fn each<T>(values: &[Option<&AxisValue>], f: impl Fn(&AxisValue) -> Option<T>) -> Vec<Option<T>> {
+    values.iter().map(|v| v.and_then(&f)).collect()
 }
 
 /// The sweep columns of a frame back as each row's axis values.

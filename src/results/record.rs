@@ -165,6 +165,11 @@ impl BattleRow {
         }
     }
 
+    /// The value of sweep axis `key` in this row's point, if the row has that axis.
+    pub fn axis(&self, key: &str) -> Option<&AxisValue> {
+        self.sweep.iter().find(|(k, _)| k == key).map(|(_, v)| v)
+    }
+
     /// The projection the metrics read.
     pub fn metrics_record(&self) -> crate::metrics::BattleRecord {
         crate::metrics::BattleRecord {

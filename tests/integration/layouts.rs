@@ -16,12 +16,10 @@ use crate::common::run_battles;
 
 /// The layout of a row: the folder of its swept scenario file.
 fn layout(r: &BattleRow) -> String {
-    let (_, v) = r
-        .sweep
-        .iter()
-        .find(|(k, _)| k == "scenario")
-        .expect("rows of the scenario sweep");
-    let label = v.label();
+    let label = r
+        .axis("scenario")
+        .expect("rows of the scenario sweep")
+        .label();
     let mut parts = label.rsplit('/');
     parts.next();
     parts.next().unwrap_or("?").to_string()
