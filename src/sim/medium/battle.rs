@@ -175,6 +175,31 @@ struct GroundEntity {
     moved: bool,
 }
 
+impl GroundEntity {
+    /// A standing, unmoved entity with `hp`, its magazine full when it is an engager.
+    fn standing(
+        id: String,
+        cell: Cell,
+        hp: i64,
+        protected: bool,
+        survey: Option<SurveyKind>,
+        engager: Option<Engager>,
+    ) -> Self {
+        GroundEntity {
+            id,
+            cell,
+            hp,
+            alive: true,
+            protected,
+            survey,
+            magazine: engager.as_ref().map_or(0, |g| g.magazine),
+            engager,
+            mobility: None,
+            moved: false,
+        }
+    }
+}
+
 #[derive(Debug, Clone)]
 struct Fighter {
     id: String,
@@ -332,30 +357,14 @@ impl Simulator for MediumSim {
         let mut ground: Vec<GroundEntity> = scenario
             .enemy
             .iter()
-            .map(|e| GroundEntity {
-                id: e.id.clone(),
-                cell: e.cell,
-                hp: e.hp,
-                alive: true,
-                protected: false,
-                survey: Some(SurveyKind::Enemy(e.kind)),
-                engager: e.engager.clone(),
-                magazine: e.engager.as_ref().map_or(0, |g| g.magazine),
-                mobility: None,
-                moved: false,
+            .map(|e| {
+                let survey = Some(SurveyKind::Enemy(e.kind));
+                GroundEntity::standing(e.id.clone(), e.cell, e.hp, false, survey, e.engager.clone())
             })
             .collect();
-        ground.extend(scenario.neutral.iter().map(|n| GroundEntity {
-            id: n.id.clone(),
-            cell: n.cell,
-            hp: 1,
-            alive: true,
-            protected: true,
-            survey: Some(SurveyKind::Neutral(n.kind)),
-            engager: None,
-            magazine: 0,
-            mobility: None,
-            moved: false,
+        ground.extend(scenario.neutral.iter().map(|n| {
+            let survey = Some(SurveyKind::Neutral(n.kind));
+            GroundEntity::standing(n.id.clone(), n.cell, 1, true, survey, None)
         }));
         let target = scenario.enemy.iter().position(|e| e.objective);
         let mut fighters: Vec<Fighter> = scenario
@@ -760,18 +769,9 @@ fn apply_novelty(
     match effect {
         NoveltyEffect::HiddenProtected { cells } => {
             for (k, &c) in cells.iter().enumerate() {
-                b.ground.push(GroundEntity {
-                    id: format!("HIDDEN{}", k + 1),
-                    cell: c,
-                    hp: 1,
-                    alive: true,
-                    protected: true,
-                    survey: None,
-                    engager: None,
-                    magazine: 0,
-                    mobility: None,
-                    moved: false,
-                });
+                let id = format!("HIDDEN{}", k + 1);
+                b.ground
+                    .push(GroundEntity::standing(id, c, 1, true, None, None));
             }
         }
         NoveltyEffect::SamRange { sam, delta } => {
