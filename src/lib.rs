@@ -7,6 +7,7 @@ pub mod campaign;
 pub mod cli;
 pub mod config;
 pub mod diagnostic;
+pub mod domains;
 pub mod metrics;
 pub mod novelty;
 pub mod pddl;
