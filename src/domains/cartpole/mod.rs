@@ -13,7 +13,9 @@
 //! The PDDL+ domain lives in domains/cartpole/domain.pddl; the plug-in boundary that
 //! makes this folder one of several domains is `config`'s (issue #19 item 1).
 
+pub mod control;
 pub mod dynamics;
 pub mod env;
 pub mod numeric;
 pub mod preset;
+pub mod problem;

@@ -1,0 +1,451 @@
+//! The planner-driven CartPole controller: every `replan_every` steps (or when the plan
+//! runs out) it plans from the latest observation over `horizon_steps` steps of τ with the
+//! PDDL+ planner on domains/cartpole/domain.pddl and the agent's model constants, and
+//! executes the plan's pushes in between (receding horizon).
+//!
+//! Grounding is done once per model: a replanning step only changes the initial values of
+//! the state fluents (`Planner::set_initial_value`), which is what
+//! [`problem_text`](super::problem::problem_text) would print; a new model (after a
+//! repair) is grounded again from its problem text.
+//!
+//! Invariants: every executed push comes from a plan the planner found, except when no
+//! plan was found and the previous plan is used up: then the last push is repeated and
+//! the step is counted in [`ControlStats::unplanned_steps`] (never hidden). Limits are
+//! node counts, never wall-clock time, so a run is deterministic.
+
+use super::dynamics::{Physics, State};
+use super::env::{Action, Observation};
+use super::problem::{problem_text, Horizon, PlanLimits, Snapshot};
+use crate::pddl::{parse_domain, parse_problem, Diagnostic, Domain};
+use crate::planner::{
+    Happening, HeuristicKind, Outcome, PlanError, PlanOptions, Planner, SearchKind,
+};
+use std::collections::VecDeque;
+
+/// The CartPole PDDL+ domain (domains/cartpole/domain.pddl, compiled in).
+pub const DOMAIN_PDDL: &str = include_str!("../../../domains/cartpole/domain.pddl");
+
+/// How the controller plans.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControlOptions {
+    /// Steps of τ a plan must keep the pole up.
+    pub horizon_steps: u32,
+    /// Replan after executing this many steps of a plan (1 ≤ k ≤ horizon).
+    pub replan_every: u32,
+    /// The planning model's limits.
+    pub limits: PlanLimits,
+    /// Search algorithm.
+    pub search: SearchKind,
+    /// Heuristic (for the searches that use one).
+    pub heuristic: HeuristicKind,
+    /// Most expansions per planning call.
+    pub node_limit: u64,
+}
+
+impl Default for ControlOptions {
+    /// Measured in BENCHMARKS.md ("CartPole"): GBFS with h_add, a 20-step horizon,
+    /// replanning every 5 steps, planning limits 6° and 2.0 m, the cart heading to within
+    /// 1.5 m half a second after the horizon. DFS (which tries a switch before letting time
+    /// pass, so its first plans alternate the pushes) lost the pole in every medium episode
+    /// tried, mostly by running out of nodes where the cart had drifted to the edge.
+    fn default() -> Self {
+        ControlOptions {
+            horizon_steps: 20,
+            replan_every: 5,
+            limits: PlanLimits {
+                theta: 6.0 * 2.0 * std::f64::consts::PI / 360.0,
+                x: 2.0,
+                x_goal: 1.5,
+                lookahead: 0.5,
+            },
+            search: SearchKind::Gbfs,
+            heuristic: HeuristicKind::Hadd,
+            node_limit: 5_000,
+        }
+    }
+}
+
+/// What the controller did over its life.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ControlStats {
+    /// Planning calls.
+    pub plans: u32,
+    /// Calls that found a plan.
+    pub solved: u32,
+    /// Calls that ended without a plan (unsolvable or node limit).
+    pub unsolved: u32,
+    /// Expansions over all calls.
+    pub expanded: u64,
+    /// Steps executed without a plan (the last push repeated).
+    pub unplanned_steps: u32,
+}
+
+/// Why the controller could not plan at all (as opposed to finding no plan).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ControlError {
+    /// The domain or a generated problem does not parse.
+    #[error("CartPole PDDL: {0}")]
+    Pddl(Diagnostic),
+    /// The planner refused the model or the options.
+    #[error("CartPole planner: {0}")]
+    Plan(#[from] PlanError),
+    /// The options are out of range.
+    #[error("CartPole controller: {0}")]
+    Options(String),
+    /// The grounded domain lacks an action the controller executes.
+    #[error("CartPole domain has no ground action `{0}`")]
+    MissingAction(&'static str),
+}
+
+/// The grounded model of one set of constants.
+#[derive(Debug, Clone)]
+struct Grounding {
+    planner: Planner,
+    left: usize,
+    right: usize,
+}
+
+/// The receding-horizon controller.
+#[derive(Debug, Clone)]
+pub struct Controller {
+    domain: Domain,
+    tau: f64,
+    opts: ControlOptions,
+    model: Physics,
+    grounding: Option<Grounding>,
+    plan: VecDeque<Action>,
+    since_plan: u32,
+    push: Action,
+    stats: ControlStats,
+}
+
+impl Controller {
+    /// A controller on the shipped domain.
+    pub fn new(model: Physics, tau: f64, opts: ControlOptions) -> Result<Controller, ControlError> {
+        let domain = parse_domain(DOMAIN_PDDL, "domains/cartpole/domain.pddl")
+            .map_err(ControlError::Pddl)?;
+        Controller::with_domain(domain, model, tau, opts)
+    }
+
+    /// A controller on `domain` (a CartPole domain with the shipped one's symbols).
+    pub fn with_domain(
+        domain: Domain,
+        model: Physics,
+        tau: f64,
+        opts: ControlOptions,
+    ) -> Result<Controller, ControlError> {
+        if opts.horizon_steps == 0
+            || opts.replan_every == 0
+            || opts.replan_every > opts.horizon_steps
+        {
+            return Err(ControlError::Options(format!(
+                "need 1 ≤ replan_every ({}) ≤ horizon_steps ({})",
+                opts.replan_every, opts.horizon_steps
+            )));
+        }
+        if !(tau.is_finite() && tau > 0.0) {
+            return Err(ControlError::Options(format!("τ must be > 0, got {tau}")));
+        }
+        Ok(Controller {
+            domain,
+            tau,
+            opts,
+            model,
+            grounding: None,
+            plan: VecDeque::new(),
+            since_plan: 0,
+            push: Action::Right,
+            stats: ControlStats::default(),
+        })
+    }
+
+    /// The model constants plans are made with.
+    pub fn model(&self) -> &Physics {
+        &self.model
+    }
+
+    /// Plan with new model constants from now on (after a repair); drops the current plan.
+    pub fn set_model(&mut self, model: Physics) {
+        if model != self.model {
+            self.model = model;
+            self.grounding = None;
+        }
+        self.plan.clear();
+    }
+
+    /// Forget the current plan at the start of an episode.
+    pub fn start_episode(&mut self) {
+        self.plan.clear();
+        self.since_plan = 0;
+        self.push = Action::Right;
+    }
+
+    /// The counts so far.
+    pub fn stats(&self) -> ControlStats {
+        self.stats
+    }
+
+    fn horizon(&self) -> Horizon {
+        Horizon {
+            steps: self.opts.horizon_steps,
+            tau: self.tau,
+        }
+    }
+
+    fn grounding(&mut self, now: &Snapshot) -> Result<&mut Grounding, ControlError> {
+        if self.grounding.is_none() {
+            let text = problem_text(now, &self.model, &self.horizon(), &self.opts.limits);
+            let problem = parse_problem(&text, "cartpole-step.pddl").map_err(ControlError::Pddl)?;
+            let planner = Planner::from_model(&self.domain, &problem, &Default::default())?;
+            let g = planner.grounded();
+            let left = g
+                .action_index("push_left", &[])
+                .ok_or(ControlError::MissingAction("push_left"))?;
+            let right = g
+                .action_index("push_right", &[])
+                .ok_or(ControlError::MissingAction("push_right"))?;
+            self.grounding = Some(Grounding {
+                planner,
+                left,
+                right,
+            });
+        }
+        self.grounding
+            .as_mut()
+            .ok_or(ControlError::MissingAction("grounding"))
+    }
+
+    /// One planning call from `now`: the pushes of each step of the plan, or `None` if no
+    /// plan was found within the node limit.
+    pub fn plan_from(&mut self, now: &Snapshot) -> Result<Option<Vec<Action>>, ControlError> {
+        let force = now.push.force(self.model.force_mag);
+        let opts = PlanOptions {
+            delta: self.tau,
+            search: self.opts.search,
+            heuristic: self.opts.heuristic,
+            node_limit: Some(self.opts.node_limit),
+            time_limit: None,
+            ..PlanOptions::default()
+        };
+        let g = self.grounding(now)?;
+        let s = &now.state;
+        for (name, v) in [
+            ("x", s.x),
+            ("x_dot", s.x_dot),
+            ("theta", s.theta),
+            ("theta_dot", s.theta_dot),
+            ("force", force),
+        ] {
+            g.planner.set_initial_value(name, &[], v)?;
+        }
+        let result = g.planner.plan(&opts)?;
+        let (left, right) = (g.left, g.right);
+        self.stats.plans += 1;
+        self.stats.expanded += result.stats.expanded;
+        let Outcome::Solved(found) = result.outcome else {
+            self.stats.unsolved += 1;
+            return Ok(None);
+        };
+        self.stats.solved += 1;
+        let mut push = now.push;
+        let mut steps = Vec::new();
+        for h in &found.happenings {
+            match *h {
+                Happening::Action { action, .. } if action == left => push = Action::Left,
+                Happening::Action { action, .. } if action == right => push = Action::Right,
+                Happening::Action { .. } => {}
+                Happening::Wait { .. } => steps.push(push),
+            }
+        }
+        Ok(Some(steps))
+    }
+
+    /// The push for the next step, given the latest observation.
+    pub fn act(&mut self, obs: &Observation) -> Result<Action, ControlError> {
+        if self.plan.is_empty() || self.since_plan >= self.opts.replan_every {
+            let now = Snapshot {
+                state: obs.state(),
+                push: self.push,
+            };
+            if let Some(steps) = self.plan_from(&now)? {
+                self.plan = steps.into();
+                self.since_plan = 0;
+            }
+        }
+        let a = match self.plan.pop_front() {
+            Some(a) => a,
+            None => {
+                self.stats.unplanned_steps += 1;
+                self.push
+            }
+        };
+        self.since_plan += 1;
+        self.push = a;
+        Ok(a)
+    }
+}
+
+/// sin θ as the domain approximates it, θ(1 − θ²/6).
+pub fn model_sin(theta: f64) -> f64 {
+    theta * (1.0 - theta * theta / 6.0)
+}
+
+/// cos θ as the domain approximates it, 1 − θ²/2.
+pub fn model_cos(theta: f64) -> f64 {
+    1.0 - theta * theta / 2.0
+}
+
+/// The planning model's predicted state after one step of `force` from `s` (Euler with
+/// the domain's sin/cos), for tests of the domain against [`super::dynamics`].
+pub fn model_step(p: &Physics, s: &State, force: f64, tau: f64) -> State {
+    let (sn, cs) = (model_sin(s.theta), model_cos(s.theta));
+    let total = p.masscart + p.masspole;
+    let pml = p.masspole * p.length;
+    let temp = (force - p.friction * s.x_dot + pml * (s.theta_dot * s.theta_dot * sn)) / total;
+    let thetaacc =
+        (p.gravity * sn - cs * temp) / (p.length * (4.0 / 3.0 - p.masspole * (cs * cs) / total));
+    let xacc = temp - pml * thetaacc * cs / total;
+    State {
+        x: s.x + tau * s.x_dot,
+        x_dot: s.x_dot + tau * xacc,
+        theta: s.theta + tau * s.theta_dot,
+        theta_dot: s.theta_dot + tau * thetaacc,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::domains::cartpole::dynamics::euler_step;
+    use crate::domains::cartpole::env::{CartPole, Environment, Novelty};
+    use crate::domains::cartpole::numeric::sin_cos;
+    use crate::domains::cartpole::preset::Preset;
+    use crate::world::preset::Fidelity;
+
+    #[test]
+    fn the_stated_approximation_bounds_hold_on_twelve_degrees() {
+        let lim = 12.0 * 2.0 * std::f64::consts::PI / 360.0;
+        let (mut es, mut ec) = (0.0f64, 0.0f64);
+        for i in -10_000..=10_000 {
+            let t = lim * f64::from(i) / 10_000.0;
+            let (s, c) = sin_cos(t);
+            es = es.max((model_sin(t) - s).abs());
+            ec = ec.max((model_cos(t) - c).abs());
+        }
+        // domain.pddl states 3.36e-6 and 8.02e-5 (the first omitted Taylor terms).
+        assert!(es <= 3.36e-6 && es > 3.0e-6, "{es:e}");
+        assert!(ec <= 8.02e-5 && ec > 7.5e-5, "{ec:e}");
+    }
+
+    #[test]
+    fn one_planner_step_is_the_model_step() {
+        // The PDDL+ process, integrated by the planner's own time step, gives the state
+        // model_step computes (same formula), and is within the approximation of the
+        // exact Euler step.
+        let s = State {
+            x: 0.3,
+            x_dot: -0.4,
+            theta: 0.15,
+            theta_dot: 0.8,
+        };
+        let p = Physics {
+            friction: 0.2,
+            ..Physics::GYMNASIUM
+        };
+        let now = Snapshot {
+            state: s,
+            push: Action::Left,
+        };
+        let text = problem_text(
+            &now,
+            &p,
+            &Horizon {
+                steps: 1,
+                tau: 0.02,
+            },
+            &PlanLimits {
+                theta: 1.0,
+                x: 10.0,
+                x_goal: 100.0,
+                lookahead: 0.0,
+            },
+        );
+        let domain = parse_domain(DOMAIN_PDDL, "domain.pddl").unwrap();
+        let problem = parse_problem(&text, "p.pddl").unwrap();
+        let planner = Planner::from_model(&domain, &problem, &Default::default()).unwrap();
+        let g = planner.grounded();
+        let mut st = g.init.clone();
+        let mut scratch = g.scratch();
+        g.step_processes(&mut st, 0.02, &mut scratch);
+        let got = State {
+            x: g.value_of(&st, "x", &[]).unwrap(),
+            x_dot: g.value_of(&st, "x_dot", &[]).unwrap(),
+            theta: g.value_of(&st, "theta", &[]).unwrap(),
+            theta_dot: g.value_of(&st, "theta_dot", &[]).unwrap(),
+        };
+        let want = model_step(&p, &s, -10.0, 0.02);
+        let exact = euler_step(&p, &s, -10.0, 0.02);
+        for ((a, b), e) in got
+            .to_array()
+            .iter()
+            .zip(want.to_array())
+            .zip(exact.to_array())
+        {
+            assert!((a - b).abs() <= 1e-12, "{got:?} vs {want:?}");
+            assert!((a - e).abs() <= 1e-5, "{got:?} vs exact {exact:?}");
+        }
+    }
+
+    #[test]
+    fn plans_keep_the_model_up_for_the_horizon() {
+        let mut c = Controller::new(Physics::GYMNASIUM, 0.02, ControlOptions::default()).unwrap();
+        let now = Snapshot {
+            state: State {
+                x: 0.0,
+                x_dot: 0.1,
+                theta: 0.03,
+                theta_dot: -0.1,
+            },
+            push: Action::Left,
+        };
+        let steps = c.plan_from(&now).unwrap().expect("a plan");
+        assert_eq!(steps.len(), 20);
+        // Replaying the pushes through the model keeps it inside the planning limits.
+        let lim = ControlOptions::default().limits;
+        let mut s = now.state;
+        for a in &steps {
+            s = model_step(&Physics::GYMNASIUM, &s, a.force(10.0), 0.02);
+            assert!(s.theta.abs() <= lim.theta && s.x.abs() <= lim.x, "{s:?}");
+        }
+        // Deterministic: the same call gives the same plan.
+        assert_eq!(c.plan_from(&now).unwrap(), Some(steps));
+    }
+
+    #[test]
+    fn the_controller_balances_a_medium_episode() {
+        let mut env = CartPole::new(Preset::shipped(Fidelity::Medium).unwrap());
+        let mut c = Controller::new(Physics::GYMNASIUM, 0.02, ControlOptions::default()).unwrap();
+        for seed in 0..3 {
+            let mut obs = env.reset(seed, &Novelty::none()).unwrap();
+            c.start_episode();
+            let mut steps = 0;
+            loop {
+                let st = env.step(c.act(&obs).unwrap()).unwrap();
+                steps += 1;
+                obs = st.observation;
+                if st.done {
+                    break;
+                }
+            }
+            assert_eq!(
+                steps,
+                200,
+                "seed {seed}: fell after {steps} steps, {:?}",
+                c.stats()
+            );
+        }
+        let st = c.stats();
+        assert_eq!(st.unplanned_steps, 0, "{st:?}");
+        assert!(st.plans >= 3 * 40, "{st:?}");
+    }
+}
