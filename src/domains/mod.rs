@@ -6,3 +6,4 @@
 //! values) and writes no results.
 
 pub mod cartpole;
+pub mod external;

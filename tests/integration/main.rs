@@ -3,6 +3,7 @@
 mod agent_classes;
 mod architecture;
 mod campaign;
+mod cartpole;
 mod claims_cli;
 mod common;
 mod config;

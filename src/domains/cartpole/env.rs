@@ -2,7 +2,7 @@
 //! the first observation, `step(action)` the next one and whether the episode is done.
 //! [`CartPole`] is the built-in simulator of a [`Preset`]; an external process speaking
 //! the JSON-lines protocol of [`crate::domains::external`] is the other implementation
-//! (added with the protocol).
+//! ([`RemoteCartPole`](super::remote::RemoteCartPole)).
 //!
 //! A novelty is a set of changed constants ([`Novelty`]: a constant set to a value or
 //! scaled by a factor), applied to the preset's physics at reset.
@@ -219,6 +219,17 @@ pub enum EnvError {
     /// `step` before `reset`, or after the episode was done.
     #[error("no episode is running (step before reset, or after done)")]
     NotRunning,
+    /// An external simulator failed.
+    #[error(transparent)]
+    External(#[from] crate::domains::external::ExternalError),
+    /// An external simulator answered with the wrong number of values.
+    #[error(
+        "the simulator sent {got} observation values, expected 4 (x, x_dot, theta, theta_dot)"
+    )]
+    ObservationSize {
+        /// How many values came.
+        got: usize,
+    },
 }
 
 /// One CartPole episode at a time.

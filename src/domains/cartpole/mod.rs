@@ -19,3 +19,4 @@ pub mod env;
 pub mod numeric;
 pub mod preset;
 pub mod problem;
+pub mod remote;

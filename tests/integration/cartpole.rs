@@ -1,0 +1,328 @@
+//! CartPole's external-simulator protocol against the reference environment
+//! tests/cartpole_env.py (Python standard library only): the same episodes as the
+//! built-in simulator bit for bit in both presets, and a typed failure with its reason
+//! for a process that exits mid-episode, hangs, prints garbage or reports an error.
+//! Skipped (with a note on stderr) where `python3` is not installed.
+//!
+//! The episode benchmark of BENCHMARKS.md ("CartPole") is the ignored test
+//! `bench_planned_episode`:
+//! `cargo test --release --test integration cartpole::bench -- --ignored --nocapture`.
+
+use hydra_exp::domains::cartpole::control::{ControlOptions, Controller};
+use hydra_exp::domains::cartpole::dynamics::Physics;
+use hydra_exp::domains::cartpole::env::{
+    Action, CartPole, Change, Constant, EnvError, Environment, Novelty, Observation,
+};
+use hydra_exp::domains::cartpole::preset::Preset;
+use hydra_exp::domains::cartpole::remote::RemoteCartPole;
+use hydra_exp::domains::external::{ExternalError, ExternalSim};
+use hydra_exp::world::preset::Fidelity;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn have_python() -> bool {
+    let ok = std::process::Command::new("python3")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !ok {
+        eprintln!("cartpole: python3 not found, skipping the external-simulator test");
+    }
+    ok
+}
+
+fn command(fidelity: Fidelity, hooks: &[&str]) -> Vec<String> {
+    let mut c = vec![
+        "python3".to_string(),
+        root().join("tests/cartpole_env.py").display().to_string(),
+        "--preset".into(),
+        root()
+            .join(format!(
+                "domains/cartpole/fidelity/{}.yaml",
+                fidelity.name()
+            ))
+            .display()
+            .to_string(),
+    ];
+    c.extend(hooks.iter().map(|s| s.to_string()));
+    c
+}
+
+fn remote(fidelity: Fidelity, hooks: &[&str], timeout: Duration) -> RemoteCartPole {
+    let sim = ExternalSim::start(&command(fidelity, hooks), timeout).unwrap();
+    RemoteCartPole::new(sim, Preset::shipped(fidelity).unwrap().physics)
+}
+
+/// Push against the pole's lean (from the observation, so both sides must agree on it).
+fn lean(o: &Observation) -> Action {
+    if o.0[2] + 0.5 * o.0[3] > 0.0 {
+        Action::Right
+    } else {
+        Action::Left
+    }
+}
+
+/// A policy: the push for an observation at a step index.
+type Policy = dyn Fn(&Observation, usize) -> Action;
+
+/// Every observation (as bits) and done flag of one episode under `policy`.
+fn episode(
+    env: &mut dyn Environment,
+    seed: u64,
+    novelty: &Novelty,
+    policy: &Policy,
+) -> Vec<([u64; 4], bool)> {
+    let mut o = env.reset(seed, novelty).unwrap();
+    let mut out = vec![(o.0.map(f64::to_bits), false)];
+    for k in 0.. {
+        let st = env.step(policy(&o, k)).unwrap();
+        o = st.observation;
+        out.push((o.0.map(f64::to_bits), st.done));
+        if st.done {
+            break;
+        }
+    }
+    out
+}
+
+#[test]
+fn the_python_reference_gives_the_built_in_episodes_bit_for_bit() {
+    if !have_python() {
+        return;
+    }
+    let novelties = [
+        Novelty::none(),
+        Novelty::none().with(Constant::Length, Change::Scale(4.0)),
+        Novelty::none()
+            .with(Constant::Gravity, Change::Set(12.0))
+            .with(Constant::Friction, Change::Set(0.3))
+            .with(Constant::Masspole, Change::Scale(2.0)),
+    ];
+    let lean_policy = |o: &Observation, _: usize| lean(o);
+    // A fixed sequence, independent of the observations, that ends on a limit.
+    let fixed = |_: &Observation, k: usize| {
+        if (k * 7 + k / 3) % 5 < 3 {
+            Action::Right
+        } else {
+            Action::Left
+        }
+    };
+    let policies: [&Policy; 2] = [&lean_policy, &fixed];
+    let mut steps = 0;
+    for fidelity in Fidelity::ALL {
+        let mut built_in = CartPole::new(Preset::shipped(fidelity).unwrap());
+        let mut python = remote(fidelity, &[], Duration::from_secs(20));
+        for (i, novelty) in novelties.iter().enumerate() {
+            for seed in [0u64, 1, 12_345_678_901] {
+                for policy in policies {
+                    let a = episode(&mut built_in, seed, novelty, policy);
+                    let b = episode(&mut python, seed, novelty, policy);
+                    assert_eq!(a.len(), b.len(), "{fidelity:?} novelty {i} seed {seed}");
+                    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+                        assert_eq!(x, y, "{fidelity:?} novelty {i} seed {seed} step {k}");
+                    }
+                    steps += a.len();
+                }
+            }
+        }
+    }
+    // The comparison covered whole episodes, most of them the full 200 steps.
+    assert!(steps > 4_000, "{steps}");
+}
+
+fn failure(hooks: &[&str], timeout: Duration) -> ExternalError {
+    let mut env = remote(Fidelity::Medium, hooks, timeout);
+    env.reset(3, &Novelty::none()).unwrap();
+    for _ in 0..50 {
+        match env.step(Action::Left) {
+            Ok(st) if !st.done => {}
+            Ok(_) => panic!("the episode ended before the failure"),
+            Err(EnvError::External(e)) => {
+                // The handle is dead afterwards: no further exchange is attempted.
+                match env.step(Action::Left) {
+                    Err(EnvError::External(ExternalError::Dead { .. })) => {}
+                    other => panic!("after a failure: {other:?}"),
+                }
+                return e;
+            }
+            Err(e) => panic!("{e}"),
+        }
+    }
+    panic!("no failure");
+}
+
+#[test]
+fn a_process_that_exits_mid_episode_is_reported_with_status_and_stderr() {
+    if !have_python() {
+        return;
+    }
+    let e = failure(&["--fail-after", "4"], Duration::from_secs(20));
+    match &e {
+        ExternalError::Exited {
+            during,
+            status,
+            stderr,
+            ..
+        } => {
+            assert_eq!(during, "step 5");
+            assert!(status.contains('3'), "{status}");
+            assert!(stderr.contains("simulated crash mid-episode"), "{stderr}");
+        }
+        other => panic!("{other}"),
+    }
+    assert!(e.to_string().contains("exited during step 5"), "{e}");
+}
+
+#[test]
+fn a_process_that_hangs_is_killed_after_its_timeout() {
+    if !have_python() {
+        return;
+    }
+    // Start-up (the reset) gets a generous timeout; the step that hangs gets 200 ms.
+    let sim = ExternalSim::start(
+        &command(Fidelity::Medium, &["--hang-after", "2"]),
+        Duration::from_millis(200),
+    )
+    .unwrap();
+    let mut env = RemoteCartPole::new(sim, Physics::GYMNASIUM);
+    let mut reset = env.reset(3, &Novelty::none());
+    if let Err(EnvError::External(ExternalError::Timeout { during, .. })) = &reset {
+        // A slow machine may take more than 200 ms to start Python: retry once, patiently.
+        assert_eq!(during, "reset (seed 3)");
+        env = remote(
+            Fidelity::Medium,
+            &["--hang-after", "2"],
+            Duration::from_secs(20),
+        );
+        reset = env.reset(3, &Novelty::none());
+    }
+    reset.unwrap();
+    let e = failure_on(&mut env);
+    match e {
+        ExternalError::Timeout {
+            during, timeout, ..
+        } => {
+            assert_eq!(during, "step 3");
+            assert!(timeout <= Duration::from_secs(20));
+        }
+        other => panic!("{other}"),
+    }
+}
+
+fn failure_on(env: &mut RemoteCartPole) -> ExternalError {
+    for _ in 0..50 {
+        match env.step(Action::Right) {
+            Ok(st) if !st.done => {}
+            Ok(_) => panic!("the episode ended before the failure"),
+            Err(EnvError::External(e)) => return e,
+            Err(e) => panic!("{e}"),
+        }
+    }
+    panic!("no failure")
+}
+
+#[test]
+fn a_process_that_prints_garbage_is_reported_with_the_line() {
+    if !have_python() {
+        return;
+    }
+    let e = failure(&["--garbage-after", "6"], Duration::from_secs(20));
+    match &e {
+        ExternalError::Garbage {
+            during,
+            line,
+            expected,
+            ..
+        } => {
+            assert_eq!(during, "step 7");
+            assert_eq!(line, "this is not JSON");
+            assert!(expected.contains(r#"{"obs""#), "{expected}");
+        }
+        other => panic!("{other}"),
+    }
+}
+
+#[test]
+fn an_error_reply_and_a_wrong_observation_size_are_typed() {
+    if !have_python() {
+        return;
+    }
+    // A step before any reset: the reference answers {"error": ...}.
+    let mut sim =
+        ExternalSim::start(&command(Fidelity::Medium, &[]), Duration::from_secs(20)).unwrap();
+    match sim.step(&[1.0]) {
+        Err(ExternalError::Remote {
+            message, during, ..
+        }) => {
+            assert_eq!(during, "step 1");
+            assert!(message.contains("no episode is running"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // A simulator of another shape (here `cat`-like echo of a fixed reply) is caught by
+    // the CartPole adapter's size check.
+    let script = r#"import sys
+for line in sys.stdin:
+    print('{"obs": [1.0, 2.0], "done": false}', flush=True)"#;
+    let sim = ExternalSim::start(
+        &["python3".into(), "-c".into(), script.into()],
+        Duration::from_secs(20),
+    )
+    .unwrap();
+    let mut env = RemoteCartPole::new(sim, Physics::GYMNASIUM);
+    assert_eq!(
+        env.reset(0, &Novelty::none()),
+        Err(EnvError::ObservationSize { got: 2 })
+    );
+}
+
+/// BENCHMARKS.md "CartPole": medium episodes with the planner-driven controller
+/// (defaults: GBFS/h_add, horizon 20 steps, replanning every 5), one thread.
+#[test]
+#[ignore]
+fn bench_planned_episode() {
+    let preset = Preset::shipped(Fidelity::Medium).unwrap();
+    for (k, horizon) in [(5u32, 20u32), (10, 20), (5, 10), (1, 20)] {
+        let opts = ControlOptions {
+            horizon_steps: horizon,
+            replan_every: k,
+            ..ControlOptions::default()
+        };
+        let mut env = CartPole::new(preset.clone());
+        let mut times = Vec::new();
+        let mut survived = 0;
+        let mut c = Controller::new(Physics::GYMNASIUM, preset.tau_s, opts.clone()).unwrap();
+        for seed in 0..50u64 {
+            // A fresh controller per episode: the timing includes its one grounding.
+            c = Controller::new(Physics::GYMNASIUM, preset.tau_s, opts.clone()).unwrap();
+            let t = Instant::now();
+            let mut o = env.reset(seed, &Novelty::none()).unwrap();
+            let mut n = 0;
+            loop {
+                let st = env.step(c.act(&o).unwrap()).unwrap();
+                n += 1;
+                o = st.observation;
+                if st.done {
+                    break;
+                }
+            }
+            times.push(t.elapsed().as_secs_f64() * 1e3);
+            survived += usize::from(n == preset.max_steps);
+        }
+        times.sort_by(f64::total_cmp);
+        let s = c.stats();
+        eprintln!(
+            "k {k} horizon {horizon}: median {:.2} ms, max {:.2} ms per episode; {survived}/50 \
+             balanced 200 steps; last episode {} plans, {:.0} expansions/plan, {} unplanned steps",
+            times[times.len() / 2],
+            times[times.len() - 1],
+            s.plans,
+            s.expanded as f64 / f64::from(s.plans.max(1)),
+            s.unplanned_steps
+        );
+    }
+}
