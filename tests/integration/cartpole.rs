@@ -285,44 +285,73 @@ for line in sys.stdin:
 #[test]
 #[ignore]
 fn bench_planned_episode() {
-    let preset = Preset::shipped(Fidelity::Medium).unwrap();
-    for (k, horizon) in [(5u32, 20u32), (10, 20), (5, 10), (1, 20)] {
-        let opts = ControlOptions {
-            horizon_steps: horizon,
-            replan_every: k,
-            ..ControlOptions::default()
-        };
-        let mut env = CartPole::new(preset.clone());
-        let mut times = Vec::new();
-        let mut survived = 0;
-        let mut c = Controller::new(Physics::GYMNASIUM, preset.tau_s, opts.clone()).unwrap();
-        for seed in 0..50u64 {
-            // A fresh controller per episode: the timing includes its one grounding.
-            c = Controller::new(Physics::GYMNASIUM, preset.tau_s, opts.clone()).unwrap();
-            let t = Instant::now();
-            let mut o = env.reset(seed, &Novelty::none()).unwrap();
-            let mut n = 0;
-            loop {
-                let st = env.step(c.act(&o).unwrap()).unwrap();
-                n += 1;
-                o = st.observation;
-                if st.done {
-                    break;
-                }
-            }
-            times.push(t.elapsed().as_secs_f64() * 1e3);
-            survived += usize::from(n == preset.max_steps);
+    for fidelity in Fidelity::ALL {
+        let preset = Preset::shipped(fidelity).unwrap();
+        for (k, horizon) in [(5u32, 20u32), (10, 20), (5, 10), (1, 20)] {
+            bench_config(&preset, "", k, horizon);
         }
-        times.sort_by(f64::total_cmp);
-        let s = c.stats();
-        eprintln!(
-            "k {k} horizon {horizon}: median {:.2} ms, max {:.2} ms per episode; {survived}/50 \
-             balanced 200 steps; last episode {} plans, {:.0} expansions/plan, {} unplanned steps",
-            times[times.len() / 2],
-            times[times.len() - 1],
-            s.plans,
-            s.expanded as f64 / f64::from(s.plans.max(1)),
-            s.unplanned_steps
-        );
     }
+    // Which of high's departures from the model costs the controller most.
+    let high = Preset::shipped(Fidelity::High).unwrap();
+    let mut no_delay = high.clone();
+    no_delay.actuation.delay_steps = 0;
+    bench_config(&no_delay, " without the delay", 5, 20);
+    let mut no_noise = high.clone();
+    no_noise.sensor.noise_sd = [0.0; 4];
+    no_noise.sensor.quantum = [0.0; 4];
+    bench_config(&no_noise, " without noise and quantisation", 5, 20);
+    bench_with(&high, " assuming the delay", 5, 20, 1);
+}
+
+fn bench_config(preset: &Preset, variant: &str, k: u32, horizon: u32) {
+    bench_with(preset, variant, k, horizon, 0);
+}
+
+fn bench_with(preset: &Preset, variant: &str, k: u32, horizon: u32, delay: u32) {
+    let opts = ControlOptions {
+        horizon_steps: horizon,
+        replan_every: k,
+        assumed_delay_steps: delay,
+        ..ControlOptions::default()
+    };
+    let mut env = CartPole::new(preset.clone());
+    let (mut times, mut lengths) = (Vec::new(), Vec::new());
+    let (mut plans, mut expanded, mut unplanned) = (0u64, 0u64, 0u64);
+    for seed in 0..50u64 {
+        // A fresh controller per episode: the timing includes its one grounding.
+        let t = Instant::now();
+        let mut c = Controller::new(Physics::GYMNASIUM, preset.tau_s, opts.clone()).unwrap();
+        let mut o = env.reset(seed, &Novelty::none()).unwrap();
+        let mut n = 0u32;
+        loop {
+            let st = env.step(c.act(&o).unwrap()).unwrap();
+            n += 1;
+            o = st.observation;
+            if st.done {
+                break;
+            }
+        }
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+        lengths.push(n);
+        let s = c.stats();
+        plans += u64::from(s.plans);
+        expanded += s.expanded;
+        unplanned += u64::from(s.unplanned_steps);
+    }
+    times.sort_by(f64::total_cmp);
+    let total_ms: f64 = times.iter().sum();
+    let steps: u32 = lengths.iter().sum();
+    eprintln!(
+        "{}{variant} k {k} horizon {horizon}: median {:.2} ms, max {:.2} ms per episode, {:.3} ms per plan; \
+         {}/50 balanced {} steps, mean length {:.1}; {:.0} expansions per plan; {unplanned} \
+         unplanned steps",
+        preset.fidelity.name(),
+        times[times.len() / 2],
+        times[times.len() - 1],
+        total_ms / plans.max(1) as f64,
+        lengths.iter().filter(|&&n| n == preset.max_steps).count(),
+        preset.max_steps,
+        f64::from(steps) / 50.0,
+        expanded as f64 / plans.max(1) as f64,
+    );
 }

@@ -40,6 +40,10 @@ pub struct ControlOptions {
     pub heuristic: HeuristicKind,
     /// Most expansions per planning call.
     pub node_limit: u64,
+    /// Steps between a command and its push that the controller assumes (0: none, as the
+    /// PDDL+ model). With d > 0 it plans from the state its model predicts after the d
+    /// pushes already commanded, so the first planned push is the one it commands now.
+    pub assumed_delay_steps: u32,
 }
 
 impl Default for ControlOptions {
@@ -61,6 +65,7 @@ impl Default for ControlOptions {
             search: SearchKind::Gbfs,
             heuristic: HeuristicKind::Hadd,
             node_limit: 5_000,
+            assumed_delay_steps: 0,
         }
     }
 }
@@ -116,6 +121,8 @@ pub struct Controller {
     plan: VecDeque<Action>,
     since_plan: u32,
     push: Action,
+    /// The last `assumed_delay_steps` commands, oldest first: pushes still to come.
+    committed: VecDeque<Action>,
     stats: ControlStats,
 }
 
@@ -155,6 +162,7 @@ impl Controller {
             plan: VecDeque::new(),
             since_plan: 0,
             push: Action::Right,
+            committed: VecDeque::new(),
             stats: ControlStats::default(),
         })
     }
@@ -178,6 +186,7 @@ impl Controller {
         self.plan.clear();
         self.since_plan = 0;
         self.push = Action::Right;
+        self.committed.clear();
     }
 
     /// The counts so far.
@@ -263,10 +272,7 @@ impl Controller {
     /// The push for the next step, given the latest observation.
     pub fn act(&mut self, obs: &Observation) -> Result<Action, ControlError> {
         if self.plan.is_empty() || self.since_plan >= self.opts.replan_every {
-            let now = Snapshot {
-                state: obs.state(),
-                push: self.push,
-            };
+            let now = self.predicted(obs);
             if let Some(steps) = self.plan_from(&now)? {
                 self.plan = steps.into();
                 self.since_plan = 0;
@@ -281,7 +287,32 @@ impl Controller {
         };
         self.since_plan += 1;
         self.push = a;
+        if self.opts.assumed_delay_steps > 0 {
+            self.committed.push_back(a);
+            while self.committed.len() > self.opts.assumed_delay_steps as usize {
+                self.committed.pop_front();
+            }
+        }
         Ok(a)
+    }
+
+    /// Where planning starts: the observation, advanced by the model through the pushes
+    /// commanded but not yet applied (none without an assumed delay; 0 N for the steps
+    /// before the first command, as the actuator does).
+    fn predicted(&self, obs: &Observation) -> Snapshot {
+        let d = self.opts.assumed_delay_steps as usize;
+        let mut state = obs.state();
+        let unfilled = d.saturating_sub(self.committed.len());
+        for _ in 0..unfilled {
+            state = model_step(&self.model, &state, 0.0, self.tau);
+        }
+        for a in &self.committed {
+            state = model_step(&self.model, &state, a.force(self.model.force_mag), self.tau);
+        }
+        Snapshot {
+            state,
+            push: self.push,
+        }
     }
 }
 
@@ -419,6 +450,27 @@ mod tests {
         }
         // Deterministic: the same call gives the same plan.
         assert_eq!(c.plan_from(&now).unwrap(), Some(steps));
+    }
+
+    #[test]
+    fn an_assumed_delay_plans_from_the_predicted_state() {
+        let gym = Physics::GYMNASIUM;
+        let opts = ControlOptions {
+            assumed_delay_steps: 1,
+            ..ControlOptions::default()
+        };
+        let mut c = Controller::new(gym, 0.02, opts).unwrap();
+        let o = Observation([0.0, 0.1, 0.02, -0.1]);
+        // Before any command the actuator pushes with 0 N.
+        let p0 = c.predicted(&o);
+        assert_eq!(p0.state, model_step(&gym, &o.state(), 0.0, 0.02));
+        let a = c.act(&o).unwrap();
+        let p1 = c.predicted(&o);
+        assert_eq!(p1.state, model_step(&gym, &o.state(), a.force(10.0), 0.02));
+        assert_eq!(p1.push, a);
+        // Without an assumed delay the plan starts from the observation itself.
+        let c0 = Controller::new(gym, 0.02, ControlOptions::default()).unwrap();
+        assert_eq!(c0.predicted(&o).state, o.state());
     }
 
     #[test]
