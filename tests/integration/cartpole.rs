@@ -285,6 +285,22 @@ for line in sys.stdin:
 #[test]
 #[ignore]
 fn bench_planned_episode() {
+    bench_one_call();
+    if have_python() {
+        // The protocol's cost: 200-step episodes through the Python reference (lean policy).
+        let mut py = remote(Fidelity::Medium, &[], Duration::from_secs(20));
+        let policy = |o: &Observation, _: usize| lean(o);
+        let t = Instant::now();
+        let mut steps = 0;
+        for seed in 0..20 {
+            steps += episode(&mut py, seed, &Novelty::none(), &policy).len() - 1;
+        }
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        eprintln!(
+            "python reference: {steps} steps in {ms:.1} ms, {:.1} µs per step (reply included)",
+            ms * 1e3 / steps as f64
+        );
+    }
     for fidelity in Fidelity::ALL {
         let preset = Preset::shipped(fidelity).unwrap();
         for (k, horizon) in [(5u32, 20u32), (10, 20), (5, 10), (1, 20)] {
@@ -301,6 +317,44 @@ fn bench_planned_episode() {
     no_noise.sensor.quantum = [0.0; 4];
     bench_config(&no_noise, " without noise and quantisation", 5, 20);
     bench_with(&high, " assuming the delay", 5, 20, 1);
+}
+
+/// One planning call from a typical mid-episode state, with and without the grounding
+/// (parse, check, ground) a new model costs; median of 200.
+fn bench_one_call() {
+    use hydra_exp::domains::cartpole::dynamics::State;
+    use hydra_exp::domains::cartpole::problem::Snapshot;
+    let now = Snapshot {
+        state: State {
+            x: 0.01,
+            x_dot: 0.1,
+            theta: 0.03,
+            theta_dot: -0.1,
+        },
+        push: Action::Left,
+    };
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let mut fresh = Vec::new();
+    let mut again = Vec::new();
+    let mut c = Controller::new(Physics::GYMNASIUM, 0.02, ControlOptions::default()).unwrap();
+    for _ in 0..200 {
+        let t = Instant::now();
+        let mut f = Controller::new(Physics::GYMNASIUM, 0.02, ControlOptions::default()).unwrap();
+        assert!(f.plan_from(&now).unwrap().is_some());
+        fresh.push(t.elapsed().as_secs_f64() * 1e3);
+        let t = Instant::now();
+        assert!(c.plan_from(&now).unwrap().is_some());
+        again.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    eprintln!(
+        "one call (horizon 20): {:.3} ms with parse + check + ground, {:.3} ms on a grounded model; {} expansions",
+        median(fresh),
+        median(again),
+        c.stats().expanded / u64::from(c.stats().plans)
+    );
 }
 
 fn bench_config(preset: &Preset, variant: &str, k: u32, horizon: u32) {

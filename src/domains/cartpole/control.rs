@@ -15,15 +15,12 @@
 
 use super::dynamics::{Physics, State};
 use super::env::{Action, Observation};
-use super::problem::{problem_text, Horizon, PlanLimits, Snapshot};
+use super::problem::{problem_text, Horizon, PlanLimits, Snapshot, DOMAIN_PDDL};
 use crate::pddl::{parse_domain, parse_problem, Diagnostic, Domain};
 use crate::planner::{
     Happening, HeuristicKind, Outcome, PlanError, PlanOptions, Planner, SearchKind,
 };
 use std::collections::VecDeque;
-
-/// The CartPole PDDL+ domain (domains/cartpole/domain.pddl, compiled in).
-pub const DOMAIN_PDDL: &str = include_str!("../../../domains/cartpole/domain.pddl");
 
 /// How the controller plans.
 #[derive(Debug, Clone, PartialEq)]

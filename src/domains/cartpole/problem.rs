@@ -1,6 +1,6 @@
-//! The PDDL+ problem of one replanning step: from an observed state, the push in effect,
-//! the agent's model constants and a horizon, the problem text for
-//! domains/cartpole/domain.pddl.
+//! CartPole's PDDL+: the domain (domains/cartpole/domain.pddl, compiled in) and the
+//! problem of one replanning step, from an observed state, the push in effect, the agent's
+//! model constants, a horizon and the planning limits.
 //!
 //! Invariants: a pure function of its inputs; numbers are printed with Rust's shortest
 //! round-trip form (no exponent), so parsing the text gives back the very doubles; the
@@ -10,6 +10,9 @@
 use super::dynamics::{Physics, State};
 use super::env::Action;
 use std::fmt::Write;
+
+/// The CartPole PDDL+ domain (domains/cartpole/domain.pddl, compiled in).
+pub const DOMAIN_PDDL: &str = include_str!("../../../domains/cartpole/domain.pddl");
 
 /// Where the planning model's run ends with `(fallen)`: tighter than the episode's limits,
 /// so that a plan keeps a margin the model's errors can eat into.
@@ -103,7 +106,7 @@ mod tests {
 
     #[test]
     fn the_text_parses_against_the_domain_with_exact_values() {
-        let domain = parse_domain(super::super::control::DOMAIN_PDDL, "domain.pddl").unwrap();
+        let domain = parse_domain(DOMAIN_PDDL, "domain.pddl").unwrap();
         let now = Snapshot {
             state: State {
                 x: -0.012_345_678_901_234_567,
