@@ -6,16 +6,18 @@
 //! (tests/cartpole_env.py) use ([`numeric`]), the equations of motion and integrators
 //! ([`dynamics`]), the preset files ([`preset`]), the episode interface and the built-in
 //! simulator ([`env`]), an external simulator seen through that interface ([`remote`]),
-//! the PDDL+ problem of a replanning step ([`problem`]) and the planner-driven controller
-//! ([`control`]).
+//! the PDDL+ domain and the problem of a replanning step ([`problem`]), the planner-driven
+//! controller ([`control`]) and the model's expected trajectory with the trajectory
+//! inconsistency ([`expect`]).
 //!
 //! Must not know: YAML schemas of experiments or novelties (`config`), campaigns, results.
-//! The PDDL+ domain lives in domains/cartpole/domain.pddl; the plug-in boundary that
+//! The PDDL+ domain lives in domains/cartpole/domain.pddl (compiled in); the plug-in boundary that
 //! makes this folder one of several domains is `config`'s (issue #19 item 1).
 
 pub mod control;
 pub mod dynamics;
 pub mod env;
+pub mod expect;
 pub mod numeric;
 pub mod preset;
 pub mod problem;

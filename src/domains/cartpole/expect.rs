@@ -1,0 +1,198 @@
+//! What the agent's model expects of the pushes it executed, and how far the observations
+//! were from it: the trajectory inconsistency of issue #19 item 4, model side.
+//!
+//! The cart-pole is unstable (small errors grow like e^{t·√(g/l)}), so one simulation over
+//! a whole episode would measure the instability, not the model. The expectation is
+//! re-anchored instead: the episode is cut into windows of `window` steps (the
+//! controller's replanning period), each simulated from its first observation by
+//! [`model_step`] (the PDDL+ process's own step, to 1e-12) with the pushes executed in
+//! it; the inconsistency is the mean over windows of `Σ_{j=1..w} γʲ·‖o_{s+j} − ŝ_{s+j}‖₂`
+//! over (x, ẋ, θ, θ̇).
+//!
+//! Invariants: a pure function of (model, τ, observations, pushes, delay, window, γ); the
+//! forces are the agent's commands as it believes them applied (after the delay it
+//! assumes, 0 N before the first arrives); an episode without steps gives 0.
+
+use super::control::model_step;
+use super::dynamics::{Physics, State};
+use super::env::{Action, Observation};
+
+/// The states the model expects from `start` under the applied `forces` (N), one per
+/// step.
+pub fn expected(model: &Physics, tau: f64, start: State, forces: &[f64]) -> Vec<State> {
+    let mut s = start;
+    forces
+        .iter()
+        .map(|&f| {
+            s = model_step(model, &s, f, tau);
+            s
+        })
+        .collect()
+}
+
+/// The forces the commands `pushes` apply under an actuation delay of `delay` steps
+/// (0 N before the first command arrives), with the model's `force_mag`.
+pub fn applied_forces(model: &Physics, pushes: &[Action], delay: usize) -> Vec<f64> {
+    (0..pushes.len())
+        .map(|t| {
+            t.checked_sub(delay)
+                .and_then(|i| pushes.get(i))
+                .map_or(0.0, |a| a.force(model.force_mag))
+        })
+        .collect()
+}
+
+/// Why an inconsistency cannot be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExpectError {
+    /// There must be one more observation than pushes.
+    #[error("{observations} observations for {pushes} pushes: expected one more observation than pushes")]
+    Lengths {
+        /// Observations given.
+        observations: usize,
+        /// Pushes given.
+        pushes: usize,
+    },
+    /// `window` must be ≥ 1 and γ in (0, 1].
+    #[error("window {window} and gamma {gamma}: expected window ≥ 1 and 0 < gamma ≤ 1")]
+    Parameters {
+        /// The window.
+        window: usize,
+        /// The discount.
+        gamma: f64,
+    },
+}
+
+/// The windowed, discounted trajectory inconsistency of an episode: `observations[t]` is
+/// the observation before the command `pushes[t]`; `delay` the actuation delay the agent
+/// assumes (0 for the PDDL+ model as it stands).
+pub fn inconsistency(
+    model: &Physics,
+    tau: f64,
+    observations: &[Observation],
+    pushes: &[Action],
+    delay: usize,
+    window: usize,
+    gamma: f64,
+) -> Result<f64, ExpectError> {
+    if observations.len() != pushes.len() + 1 {
+        return Err(ExpectError::Lengths {
+            observations: observations.len(),
+            pushes: pushes.len(),
+        });
+    }
+    if window == 0 || !(gamma > 0.0 && gamma <= 1.0) {
+        return Err(ExpectError::Parameters { window, gamma });
+    }
+    let (mut total, mut windows) = (0.0, 0u32);
+    let forces = applied_forces(model, pushes, delay);
+    for (w, chunk) in forces.chunks(window).enumerate() {
+        let s = w * window;
+        let predicted = expected(model, tau, observations[s].state(), chunk);
+        let mut discount = 1.0;
+        let mut sum = 0.0;
+        for (j, p) in predicted.iter().enumerate() {
+            discount *= gamma;
+            let o = observations[s + j + 1].0;
+            let d = p.to_array();
+            let err2: f64 = (0..4).map(|i| (o[i] - d[i]) * (o[i] - d[i])).sum();
+            sum += discount * err2.sqrt();
+        }
+        total += sum;
+        windows += 1;
+    }
+    Ok(if windows == 0 {
+        0.0
+    } else {
+        total / f64::from(windows)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::domains::cartpole::control::{ControlOptions, Controller};
+    use crate::domains::cartpole::env::{CartPole, Change, Constant, Environment, Novelty};
+    use crate::domains::cartpole::preset::Preset;
+    use crate::world::preset::Fidelity;
+
+    /// One controlled episode (the controller on gymnasium's constants): observations
+    /// and pushes.
+    fn episode(
+        fidelity: Fidelity,
+        novelty: &Novelty,
+        seed: u64,
+    ) -> (Vec<Observation>, Vec<Action>) {
+        let mut env = CartPole::new(Preset::shipped(fidelity).unwrap());
+        let opts = ControlOptions {
+            assumed_delay_steps: u32::from(fidelity == Fidelity::High),
+            ..ControlOptions::default()
+        };
+        let mut c = Controller::new(Physics::GYMNASIUM, 0.02, opts).unwrap();
+        let mut obs = vec![env.reset(seed, novelty).unwrap()];
+        let mut pushes = Vec::new();
+        loop {
+            let a = c.act(obs.last().unwrap()).unwrap();
+            let st = env.step(a).unwrap();
+            pushes.push(a);
+            obs.push(st.observation);
+            if st.done {
+                return (obs, pushes);
+            }
+        }
+    }
+
+    fn score(model: &Physics, ep: &(Vec<Observation>, Vec<Action>)) -> f64 {
+        inconsistency(model, 0.02, &ep.0, &ep.1, 0, 5, 0.9).unwrap()
+    }
+
+    #[test]
+    fn the_true_model_is_consistent_and_novelties_are_not() {
+        let gym = Physics::GYMNASIUM;
+        let none = episode(Fidelity::Medium, &Novelty::none(), 1);
+        // Medium with the true constants: only the sin/cos polynomials differ.
+        let c0 = score(&gym, &none);
+        assert!(c0 < 1e-5, "{c0:e}");
+        for (constant, factor) in [
+            (Constant::Length, 4.0),
+            (Constant::Gravity, 1.5),
+            (Constant::ForceMag, 0.6),
+        ] {
+            let n = Novelty::none().with(constant, Change::Scale(factor));
+            let ep = episode(Fidelity::Medium, &n, 1);
+            let c = score(&gym, &ep);
+            assert!(
+                c > 100.0 * c0.max(1e-6),
+                "{constant:?} x{factor}: {c:e} vs {c0:e}"
+            );
+            // The repaired model (the true constant) is consistent again.
+            let repaired = n.apply(&gym).unwrap();
+            assert!(score(&repaired, &ep) < 1e-5, "{constant:?}");
+        }
+        // High: noise, friction, RK4 and the delay make even the true constants inconsistent;
+        // assuming the delay removes most of it, leaving the sensors' noise.
+        let high = episode(Fidelity::High, &Novelty::none(), 1);
+        let raw = score(&gym, &high);
+        let delayed = inconsistency(&gym, 0.02, &high.0, &high.1, 1, 5, 0.9).unwrap();
+        assert!(raw > 1e-3 && delayed < raw / 3.0, "{raw} {delayed}");
+        assert_eq!(
+            applied_forces(&gym, &[Action::Left, Action::Right], 1),
+            vec![0.0, -10.0]
+        );
+    }
+
+    #[test]
+    fn bad_arguments_are_errors() {
+        let o = [Observation([0.0; 4])];
+        let gym = Physics::GYMNASIUM;
+        assert!(matches!(
+            inconsistency(&gym, 0.02, &o, &[Action::Left], 0, 5, 0.9),
+            Err(ExpectError::Lengths { .. })
+        ));
+        assert!(matches!(
+            inconsistency(&gym, 0.02, &o, &[], 0, 0, 0.9),
+            Err(ExpectError::Parameters { .. })
+        ));
+        assert_eq!(inconsistency(&gym, 0.02, &o, &[], 0, 5, 0.9), Ok(0.0));
+    }
+}
