@@ -250,8 +250,8 @@ def main(argv):
     garbage_after = int(args.get("--garbage-after", -1))
     steps = 0
     for line in sys.stdin:
-        msg = json.loads(line)
         try:
+            msg = json.loads(line)
             if msg["op"] == "reset":
                 obs, done = env.reset(int(msg["seed"]), msg.get("novelty", {})), False
             elif msg["op"] == "step":

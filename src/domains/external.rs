@@ -208,6 +208,12 @@ impl ExternalSim {
         })
     }
 
+    /// Change the timeout of the replies to come (e.g. a generous one for start-up and the
+    /// first reset, a tight one per step).
+    pub fn set_timeout(&mut self, timeout: Duration) {
+        self.timeout = timeout;
+    }
+
     /// The command line.
     pub fn command(&self) -> &str {
         &self.command

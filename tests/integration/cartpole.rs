@@ -182,47 +182,32 @@ fn a_process_that_hangs_is_killed_after_its_timeout() {
     if !have_python() {
         return;
     }
-    // Start-up (the reset) gets a generous timeout; the step that hangs gets 200 ms.
-    let sim = ExternalSim::start(
+    // Start-up and the reset get a generous timeout, the steps 200 ms.
+    let mut sim = ExternalSim::start(
         &command(Fidelity::Medium, &["--hang-after", "2"]),
-        Duration::from_millis(200),
+        Duration::from_secs(20),
     )
     .unwrap();
-    let mut env = RemoteCartPole::new(sim, Physics::GYMNASIUM);
-    let mut reset = env.reset(3, &Novelty::none());
-    if let Err(EnvError::External(ExternalError::Timeout { during, .. })) = &reset {
-        // A slow machine may take more than 200 ms to start Python: retry once, patiently.
-        assert_eq!(during, "reset (seed 3)");
-        env = remote(
-            Fidelity::Medium,
-            &["--hang-after", "2"],
-            Duration::from_secs(20),
-        );
-        reset = env.reset(3, &Novelty::none());
-    }
-    reset.unwrap();
-    let e = failure_on(&mut env);
-    match e {
-        ExternalError::Timeout {
+    sim.reset(3, &Default::default()).unwrap();
+    sim.set_timeout(Duration::from_millis(200));
+    sim.step(&[1.0]).unwrap();
+    sim.step(&[1.0]).unwrap();
+    let t = Instant::now();
+    match sim.step(&[1.0]) {
+        Err(ExternalError::Timeout {
             during, timeout, ..
-        } => {
+        }) => {
             assert_eq!(during, "step 3");
-            assert!(timeout <= Duration::from_secs(20));
+            assert_eq!(timeout, Duration::from_millis(200));
         }
-        other => panic!("{other}"),
+        other => panic!("{other:?}"),
     }
-}
-
-fn failure_on(env: &mut RemoteCartPole) -> ExternalError {
-    for _ in 0..50 {
-        match env.step(Action::Right) {
-            Ok(st) if !st.done => {}
-            Ok(_) => panic!("the episode ended before the failure"),
-            Err(EnvError::External(e)) => return e,
-            Err(e) => panic!("{e}"),
-        }
-    }
-    panic!("no failure")
+    let waited = t.elapsed();
+    assert!(
+        waited >= Duration::from_millis(200) && waited < Duration::from_secs(5),
+        "{waited:?}"
+    );
+    assert!(matches!(sim.step(&[1.0]), Err(ExternalError::Dead { .. })));
 }
 
 #[test]

@@ -198,27 +198,31 @@ impl Controller {
         }
     }
 
+    /// The grounding of the current model, made from `now`'s problem text if there is none.
     fn grounding(&mut self, now: &Snapshot) -> Result<&mut Grounding, ControlError> {
-        if self.grounding.is_none() {
-            let text = problem_text(now, &self.model, &self.horizon(), &self.opts.limits);
-            let problem = parse_problem(&text, "cartpole-step.pddl").map_err(ControlError::Pddl)?;
-            let planner = Planner::from_model(&self.domain, &problem, &Default::default())?;
-            let g = planner.grounded();
-            let left = g
-                .action_index("push_left", &[])
-                .ok_or(ControlError::MissingAction("push_left"))?;
-            let right = g
-                .action_index("push_right", &[])
-                .ok_or(ControlError::MissingAction("push_right"))?;
-            self.grounding = Some(Grounding {
-                planner,
-                left,
-                right,
-            });
-        }
-        self.grounding
-            .as_mut()
-            .ok_or(ControlError::MissingAction("grounding"))
+        let g = match self.grounding.take() {
+            Some(g) => g,
+            None => self.ground(now)?,
+        };
+        Ok(self.grounding.insert(g))
+    }
+
+    fn ground(&self, now: &Snapshot) -> Result<Grounding, ControlError> {
+        let text = problem_text(now, &self.model, &self.horizon(), &self.opts.limits);
+        let problem = parse_problem(&text, "cartpole-step.pddl").map_err(ControlError::Pddl)?;
+        let planner = Planner::from_model(&self.domain, &problem, &Default::default())?;
+        let g = planner.grounded();
+        let left = g
+            .action_index("push_left", &[])
+            .ok_or(ControlError::MissingAction("push_left"))?;
+        let right = g
+            .action_index("push_right", &[])
+            .ok_or(ControlError::MissingAction("push_right"))?;
+        Ok(Grounding {
+            planner,
+            left,
+            right,
+        })
     }
 
     /// One planning call from `now`: the pushes of each step of the plan, or `None` if no

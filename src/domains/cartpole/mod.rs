@@ -11,8 +11,8 @@
 //! inconsistency ([`expect`]).
 //!
 //! Must not know: YAML schemas of experiments or novelties (`config`), campaigns, results.
-//! The PDDL+ domain lives in domains/cartpole/domain.pddl (compiled in); the plug-in boundary that
-//! makes this folder one of several domains is `config`'s (issue #19 item 1).
+//! The PDDL+ domain lives in domains/cartpole/domain.pddl (compiled in); the plug-in
+//! boundary that makes this folder one of several domains is `config`'s (issue #19 item 1).
 
 pub mod control;
 pub mod dynamics;
