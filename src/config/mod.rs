@@ -13,6 +13,7 @@ pub mod experiment;
 pub mod load;
 pub mod novelty;
 pub mod route;
+pub mod sweep;
 pub mod validate;
 
 use std::path::{Path, PathBuf};
@@ -81,10 +82,57 @@ pub struct Experiment {
     pub novelties: Vec<NoveltyEntry>,
 }
 
+/// One point of a sweep: one value per axis, and the experiment they make.
+#[derive(Debug, Clone)]
+pub struct Point {
+    /// One value per axis, in axis order.
+    pub values: Vec<sweep::AxisValue>,
+    /// The experiment with those values set.
+    pub experiment: Experiment,
+}
+
+/// An experiment with its sweep expanded: the base (no axis value applied), the axes, and
+/// one point per combination of their values. Without axes there is one point, the base.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The experiment as its file sets it, before any axis value.
+    pub base: Experiment,
+    /// The axes, in order.
+    pub axes: Vec<sweep::Axis>,
+    /// The points, in product order.
+    pub points: Vec<Point>,
+}
+
+impl Sweep {
+    /// The sweep of one experiment: no axes, one point.
+    pub fn single(exp: Experiment) -> Sweep {
+        Sweep {
+            base: exp.clone(),
+            axes: Vec::new(),
+            points: vec![Point {
+                values: Vec::new(),
+                experiment: exp,
+            }],
+        }
+    }
+
+    /// The axis keys and labels of point `i`.
+    pub fn labelled(&self, i: usize) -> Vec<(String, sweep::AxisValue)> {
+        self.axes
+            .iter()
+            .zip(&self.points[i].values)
+            .map(|(a, v)| (a.key.clone(), v.clone()))
+            .collect()
+    }
+}
+
 /// Rewrites relative path values of an experiment file against its directory.
 fn rewrite_experiment_paths(v: &mut Value, dir: &Path) {
     let Value::Mapping(m) = v else { return };
     if let Some(Value::String(s)) = m.get_mut("domain") {
+        *s = join(dir, s);
+    }
+    if let Some(Value::String(s)) = m.get_mut("scenario") {
         *s = join(dir, s);
     }
     if let Some(Value::Mapping(mmo)) = m.get_mut("mmo") {
@@ -129,12 +177,73 @@ fn join(dir: &Path, s: &str) -> String {
     load::normalize(&dir.join(s)).display().to_string()
 }
 
-/// Loads, resolves and checks an experiment file with its `--set` overrides.
+/// Loads, resolves and checks an experiment file with its `--set` overrides; a file with a
+/// `sweep:` section is refused (it is several experiments: [`load_sweep`]).
 pub fn load_experiment(path: &Path, overrides: &[String]) -> Result<Experiment, Vec<ConfigError>> {
+    let s = load_sweep(path, overrides, &[])?;
+    if s.axes.is_empty() {
+        return Ok(s.base);
+    }
+    Err(vec![ConfigError::file_level(
+        &s.base.display,
+        format!(
+            "this experiment sweeps {} axes ({} points); this use takes one configuration",
+            s.axes.len(),
+            s.points.len()
+        ),
+    )
+    .expected("an experiment without `sweep:`")])
+}
+
+/// Loads an experiment with its `--set` overrides and its sweep (the file's `sweep:`
+/// section, with `--sweep KEY=a,b` axes replacing or adding axes), and resolves and checks
+/// every point of the sweep (errors common to several points are reported once).
+pub fn load_sweep(
+    path: &Path,
+    overrides: &[String],
+    sweeps: &[String],
+) -> Result<Sweep, Vec<ConfigError>> {
     let overrides = load::parse_overrides(overrides)?;
     let mut doc = load_with_extends(path, None, &rewrite_experiment_paths)?;
+    let mut diags = Vec::new();
+    let file_axes = sweep::take_axes(&mut doc, &mut diags);
+    let cli_axes = sweep::parse_cli(sweeps, &mut diags);
+    // Points are resolved even after an axis error, so every error is reported at once.
+    let axes = sweep::combine(file_axes, cli_axes);
     load::apply_overrides(&mut doc, &overrides)?;
-    resolve_experiment(&doc, &overrides)
+    let choices = sweep::product(&axes)
+        .map_err(|m| vec![ConfigError::file_level(&doc.display(), m).expected("fewer values")])?;
+    let mut points = Vec::new();
+    for choice in &choices {
+        let mut point = doc.clone();
+        let set = sweep::overrides(&axes, choice);
+        let resolved =
+            load::apply_overrides(&mut point, &set).and_then(|()| resolve_experiment(&point, &set));
+        match resolved {
+            Ok(experiment) => points.push(Point {
+                values: sweep::values(&axes, choice),
+                experiment,
+            }),
+            Err(errs) => {
+                for e in errs {
+                    if !diags.contains(&e) {
+                        diags.push(e);
+                    }
+                }
+            }
+        }
+    }
+    if !diags.is_empty() {
+        return Err(diags);
+    }
+    // The base is the file without any axis value; a file that needs its axes to be
+    // complete (e.g. `domain` given only by the sweep) takes its first point as the base.
+    let base = if axes.is_empty() {
+        points[0].experiment.clone()
+    } else {
+        resolve_experiment(&doc, &overrides).unwrap_or_else(|_| points[0].experiment.clone())
+    };
+    Ok(Sweep { base, axes, points })
 }
 
 fn resolve_experiment(
@@ -149,13 +258,20 @@ fn resolve_experiment(
     validate::check_experiment(&mut Checker::new(doc, KeyPath::root(), &mut diags), &file);
 
     let domain_at = KeyPath::root().key("domain");
-    let domain = match load_domain(Path::new(&file.domain), Some((doc, &domain_at))) {
+    let mut domain = match load_domain(Path::new(&file.domain), Some((doc, &domain_at))) {
         Ok(d) => Some(d),
         Err(mut d) => {
             diags.append(&mut d);
             None
         }
     };
+    if let (Some(path), Some(d)) = (&file.scenario, domain.as_mut()) {
+        let at = KeyPath::root().key("scenario");
+        match load_scenario(Path::new(path), Some((doc, &at))) {
+            Ok(s) => d.scenario = s,
+            Err(mut e) => diags.append(&mut e),
+        }
+    }
 
     let mut novelties = Vec::new();
     for (i, raw) in file.novelties.iter().enumerate() {
@@ -286,6 +402,20 @@ fn resolve_novelty_entry(
     if let (Some(n), true, None) = (&novelty, diags.is_empty(), file.injection) {
         let mut c = Checker::new(&ndoc, KeyPath::root(), &mut diags);
         validate::check_onset(&mut c, &KeyPath::root().key("onset"), n.onset, file.battles);
+    }
+    let mut novelty = novelty;
+    if let (Some(x), Some(n)) = (file.strength, novelty.as_mut()) {
+        let s = &mut n.strength;
+        if !(s.min..=s.max).contains(&x) {
+            diags.push(
+                doc.diag(
+                    &KeyPath::root().key("strength"),
+                    format!("strength {x} lies outside novelty `{}`'s range", n.name),
+                )
+                .expected(format!("{} ≤ strength ≤ {} ({})", s.min, s.max, s.param)),
+            );
+        }
+        s.fixed = Some(x);
     }
     match novelty {
         Some(n) if diags.is_empty() => Ok(NoveltyEntry {
@@ -651,11 +781,16 @@ fn detect_kind(path: &Path) -> FileKind {
     }
 }
 
-/// Validates one file of any kind; `overrides` apply to experiments only.
-pub fn validate_path(path: &Path, overrides: &[String]) -> Result<FileKind, Vec<ConfigError>> {
+/// Validates one file of any kind; `overrides` and `sweeps` apply to experiments only (every
+/// point of the sweep is checked).
+pub fn validate_path(
+    path: &Path,
+    overrides: &[String],
+    sweeps: &[String],
+) -> Result<FileKind, Vec<ConfigError>> {
     let kind = detect_kind(path);
     match kind {
-        FileKind::Experiment => load_experiment(path, overrides).map(|_| kind),
+        FileKind::Experiment => load_sweep(path, overrides, sweeps).map(|_| kind),
         FileKind::Novelty => {
             let doc = load_with_extends(path, None, &no_rewrite)?;
             let mut diags = Vec::new();

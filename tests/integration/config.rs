@@ -90,6 +90,25 @@ fn cases() -> Vec<(String, Vec<String>)> {
             vec!["experiments/smoke.yaml".into(), "--set".into(), set.into()],
         ));
     }
+    for (name, sweep) in [
+        ("sweep_cli_unknown_key", "inconsistency.treshold=0.5,1"),
+        ("sweep_cli_wrong_type", "repair.budget=50,many"),
+        ("sweep_cli_not_sweepable", "output.dir=a,b"),
+        ("sweep_cli_no_equals", "repair.budget"),
+        (
+            "sweep_cli_bad_mmo",
+            "mmo.only=[red_weapon_range],[red_wepon_range]",
+        ),
+    ] {
+        list.push((
+            name.to_string(),
+            vec![
+                "experiments/smoke.yaml".into(),
+                "--sweep".into(),
+                sweep.into(),
+            ],
+        ));
+    }
     list
 }
 
@@ -187,9 +206,9 @@ fn diagnostics_point_at_the_offending_line() {
 
 fn load(path: &str, set: &[&str]) -> Vec<Run> {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    let exp = config::load_experiment(Path::new(path), &set)
+    let sweep = config::load_sweep(Path::new(path), &set, &[])
         .unwrap_or_else(|d| panic!("{}", config::diag::render_all(&d)));
-    expand(&exp).expect("expands")
+    expand(&sweep).expect("expands")
 }
 
 fn ids(runs: &[Run]) -> Vec<String> {
