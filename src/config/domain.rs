@@ -7,12 +7,18 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::domains::Plugin;
+
 /// `domains/<name>/domain.yaml`: what the folder holds. Paths are relative to the folder.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DomainManifest {
     /// The domain's name.
     pub name: String,
+    /// The plug-in: `military` (the default, not written into results so run records of
+    /// domain folders from before plug-ins are unchanged).
+    #[serde(default, skip_serializing_if = "is_military")]
+    pub plugin: Plugin,
     /// The hand-written PDDL+ domain file (may not exist yet; only declared).
     pub pddl: String,
     /// The scenario.
@@ -23,6 +29,10 @@ pub struct DomainManifest {
     pub observation: String,
     /// The fidelity preset files.
     pub fidelity: FidelityFiles,
+}
+
+fn is_military(p: &Plugin) -> bool {
+    *p == Plugin::Military
 }
 
 /// Preset files per fidelity.

@@ -7,6 +7,7 @@
 //! a simulation or reads PDDL beyond hashing the declared domain file; all errors are
 //! [`ConfigError`] values, never panics.
 
+pub mod cartpole;
 pub mod diag;
 pub mod domain;
 pub mod experiment;
@@ -22,6 +23,7 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 use yaml_serde::Value;
 
+use crate::domains::Plugin;
 use crate::world::preset::{HighPreset, MediumPreset};
 use crate::world::Fidelity;
 use crate::world::NoveltyVariant;
@@ -56,6 +58,37 @@ pub struct DomainFolder {
     /// Path of the PDDL+ domain file.
     #[serde(skip)]
     pub pddl_path: PathBuf,
+}
+
+/// A CartPole domain folder (`plugin: cartpole`) with every file it references, typed and
+/// checked.
+#[derive(Debug, Clone, Serialize)]
+pub struct CartPoleFolder {
+    /// The folder, as the user's reference named it (normalised).
+    #[serde(skip)]
+    pub dir: PathBuf,
+    /// The manifest.
+    pub manifest: cartpole::CartPoleManifest,
+    /// The domain's MMO set.
+    pub mmo: MmoFile,
+    /// The medium-fidelity preset.
+    pub medium: crate::domains::cartpole::preset::Preset,
+    /// The high-fidelity preset.
+    pub high: crate::domains::cartpole::preset::Preset,
+    /// SHA-256 of the PDDL+ domain file.
+    pub pddl_sha256: String,
+    /// Path of the PDDL+ domain file.
+    #[serde(skip)]
+    pub pddl_path: PathBuf,
+}
+
+/// A domain folder of any plug-in.
+#[derive(Debug, Clone)]
+pub enum AnyDomain {
+    /// `plugin: military` (or no `plugin:`).
+    Military(Box<DomainFolder>),
+    /// `plugin: cartpole`.
+    Cartpole(Box<CartPoleFolder>),
 }
 
 /// One entry of an experiment's `novelties` list.
@@ -302,51 +335,14 @@ fn resolve_experiment(
         let mmo_file = match &file.mmo.file {
             Some(p) => {
                 let at = KeyPath::root().key("mmo").key("file");
-                load_mmo_file(Path::new(p), Some((doc, &at)))
+                load_mmo_file(Path::new(p), Some((doc, &at)), Plugin::Military)
                     .map_err(|mut e| diags.append(&mut e))
                     .ok()
             }
             None => Some(d.mmo.clone()),
         };
         if let Some(set) = mmo_file {
-            match &file.mmo.only {
-                None => mmos = set.mmos.clone(),
-                Some(only) => {
-                    for (i, id) in only.iter().enumerate() {
-                        match set.mmos.iter().find(|m| &m.id == id) {
-                            Some(m) => mmos.push(m.clone()),
-                            None => {
-                                let ids: Vec<&str> =
-                                    set.mmos.iter().map(|m| m.id.as_str()).collect();
-                                let mut dg = doc
-                                    .diag(
-                                        &KeyPath::root().key("mmo").key("only").index(i),
-                                        format!("no MMO `{id}`"),
-                                    )
-                                    .expected(format!(
-                                        "one of {}",
-                                        ids.iter()
-                                            .map(|s| format!("`{s}`"))
-                                            .collect::<Vec<_>>()
-                                            .join(", ")
-                                    ));
-                                if let Some(s) =
-                                    crate::diagnostic::did_you_mean(id, ids.iter().copied())
-                                {
-                                    dg = dg.help(format!("did you mean `{s}`?"));
-                                }
-                                diags.push(dg);
-                            }
-                        }
-                    }
-                    if only.is_empty() {
-                        diags.push(
-                            doc.diag(&KeyPath::root().key("mmo").key("only"), "selects no MMO")
-                                .expected("at least one MMO id"),
-                        );
-                    }
-                }
-            }
+            mmos = select_mmos(doc, &set, file.mmo.only.as_deref(), &mut diags);
         }
     }
 
@@ -362,6 +358,51 @@ fn resolve_experiment(
     }
 }
 
+/// The MMOs of `set` an experiment's `mmo.only` selects (all without it), reporting ids
+/// the set lacks and an empty selection.
+fn select_mmos(
+    doc: &Loaded,
+    set: &MmoFile,
+    only: Option<&[String]>,
+    diags: &mut Vec<ConfigError>,
+) -> Vec<Mmo> {
+    let Some(only) = only else {
+        return set.mmos.clone();
+    };
+    let mut mmos = Vec::new();
+    for (i, id) in only.iter().enumerate() {
+        match set.mmos.iter().find(|m| &m.id == id) {
+            Some(m) => mmos.push(m.clone()),
+            None => {
+                let ids: Vec<&str> = set.mmos.iter().map(|m| m.id.as_str()).collect();
+                let mut dg = doc
+                    .diag(
+                        &KeyPath::root().key("mmo").key("only").index(i),
+                        format!("no MMO `{id}`"),
+                    )
+                    .expected(format!(
+                        "one of {}",
+                        ids.iter()
+                            .map(|s| format!("`{s}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ));
+                if let Some(s) = crate::diagnostic::did_you_mean(id, ids.iter().copied()) {
+                    dg = dg.help(format!("did you mean `{s}`?"));
+                }
+                diags.push(dg);
+            }
+        }
+    }
+    if only.is_empty() {
+        diags.push(
+            doc.diag(&KeyPath::root().key("mmo").key("only"), "selects no MMO")
+                .expected("at least one MMO id"),
+        );
+    }
+    mmos
+}
+
 fn resolve_novelty_entry(
     doc: &Loaded,
     at: &KeyPath,
@@ -369,33 +410,15 @@ fn resolve_novelty_entry(
     file: &ExperimentFile,
     scenario: Option<&Scenario>,
 ) -> Result<NoveltyEntry, Vec<ConfigError>> {
-    let (ndoc, default_name) = match raw {
-        Value::String(s) if s == "none" => {
-            return Ok(NoveltyEntry {
-                name: "none".into(),
-                novelty: None,
-            })
-        }
-        Value::String(s) => {
-            let p = PathBuf::from(s);
-            let stem = p.file_stem().map(|x| x.to_string_lossy().into_owned());
-            (load_with_extends(&p, Some((doc, at)), &no_rewrite)?, stem)
-        }
-        Value::Mapping(_) => {
-            let Some(sub) = doc.sub(at) else {
-                return Err(vec![doc.diag(at, "cannot read this entry")]);
-            };
-            let mut chain = Vec::new();
-            (load::extend_document(sub, &no_rewrite, &mut chain)?, None)
-        }
-        other => {
-            return Err(vec![doc
-                .diag(at, format!("a novelty entry is {}", load::kind_name(other)))
-                .expected(
-                    "a novelty file path, `none`, or an inline novelty mapping",
-                )])
-        }
+    let Some((ndoc, default_name)) = novelty_document(doc, at, raw)? else {
+        return Ok(NoveltyEntry {
+            name: "none".into(),
+            novelty: None,
+        });
     };
+    if doc_plugin(&ndoc).is_some_and(|p| p != Plugin::Military.name()) {
+        return Err(vec![wrong_plugin_novelty(doc, at, Plugin::Military)]);
+    }
     let mut diags = Vec::new();
     let novelty = type_novelty(&ndoc, default_name, file.injection, scenario, &mut diags);
     // With an experiment-level `injection`, the onset was checked there already.
@@ -424,6 +447,248 @@ fn resolve_novelty_entry(
         }),
         _ => Err(diags),
     }
+}
+
+/// The document of one `novelties` entry and its default name (the file's stem), or
+/// `None` for `none` (a control campaign).
+pub(crate) fn novelty_document(
+    doc: &Loaded,
+    at: &KeyPath,
+    raw: &Value,
+) -> Result<Option<(Loaded, Option<String>)>, Vec<ConfigError>> {
+    Ok(Some(match raw {
+        Value::String(s) if s == "none" => return Ok(None),
+        Value::String(s) => {
+            let p = PathBuf::from(s);
+            let stem = p.file_stem().map(|x| x.to_string_lossy().into_owned());
+            (load_with_extends(&p, Some((doc, at)), &no_rewrite)?, stem)
+        }
+        Value::Mapping(_) => {
+            let Some(sub) = doc.sub(at) else {
+                return Err(vec![doc.diag(at, "cannot read this entry")]);
+            };
+            let mut chain = Vec::new();
+            (load::extend_document(sub, &no_rewrite, &mut chain)?, None)
+        }
+        other => {
+            return Err(vec![doc
+                .diag(at, format!("a novelty entry is {}", load::kind_name(other)))
+                .expected(
+                    "a novelty file path, `none`, or an inline novelty mapping",
+                )])
+        }
+    }))
+}
+
+/// A CartPole experiment, resolved and checked: the experiment file (its `battles` are the
+/// episodes of a trial), the CartPole domain folder, the MMOs repair may use and the
+/// novelties.
+#[derive(Debug, Clone, Serialize)]
+pub struct CartPoleExperiment {
+    /// The experiment file after merging and overrides.
+    pub file: ExperimentFile,
+    /// The experiment file as shown to the user.
+    pub display: String,
+    /// The domain.
+    pub domain: CartPoleFolder,
+    /// The MMOs repair may use (selection applied).
+    pub mmos: Vec<Mmo>,
+    /// The novelties, in file order (`None`: a control trial).
+    pub novelties: Vec<(String, Option<cartpole::CartPoleNovelty>)>,
+}
+
+/// Experiment keys that mean nothing on CartPole (the battlefield's scenario, the military
+/// planner settings and the terminal-state score's parts); setting one is an error rather
+/// than silently ignored.
+const NOT_CARTPOLE: [(&str, Option<&str>, &str); 5] = [
+    ("scenario", None, "CartPole has no battlefield"),
+    (
+        "planner",
+        None,
+        "the controller's planner is set in domain.yaml's `control:`",
+    ),
+    (
+        "inconsistency",
+        Some("variant"),
+        "CartPole's score is the trajectory one",
+    ),
+    (
+        "inconsistency",
+        Some("weights"),
+        "the weights are the terminal-state score's",
+    ),
+    (
+        "inconsistency",
+        Some("movement"),
+        "the movement check is the battlefield's",
+    ),
+];
+
+/// The plug-in of the domain an experiment document names, if it names a readable one.
+fn experiment_plugin(doc: &Loaded) -> Option<Plugin> {
+    let dir = doc.value.as_mapping()?.get("domain")?.as_str()?;
+    plugin_of(&Path::new(dir).join("domain.yaml"), None).ok()
+}
+
+/// Loads, resolves and checks a CartPole experiment with its `--set` overrides.
+pub fn load_cartpole_experiment(
+    path: &Path,
+    overrides: &[String],
+) -> Result<CartPoleExperiment, Vec<ConfigError>> {
+    let overrides = load::parse_overrides(overrides)?;
+    let mut doc = load_with_extends(path, None, &rewrite_experiment_paths)?;
+    load::apply_overrides(&mut doc, &overrides)?;
+    resolve_cartpole_experiment(&doc)
+}
+
+fn resolve_cartpole_experiment(doc: &Loaded) -> Result<CartPoleExperiment, Vec<ConfigError>> {
+    let mut diags = Vec::new();
+    let Some(file) = deserialize_collect::<ExperimentFile>(doc, &KeyPath::root(), &mut diags)
+    else {
+        return Err(diags);
+    };
+    validate::check_experiment(&mut Checker::new(doc, KeyPath::root(), &mut diags), &file);
+    for (key, sub, why) in NOT_CARTPOLE {
+        let mut at = KeyPath::root().key(key);
+        if let Some(s) = sub {
+            at = at.key(s);
+        }
+        if load::get(&doc.value, &at.0).is_some() {
+            diags.push(
+                doc.diag(
+                    &at,
+                    format!("does not apply to a CartPole experiment: {why}"),
+                )
+                .expected("no such key in an experiment on a cartpole domain"),
+            );
+        }
+    }
+    let domain_at = KeyPath::root().key("domain");
+    let domain = load_cartpole_domain(Path::new(&file.domain), Some((doc, &domain_at)))
+        .map_err(|mut e| diags.append(&mut e))
+        .ok();
+    let mut novelties = Vec::new();
+    for (i, raw) in file.novelties.iter().enumerate() {
+        let at = KeyPath::root().key("novelties").index(i);
+        let entry = match novelty_document(doc, &at, raw) {
+            Err(mut e) => {
+                diags.append(&mut e);
+                continue;
+            }
+            Ok(None) => ("none".to_string(), None),
+            Ok(Some((ndoc, default_name))) => {
+                if doc_plugin(&ndoc) != Some(Plugin::Cartpole.name()) {
+                    diags.push(wrong_plugin_novelty(doc, &at, Plugin::Cartpole));
+                    continue;
+                }
+                let Some(mut n) = type_cartpole_novelty(&ndoc, default_name, &mut diags) else {
+                    continue;
+                };
+                if let Some(onset) = file.injection {
+                    n.onset = onset;
+                } else {
+                    let mut c = Checker::new(&ndoc, KeyPath::root(), &mut diags);
+                    validate::check_onset(
+                        &mut c,
+                        &KeyPath::root().key("onset"),
+                        n.onset,
+                        file.battles,
+                    );
+                }
+                if let Some(x) = file.strength {
+                    if !n.strength.admits(x) {
+                        diags.push(
+                            doc.diag(
+                                &KeyPath::root().key("strength"),
+                                format!("strength {x} lies outside novelty `{}`'s range", n.name),
+                            )
+                            .expected(format!(
+                                "{} ≤ strength ≤ {} ({})",
+                                n.strength.min, n.strength.max, n.strength.param
+                            )),
+                        );
+                    }
+                    n.strength.fixed = Some(x);
+                    n.levels = None;
+                }
+                (n.name.clone(), Some(n))
+            }
+        };
+        if let Some(j) = novelties.iter().position(|(name, _)| *name == entry.0) {
+            diags.push(
+                doc.diag(
+                    &at,
+                    format!(
+                        "novelty name `{}` is already used by novelties[{j}]",
+                        entry.0
+                    ),
+                )
+                .expected("unique novelty names (set `name:` in an inline novelty)"),
+            );
+        }
+        novelties.push(entry);
+    }
+    let mut mmos = Vec::new();
+    if let Some(d) = &domain {
+        let set = match &file.mmo.file {
+            Some(p) => {
+                let at = KeyPath::root().key("mmo").key("file");
+                load_mmo_file(Path::new(p), Some((doc, &at)), Plugin::Cartpole)
+                    .map_err(|mut e| diags.append(&mut e))
+                    .ok()
+            }
+            None => Some(d.mmo.clone()),
+        };
+        if let Some(set) = set {
+            mmos = select_mmos(doc, &set, file.mmo.only.as_deref(), &mut diags);
+        }
+    }
+    match (diags.is_empty(), domain) {
+        (true, Some(domain)) => Ok(CartPoleExperiment {
+            display: doc.display(),
+            file,
+            domain,
+            mmos,
+            novelties,
+        }),
+        _ => Err(diags),
+    }
+}
+
+/// The error of a novelty entry written for another plug-in than the experiment's domain.
+fn wrong_plugin_novelty(doc: &Loaded, at: &KeyPath, want: Plugin) -> ConfigError {
+    let other = Plugin::ALL.into_iter().find(|p| *p != want).unwrap_or(want);
+    doc.diag(
+        at,
+        format!(
+            "a {} novelty in an experiment on a {} domain",
+            other.name(),
+            want.name()
+        ),
+    )
+    .expected(match want {
+        Plugin::Military => "a military novelty file (without `plugin:`)".to_string(),
+        Plugin::Cartpole => "a novelty file with `plugin: cartpole`".to_string(),
+    })
+}
+
+/// The `plugin:` a document names at its top level, if any.
+fn doc_plugin(doc: &Loaded) -> Option<&str> {
+    doc.value.as_mapping()?.get("plugin")?.as_str()
+}
+
+/// Types and checks a CartPole novelty document.
+fn type_cartpole_novelty(
+    doc: &Loaded,
+    default_name: Option<String>,
+    diags: &mut Vec<ConfigError>,
+) -> Option<cartpole::CartPoleNovelty> {
+    let file = deserialize_collect::<cartpole::CartPoleNoveltyFile>(doc, &KeyPath::root(), diags)?;
+    cartpole::check_novelty(
+        &mut Checker::new(doc, KeyPath::root(), diags),
+        &file,
+        default_name,
+    )
 }
 
 /// Types and checks a novelty document; `scenario` enables the cross-file checks.
@@ -535,9 +800,15 @@ pub fn load_scenario(
 pub fn load_mmo_file(
     path: &Path,
     site: Option<(&Loaded, &KeyPath)>,
+    plugin: Plugin,
 ) -> Result<MmoFile, Vec<ConfigError>> {
-    load_typed(path, site, &no_rewrite, &|c, m, _| {
-        validate::check_mmos(c, m)
+    load_typed(path, site, &no_rewrite, &|c, m: &MmoFile, _| {
+        validate::check_mmos(c, m, plugin);
+        if plugin == Plugin::Cartpole {
+            for (i, mmo) in m.mmos.iter().enumerate() {
+                cartpole::check_mmo(c, &KeyPath::root().key("mmos").index(i), mmo);
+            }
+        }
     })
     .map(|x| x.0)
 }
@@ -616,6 +887,162 @@ pub fn load_domain(
     dir: &Path,
     site: Option<(&Loaded, &KeyPath)>,
 ) -> Result<DomainFolder, Vec<ConfigError>> {
+    match load_any_domain(dir, site)? {
+        AnyDomain::Military(d) => Ok(*d),
+        AnyDomain::Cartpole(d) => Err(vec![not_military(&d.manifest.name, site)]),
+    }
+}
+
+/// The error of an experiment whose domain is another plug-in's than the military one.
+fn not_military(name: &str, site: Option<(&Loaded, &KeyPath)>) -> ConfigError {
+    let message = format!(
+        "domain `{name}` is a cartpole domain: campaigns run on the military plug-in only \
+         so far (CartPole campaigns are issue #19's next step)"
+    );
+    match site {
+        Some((doc, at)) => doc.diag(at, message),
+        None => ConfigError::file_level(name, message),
+    }
+    .expected("a domain folder with `plugin: military`")
+}
+
+/// Loads a domain folder by the plug-in its domain.yaml names.
+pub fn load_any_domain(
+    dir: &Path,
+    site: Option<(&Loaded, &KeyPath)>,
+) -> Result<AnyDomain, Vec<ConfigError>> {
+    let manifest_path = dir.join("domain.yaml");
+    match plugin_of(&manifest_path, site)? {
+        Plugin::Military => {
+            load_military_domain(dir, site).map(|d| AnyDomain::Military(Box::new(d)))
+        }
+        Plugin::Cartpole => {
+            load_cartpole_domain(dir, site).map(|d| AnyDomain::Cartpole(Box::new(d)))
+        }
+    }
+}
+
+/// The plug-in a domain.yaml names (`military` without `plugin:`).
+fn plugin_of(
+    manifest_path: &Path,
+    site: Option<(&Loaded, &KeyPath)>,
+) -> Result<Plugin, Vec<ConfigError>> {
+    let doc = load_with_extends(manifest_path, site, &no_rewrite)?;
+    let at = KeyPath::root().key("plugin");
+    match doc.value.as_mapping().and_then(|m| m.get("plugin")) {
+        None => Ok(Plugin::Military),
+        Some(v) => {
+            let names: Vec<&str> = Plugin::ALL.iter().map(|p| p.name()).collect();
+            let expected = format!("one of {}", names.join(", "));
+            let Some(name) = v.as_str() else {
+                return Err(vec![doc
+                    .diag(&at, format!("a plug-in name, found {}", load::kind_name(v)))
+                    .expected(expected)]);
+            };
+            Plugin::parse(name).ok_or_else(|| {
+                let mut e = doc
+                    .diag(&at, format!("unknown plug-in `{name}`"))
+                    .expected(expected);
+                if let Some(s) = crate::diagnostic::did_you_mean(name, names.iter().copied()) {
+                    e = e.help(format!("did you mean `{s}`?"));
+                }
+                vec![e]
+            })
+        }
+    }
+}
+
+/// SHA-256 of a file no larger than the read limit, if it can be read.
+fn file_sha256(path: &Path) -> Option<String> {
+    match std::fs::metadata(path) {
+        Ok(m) if m.len() <= load::MAX_FILE_BYTES => {
+            std::fs::read(path).ok().map(|b| hex(&Sha256::digest(&b)))
+        }
+        _ => None,
+    }
+}
+
+/// Loads and checks a CartPole domain folder: its manifest, MMO set, presets and PDDL+
+/// domain (which must exist: the controller plans with it).
+pub fn load_cartpole_domain(
+    dir: &Path,
+    site: Option<(&Loaded, &KeyPath)>,
+) -> Result<CartPoleFolder, Vec<ConfigError>> {
+    let manifest_path = dir.join("domain.yaml");
+    let (manifest, doc) = load_typed::<cartpole::CartPoleManifest>(
+        &manifest_path,
+        site,
+        &rewrite_manifest_paths,
+        &|_, _, _| {},
+    )?;
+    let mut diags = Vec::new();
+    // The manifest's own checks do not stop the files it names from being checked too.
+    cartpole::check_manifest(
+        &mut Checker::new(&doc, KeyPath::root(), &mut diags),
+        &manifest,
+    );
+    let at = |k: &str| KeyPath::root().key(k);
+    let mmo = load_mmo_file(
+        Path::new(&manifest.mmo),
+        Some((&doc, &at("mmo"))),
+        Plugin::Cartpole,
+    )
+    .map_err(|mut e| diags.append(&mut e))
+    .ok();
+    let fid = |k: &str| KeyPath::root().key("fidelity").key(k);
+    let mut preset = |f: Fidelity| {
+        let path = match f {
+            Fidelity::Medium => &manifest.fidelity.medium,
+            Fidelity::High => &manifest.fidelity.high,
+        };
+        load_cartpole_preset(Path::new(path), Some((&doc, &fid(f.name()))), Some(f))
+            .map_err(|mut e| diags.append(&mut e))
+            .ok()
+    };
+    let medium = preset(Fidelity::Medium);
+    let high = preset(Fidelity::High);
+    let pddl_path = PathBuf::from(&manifest.pddl);
+    let pddl_sha256 = file_sha256(&pddl_path);
+    if pddl_sha256.is_none() {
+        diags.push(
+            doc.diag(&at("pddl"), format!("cannot read `{}`", manifest.pddl))
+                .expected("the PDDL+ domain file the controller plans with"),
+        );
+    }
+    match (mmo, medium, high, pddl_sha256) {
+        (Some(mmo), Some(medium), Some(high), Some(pddl_sha256)) if diags.is_empty() => {
+            Ok(CartPoleFolder {
+                dir: load::normalize(dir),
+                manifest,
+                mmo,
+                medium,
+                high,
+                pddl_sha256,
+                pddl_path,
+            })
+        }
+        _ => Err(diags),
+    }
+}
+
+/// Loads and checks a CartPole preset file; `fidelity`, when given, is the preset the
+/// referring manifest expects.
+pub fn load_cartpole_preset(
+    path: &Path,
+    site: Option<(&Loaded, &KeyPath)>,
+    fidelity: Option<Fidelity>,
+) -> Result<crate::domains::cartpole::preset::Preset, Vec<ConfigError>> {
+    load_typed(path, site, &no_rewrite, &|c, p, _| {
+        cartpole::check_preset(c, p, fidelity.map(Fidelity::name))
+    })
+    .map(|x| x.0)
+}
+
+/// Loads and checks a military domain folder.
+fn load_military_domain(
+    dir: &Path,
+    site: Option<(&Loaded, &KeyPath)>,
+) -> Result<DomainFolder, Vec<ConfigError>> {
     let manifest_path = dir.join("domain.yaml");
     let (manifest, doc) =
         load_typed::<DomainManifest>(&manifest_path, site, &rewrite_manifest_paths, &|_, _, _| {})?;
@@ -624,9 +1051,13 @@ pub fn load_domain(
     let scenario = load_scenario(Path::new(&manifest.scenario), Some((&doc, &at("scenario"))))
         .map_err(|mut e| diags.append(&mut e))
         .ok();
-    let mmo = load_mmo_file(Path::new(&manifest.mmo), Some((&doc, &at("mmo"))))
-        .map_err(|mut e| diags.append(&mut e))
-        .ok();
+    let mmo = load_mmo_file(
+        Path::new(&manifest.mmo),
+        Some((&doc, &at("mmo"))),
+        Plugin::Military,
+    )
+    .map_err(|mut e| diags.append(&mut e))
+    .ok();
     let observation = load_observation(
         Path::new(&manifest.observation),
         Some((&doc, &at("observation"))),
@@ -648,12 +1079,7 @@ pub fn load_domain(
     .ok();
     // The PDDL domain is only declared here; its content feeds the run ids when present.
     let pddl_path = PathBuf::from(&manifest.pddl);
-    let pddl_sha256 = match std::fs::metadata(&pddl_path) {
-        Ok(m) if m.len() <= load::MAX_FILE_BYTES => std::fs::read(&pddl_path)
-            .ok()
-            .map(|b| hex(&Sha256::digest(&b))),
-        _ => None,
-    };
+    let pddl_sha256 = file_sha256(&pddl_path);
     match (scenario, mmo, observation, medium, high) {
         (Some(scenario), Some(mmo), Some(observation), Some(medium), Some(high))
             if diags.is_empty() =>
@@ -700,6 +1126,10 @@ pub enum FileKind {
     HighPreset,
     /// `domains/<name>/routes/*.yaml`
     Route,
+    /// `domains/<name>/fidelity/*.yaml` of a CartPole folder
+    CartPolePreset,
+    /// `domains/<name>/mmo.yaml` of a CartPole folder
+    CartPoleMmo,
 }
 
 impl FileKind {
@@ -715,14 +1145,48 @@ impl FileKind {
             FileKind::MediumPreset => "medium-fidelity preset",
             FileKind::HighPreset => "high-fidelity preset",
             FileKind::Route => "route",
+            FileKind::CartPolePreset => "CartPole preset",
+            FileKind::CartPoleMmo => "CartPole MMO set",
         }
     }
 }
 
+/// The plug-in of the domain folder a file sits in (its folder, or the folder above for
+/// `fidelity/` and `routes/`): the `plugin:` of the nearest domain.yaml, `military` when
+/// there is none or it does not say. A domain.yaml that cannot be read counts as
+/// military here; validating the folder itself reports why.
+fn folder_plugin(path: &Path) -> Plugin {
+    path.ancestors()
+        .skip(1)
+        .take(2)
+        .map(|d| d.join("domain.yaml"))
+        .find(|m| m.is_file())
+        .and_then(|m| plugin_of(&m, None).ok())
+        .unwrap_or_default()
+}
+
 /// Decides what kind of file `path` is: by its name and folder first (domain.yaml,
 /// scenario.yaml, mmo.yaml, observation.yaml, fidelity/, novelties/, experiments/, routes/), then
-/// by a distinctive top-level key. A directory is a domain folder.
+/// by a distinctive top-level key; the presets and MMO set of a CartPole folder are
+/// CartPole's. A directory is a domain folder.
 fn detect_kind(path: &Path) -> FileKind {
+    let kind = detect_military_kind(path);
+    match kind {
+        FileKind::MediumPreset | FileKind::HighPreset | FileKind::Mmo
+            if folder_plugin(path) == Plugin::Cartpole =>
+        {
+            if kind == FileKind::Mmo {
+                FileKind::CartPoleMmo
+            } else {
+                FileKind::CartPolePreset
+            }
+        }
+        k => k,
+    }
+}
+
+/// [`detect_kind`] before looking at the folder's plug-in.
+fn detect_military_kind(path: &Path) -> FileKind {
     if path.is_dir() {
         return FileKind::Domain;
     }
@@ -790,11 +1254,33 @@ pub fn validate_path(
 ) -> Result<FileKind, Vec<ConfigError>> {
     let kind = detect_kind(path);
     match kind {
-        FileKind::Experiment => load_sweep(path, overrides, sweeps).map(|_| kind),
+        FileKind::Experiment => {
+            let doc = load_with_extends(path, None, &rewrite_experiment_paths)?;
+            if experiment_plugin(&doc) != Some(Plugin::Cartpole) {
+                return load_sweep(path, overrides, sweeps).map(|_| kind);
+            }
+            let swept = doc
+                .value
+                .as_mapping()
+                .is_some_and(|m| m.contains_key("sweep"));
+            if swept || !sweeps.is_empty() {
+                let e = ConfigError::file_level(
+                    &doc.display(),
+                    "sweeps over a CartPole experiment are not supported yet",
+                )
+                .expected("no `sweep:` section and no --sweep on a cartpole experiment");
+                return Err(vec![e]);
+            }
+            load_cartpole_experiment(path, overrides).map(|_| kind)
+        }
         FileKind::Novelty => {
             let doc = load_with_extends(path, None, &no_rewrite)?;
             let mut diags = Vec::new();
-            let n = type_novelty(&doc, None, None, None, &mut diags);
+            let n = if doc_plugin(&doc) == Some("cartpole") {
+                type_cartpole_novelty(&doc, None, &mut diags).map(|_| ())
+            } else {
+                type_novelty(&doc, None, None, None, &mut diags).map(|_| ())
+            };
             if n.is_some() && diags.is_empty() {
                 Ok(kind)
             } else {
@@ -807,10 +1293,12 @@ pub fn validate_path(
             } else {
                 path.parent().map(Path::to_path_buf).unwrap_or_default()
             };
-            load_domain(&dir, None).map(|_| kind)
+            load_any_domain(&dir, None).map(|_| kind)
         }
+        FileKind::CartPolePreset => load_cartpole_preset(path, None, None).map(|_| kind),
+        FileKind::CartPoleMmo => load_mmo_file(path, None, Plugin::Cartpole).map(|_| kind),
         FileKind::Scenario => load_scenario(path, None).map(|_| kind),
-        FileKind::Mmo => load_mmo_file(path, None).map(|_| kind),
+        FileKind::Mmo => load_mmo_file(path, None, Plugin::Military).map(|_| kind),
         FileKind::Observation => load_observation(path, None).map(|_| kind),
         FileKind::MediumPreset => load_medium(path, None).map(|_| kind),
         FileKind::HighPreset => load_high(path, None).map(|_| kind),

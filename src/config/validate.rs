@@ -9,8 +9,9 @@ use super::diag::{ConfigError, KeyPath};
 use super::domain::{Mmo, MmoFile, MmoKind, ObservationMapping};
 use super::experiment::{ExperimentFile, Onset};
 use super::load::Loaded;
-use super::novelty::{NoveltyFile, NoveltyParams};
+use super::novelty::{NoveltyFile, NoveltyParams, Strength};
 use crate::diagnostic::did_you_mean;
+use crate::domains::Plugin;
 use crate::world::Fidelity;
 use crate::world::{Cell, EnemyKind, Engager, Scenario};
 
@@ -47,6 +48,20 @@ impl<'a> Checker<'a> {
         let full = self.at.join(path);
         let d = self.doc.diag(&full, message).expected(expected).help(help);
         self.diags.push(d);
+    }
+
+    /// Reports an error, with a hint when there is one (a did-you-mean).
+    pub fn err_hint(
+        &mut self,
+        path: &KeyPath,
+        message: impl Into<String>,
+        expected: impl Into<String>,
+        help: Option<String>,
+    ) {
+        match help {
+            Some(h) => self.err_help(path, message, expected, h),
+            None => self.err(path, message, expected),
+        }
     }
 
     fn positive(&mut self, path: &KeyPath, v: f64) {
@@ -249,17 +264,19 @@ pub fn check_novelty(c: &mut Checker, n: &NoveltyFile) {
             format!("class: {}", n.variant.class().name()),
         );
     }
-    let s = &n.strength;
+    check_strength(c, &n.strength, n.variant.name(), n.variant.strength_param());
+    check_onset_order(c, n.onset);
+}
+
+/// Checks a strength distribution: the parameter `param` of novelty `variant`, a positive
+/// sd, finite bounds around the mean, a fixed value within them.
+pub fn check_strength(c: &mut Checker, s: &Strength, variant: &str, param: &str) {
     let p = root().key("strength");
-    if s.param != n.variant.strength_param() {
+    if s.param != param {
         c.err(
             &p.key("param"),
-            format!(
-                "`{}` is not the strength of `{}`",
-                s.param,
-                n.variant.name()
-            ),
-            format!("param: {}", n.variant.strength_param()),
+            format!("`{}` is not the strength of `{variant}`", s.param),
+            format!("param: {param}"),
         );
     }
     if !(s.sd.is_finite() && s.sd > 0.0) {
@@ -293,10 +310,14 @@ pub fn check_novelty(c: &mut Checker, n: &NoveltyFile) {
             );
         }
     }
-    if n.onset.min > n.onset.max {
+}
+
+/// Checks that a novelty file's onset range is not empty.
+pub fn check_onset_order(c: &mut Checker, onset: Onset) {
+    if onset.min > onset.max {
         c.err(
             &root().key("onset"),
-            format!("min {} > max {}", n.onset.min, n.onset.max),
+            format!("min {} > max {}", onset.min, onset.max),
             "min ≤ max",
         );
     }
@@ -313,10 +334,12 @@ pub fn check_novelty_params(c: &mut Checker, params: &NoveltyParams, scenario: &
             let help =
                 did_you_mean(id, ids.iter().copied()).map(|s| format!("did you mean `{s}`?"));
             let expected = format!("an enemy id of scenario `{}`", scenario.name);
-            match help {
-                Some(h) => c.err_help(&p.key(key), format!("no enemy entity `{id}`"), expected, h),
-                None => c.err(&p.key(key), format!("no enemy entity `{id}`"), expected),
-            }
+            c.err_hint(
+                &p.key(key),
+                format!("no enemy entity `{id}`"),
+                expected,
+                help,
+            );
         }
         Some(e) => {
             if let Some(k) = kind {
@@ -681,7 +704,10 @@ fn corridor_exists(s: &Scenario) -> bool {
 }
 
 /// Checks an MMO set: unique ids and variables, and the fields each kind needs.
-pub fn check_mmos(c: &mut Checker, f: &MmoFile) {
+/// Checks an MMO set of `plugin`'s domain: ids and variables unique, each MMO's keys
+/// those of its kind (the military domain's numeric and boolean MMOs name the entities they
+/// apply to; CartPole's own rules are `config::cartpole::check_mmo`'s).
+pub fn check_mmos(c: &mut Checker, f: &MmoFile, plugin: Plugin) {
     if f.mmos.is_empty() {
         c.err(&root().key("mmos"), "no MMOs", "at least one MMO");
     }
@@ -705,11 +731,11 @@ pub fn check_mmos(c: &mut Checker, f: &MmoFile) {
                 );
             }
         }
-        check_mmo(c, &p, m);
+        check_mmo(c, &p, m, plugin);
     }
 }
 
-fn check_mmo(c: &mut Checker, p: &KeyPath, m: &Mmo) {
+fn check_mmo(c: &mut Checker, p: &KeyPath, m: &Mmo, plugin: Plugin) {
     let need = |c: &mut Checker, key: &str, present: bool, kind: &str| {
         if !present {
             c.err(
@@ -736,7 +762,9 @@ fn check_mmo(c: &mut Checker, p: &KeyPath, m: &Mmo) {
                 "boolean"
             };
             need(c, "variable", m.variable.is_some(), kind);
-            need(c, "applies_to", m.applies_to.is_some(), kind);
+            if plugin == Plugin::Military {
+                need(c, "applies_to", m.applies_to.is_some(), kind);
+            }
             forbid(c, "zone", m.zone.is_some(), kind);
             forbid(c, "position_step", m.position_step.is_some(), kind);
             forbid(c, "radius_step", m.radius_step.is_some(), kind);

@@ -135,6 +135,19 @@ fn world_is_at_the_bottom_and_sim_knows_no_configuration() {
     assert!(!g["sim"].contains("config"), "`sim` imports `config`");
 }
 
+/// The domain plug-ins know their physics, PDDL+ and planner, never YAML schemas,
+/// campaigns or results (ARCHITECTURE.md, `domains`).
+#[test]
+fn domains_know_no_configuration_campaign_or_results() {
+    let g = graph();
+    let allowed = ["world", "pddl", "planner", "diagnostic"];
+    let extra: Vec<_> = g["domains"]
+        .iter()
+        .filter(|t| !allowed.contains(&t.as_str()))
+        .collect();
+    assert!(extra.is_empty(), "`domains` imports {extra:?}");
+}
+
 /// The module path of a source file (`sim/high/battle.rs` → `sim::high::battle`,
 /// `sim/mod.rs` → `sim`); `None` for the crate roots.
 fn module_of(src: &Path, p: &Path) -> Option<Vec<String>> {

@@ -58,8 +58,21 @@ fn every_shipped_file_validates() {
         assert_eq!(code, 0, "{} does not validate:\n{err}", rel.display());
         assert!(out.starts_with("ok: "), "{out}");
     }
-    let (code, _, err) = hydra(&["validate", "domains/military"]);
-    assert_eq!(code, 0, "{err}");
+    for domain in ["domains/military", "domains/cartpole"] {
+        let (code, out, err) = hydra(&["validate", domain]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.starts_with("ok: "), "{out}");
+    }
+    // The CartPole files are checked by CartPole's schemas, not the battlefield's.
+    for (file, kind) in [
+        ("domains/cartpole/mmo.yaml", "(CartPole MMO set)"),
+        ("domains/cartpole/fidelity/high.yaml", "(CartPole preset)"),
+        ("experiments/cartpole.yaml", "(experiment)"),
+    ] {
+        let (code, out, err) = hydra(&["validate", file]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.trim_end().ends_with(kind), "{file}: {out}");
+    }
 }
 
 /// The bad-input corpus: (case name, arguments after `validate`).
@@ -107,6 +120,12 @@ fn cases() -> Vec<(String, Vec<String>)> {
                 "--sweep".into(),
                 sweep.into(),
             ],
+        ));
+    }
+    for dir in ["cartpole_domain", "cartpole_plugin_typo"] {
+        list.push((
+            dir.to_string(),
+            vec![format!("tests/data/bad_configs/{dir}")],
         ));
     }
     list

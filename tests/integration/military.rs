@@ -150,9 +150,12 @@ fn repair_for(
     let m = reference_model();
     let observed = observed(&m, aircraft, target_hp, news);
     let before = score(&m, &observed).expect("scores");
-    let mmos =
-        hydra_exp::config::load_mmo_file(std::path::Path::new("domains/military/mmo.yaml"), None)
-            .expect("mmo.yaml");
+    let mmos = hydra_exp::config::load_mmo_file(
+        std::path::Path::new("domains/military/mmo.yaml"),
+        None,
+        hydra_exp::domains::Plugin::Military,
+    )
+    .expect("mmo.yaml");
     let limits = RepairLimits {
         threshold: 0.5,
         budget: 200,

@@ -9,11 +9,11 @@
 
 use super::dynamics::Physics;
 use crate::world::preset::Fidelity;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// How the simulator advances the state by one step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Integrator {
     /// Gymnasium's explicit Euler step.
@@ -23,7 +23,7 @@ pub enum Integrator {
 }
 
 /// Limits whose crossing ends an episode.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Limits {
     /// |θ| beyond this many degrees ends the episode.
@@ -40,7 +40,7 @@ impl Limits {
 }
 
 /// The initial-state distribution.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Reset {
     /// Each component uniform on [−bound, bound).
@@ -48,7 +48,7 @@ pub struct Reset {
 }
 
 /// What the sensors add to the true state.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Sensor {
     /// Gaussian noise sd of (x, ẋ, θ, θ̇); 0 draws nothing for that component.
@@ -58,7 +58,7 @@ pub struct Sensor {
 }
 
 /// The actuator.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Actuation {
     /// Steps between a command and its push; the first `delay_steps` steps push with 0 N.
@@ -66,7 +66,7 @@ pub struct Actuation {
 }
 
 /// One preset file.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Preset {
     /// Which preset this is.
@@ -91,7 +91,7 @@ pub struct Preset {
 }
 
 /// The YAML form of [`Physics`] (which stays free of serde).
-#[derive(Deserialize)]
+#[derive(Serialize, Deserialize)]
 #[serde(remote = "Physics", deny_unknown_fields)]
 struct PhysicsDef {
     gravity: f64,
@@ -168,6 +168,19 @@ impl Preset {
     }
 
     fn check(&self, file: &str) -> Result<(), PresetError> {
+        match self.problems().into_iter().next() {
+            None => Ok(()),
+            Some(p) => Err(PresetError::Value {
+                file: file.to_string(),
+                key: p.key,
+                value: p.value,
+                expected: p.expected,
+            }),
+        }
+    }
+
+    /// Every value out of its range, in file order (empty for a usable preset).
+    pub fn problems(&self) -> Vec<Problem> {
         let ph = &self.physics;
         let positive = "a finite number > 0";
         let non_negative = "a finite number ≥ 0";
@@ -195,27 +208,37 @@ impl Preset {
                 false,
             ));
         }
-        for (key, value, strict) in checks {
-            let ok = value.is_finite() && if strict { value > 0.0 } else { value >= 0.0 };
-            if !ok {
-                return Err(PresetError::Value {
-                    file: file.to_string(),
-                    key,
-                    value,
-                    expected: if strict { positive } else { non_negative },
-                });
-            }
-        }
+        let mut out: Vec<Problem> = checks
+            .into_iter()
+            .filter(|(_, value, strict)| {
+                !(value.is_finite() && if *strict { *value > 0.0 } else { *value >= 0.0 })
+            })
+            .map(|(key, value, strict)| Problem {
+                key,
+                value,
+                expected: if strict { positive } else { non_negative },
+            })
+            .collect();
         if self.max_steps == 0 {
-            return Err(PresetError::Value {
-                file: file.to_string(),
+            out.push(Problem {
                 key: "max_steps".into(),
                 value: 0.0,
                 expected: "at least 1 step",
             });
         }
-        Ok(())
+        out
     }
+}
+
+/// A preset value out of its range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    /// The key path (`physics.length`, `sensor.quantum[2]`).
+    pub key: String,
+    /// The value found.
+    pub value: f64,
+    /// What it must be.
+    pub expected: &'static str,
 }
 
 #[cfg(test)]

@@ -1,0 +1,3 @@
+name: x
+plugin: cartpol
+pddl: a
