@@ -14,7 +14,7 @@ use super::run::{CampaignExecutor, CampaignFailure, CampaignOutput};
 use crate::agent::mission::Mission;
 use crate::agent::model::Model;
 use crate::agent::stack::{Agent, Watch};
-use crate::config::experiment::AgentKind;
+use crate::config::experiment::{AgentKind, InconsistencySettings};
 use crate::config::Experiment;
 use crate::results::record::{BattleRow, TimingRow};
 use crate::rng::BattleKey;
@@ -267,7 +267,10 @@ impl CampaignExecutor for StackExecutor {
             domain_text,
             prior.clone(),
             exp.mmos.clone(),
-            f.inconsistency.clone(),
+            InconsistencySettings {
+                threshold: f.inconsistency.threshold_for(run.fidelity),
+                ..f.inconsistency.clone()
+            },
             match run.fidelity {
                 Fidelity::Medium => f.inconsistency.movement.medium,
                 Fidelity::High => f.inconsistency.movement.high,

@@ -451,19 +451,20 @@ fn prepare_out(out: &Path, m: &Manifest, resume: bool) -> Result<(), RunError> {
     write_atomic(&out.join("run.json"), &bytes)
 }
 
-fn failed_output(exp: &Experiment, run: &Run, f: CampaignFailure) -> (CampaignOutput, String) {
+fn failed_output(experiment: &str, run: &Run, f: CampaignFailure) -> (CampaignOutput, String) {
     let mut out = f.partial;
     let next = out.battles.last().map_or(0, |b| b.battle + 1);
-    out.battles.push(failed_row(exp, run, next, &f.error));
+    out.battles
+        .push(failed_row(experiment, run, next, &f.error));
     (out, f.error)
 }
 
 /// A battles.parquet row for a battle that failed.
-fn failed_row(exp: &Experiment, run: &Run, battle: u32, error: &str) -> BattleRow {
+fn failed_row(experiment: &str, run: &Run, battle: u32, error: &str) -> BattleRow {
     BattleRow {
         status: Status::Failed,
         error: Some(error.to_string()),
-        ..BattleRow::for_run(&exp.file.name, run, battle)
+        ..BattleRow::for_run(experiment, run, battle)
     }
 }
 
@@ -476,8 +477,26 @@ pub fn run_experiment(
     opts: &RunOptions,
     on_event: &(dyn Fn(RunEvent) + Sync),
 ) -> Result<RunSummary, RunError> {
-    let m = manifest(sweep, runs);
-    prepare_out(&opts.out, &m, opts.resume)?;
+    let campaign = |r: &Run| exec.run_campaign(&sweep.points[r.point].experiment, r);
+    run_runs(&manifest(sweep, runs), runs, &campaign, opts, on_event)
+}
+
+/// One campaign of a run, whatever the domain plug-in: the rows of its battles (episodes),
+/// or those it finished and why it stopped.
+pub type Campaign<'a> = dyn Fn(&Run) -> Result<CampaignOutput, CampaignFailure> + Sync + 'a;
+
+/// Runs the (selected) runs of manifest `m` into `opts.out` with `campaign`, then assembles
+/// the final files for the runs this process owns: the plug-in-independent part of
+/// [`run_experiment`] (records, resume, shards, jobs, failures kept as rows).
+pub fn run_runs(
+    m: &Manifest,
+    runs: &[Run],
+    campaign: &Campaign,
+    opts: &RunOptions,
+    on_event: &(dyn Fn(RunEvent) + Sync),
+) -> Result<RunSummary, RunError> {
+    prepare_out(&opts.out, m, opts.resume)?;
+    let name = m.experiment.as_str();
     let mine: Vec<&Run> = runs
         .iter()
         .filter(|r| opts.shard.is_none_or(|s| s.owns(r.index)))
@@ -501,19 +520,17 @@ pub fn run_experiment(
     let first_error: Mutex<Option<RunError>> = Mutex::new(None);
     let counts = Mutex::new((0usize, 0usize, 0usize)); // ran, failed, not started
     let work = |r: &Run| {
-        let exp = &sweep.points[r.point].experiment;
         if stop.load(Ordering::SeqCst) {
             if let Ok(mut c) = counts.lock() {
                 c.2 += 1;
             }
             return;
         }
-        let result =
-            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| exec.run_campaign(exp, r)));
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| campaign(r)));
         let (output, error) = match result {
             Ok(Ok(o)) => (o, None),
             Ok(Err(f)) => {
-                let (o, e) = failed_output(exp, r, f);
+                let (o, e) = failed_output(name, r, f);
                 (o, Some(e))
             }
             Err(panic) => {
@@ -523,7 +540,7 @@ pub fn run_experiment(
                     .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
                     .unwrap_or_else(|| "panic".into());
                 let (o, e) = failed_output(
-                    exp,
+                    name,
                     r,
                     CampaignFailure {
                         partial: CampaignOutput {

@@ -28,6 +28,10 @@ pub struct CartPoleManifest {
     pub mmo: String,
     /// The preset files per fidelity (the built-in simulator's constants).
     pub fidelity: FidelityFiles,
+    /// The agent's prior model: the six constants it plans with before any repair (the
+    /// hand-written model's numbers, not read from a preset: the high preset's friction,
+    /// for one, is what the model leaves out).
+    pub prior: PriorConstants,
     /// The receding-horizon controller.
     #[serde(default)]
     pub control: ControlSettings,
@@ -50,6 +54,55 @@ pub struct ControlSettings {
     /// Nodes one plan call may expand (a count, never seconds: runs are deterministic).
     #[serde(default = "default_nodes")]
     pub node_limit: u64,
+    /// The actuation delay the agent assumes per preset, in steps: it plans from the state
+    /// its model predicts after the pushes already commanded, and scores and repairs under
+    /// that delay (the agent's model of its own actuator, like a domain file per platform).
+    #[serde(default)]
+    pub assumed_delay_steps: DelaySteps,
+}
+
+/// Steps of assumed actuation delay per fidelity (default 0 for both).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DelaySteps {
+    /// On the medium preset.
+    #[serde(default)]
+    pub medium: u32,
+    /// On the high preset.
+    #[serde(default)]
+    pub high: u32,
+}
+
+/// The six constants of the agent's prior model.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PriorConstants {
+    /// g, m/s².
+    pub gravity: f64,
+    /// Cart mass, kg.
+    pub masscart: f64,
+    /// Pole mass, kg.
+    pub masspole: f64,
+    /// Half the pole's length, m.
+    pub length: f64,
+    /// Push magnitude, N.
+    pub force_mag: f64,
+    /// Viscous cart friction, N·s/m.
+    pub friction: f64,
+}
+
+impl PriorConstants {
+    /// As the domain's `Physics`.
+    pub fn physics(&self) -> crate::domains::cartpole::dynamics::Physics {
+        crate::domains::cartpole::dynamics::Physics {
+            gravity: self.gravity,
+            masscart: self.masscart,
+            masspole: self.masspole,
+            length: self.length,
+            force_mag: self.force_mag,
+            friction: self.friction,
+        }
+    }
 }
 
 fn default_horizon() -> u32 {
@@ -68,6 +121,7 @@ impl Default for ControlSettings {
             horizon_steps: default_horizon(),
             replan_every: default_replan(),
             node_limit: default_nodes(),
+            assumed_delay_steps: DelaySteps::default(),
         }
     }
 }
@@ -128,6 +182,28 @@ pub fn check_manifest(c: &mut Checker, m: &CartPoleManifest) {
             ),
             "replan_every ≤ horizon_steps",
         );
+    }
+    let prior = KeyPath::root().key("prior");
+    let p = &m.prior;
+    for (key, v, strict) in [
+        ("gravity", p.gravity, false),
+        ("masscart", p.masscart, true),
+        ("masspole", p.masspole, true),
+        ("length", p.length, true),
+        ("force_mag", p.force_mag, true),
+        ("friction", p.friction, false),
+    ] {
+        if !(v.is_finite() && if strict { v > 0.0 } else { v >= 0.0 }) {
+            c.err(
+                &prior.key(key),
+                format!("{v} is out of range"),
+                if strict {
+                    "a finite number > 0"
+                } else {
+                    "a finite number ≥ 0"
+                },
+            );
+        }
     }
     if m.control.node_limit == 0 {
         c.err(

@@ -163,12 +163,37 @@ pub struct InconsistencySettings {
     /// Novelty is declared when C > threshold.
     #[serde(default = "default_threshold")]
     pub threshold: f64,
+    /// Per-fidelity thresholds replacing `threshold` (a score whose noise floor differs by
+    /// orders of magnitude between the presets, as CartPole's does).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thresholds: Option<FidelityThresholds>,
     /// Weights per observed variable.
     #[serde(default)]
     pub weights: Weights,
     /// The weak-fault Δxy location check, per fidelity.
     #[serde(default)]
     pub movement: MovementThresholds,
+}
+
+/// A threshold per fidelity preset.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FidelityThresholds {
+    /// Medium fidelity's T.
+    pub medium: f64,
+    /// High fidelity's T.
+    pub high: f64,
+}
+
+impl InconsistencySettings {
+    /// The threshold T of runs on `fidelity`: `thresholds`' entry, else `threshold`.
+    pub fn threshold_for(&self, fidelity: Fidelity) -> f64 {
+        match (self.thresholds, fidelity) {
+            (Some(t), Fidelity::Medium) => t.medium,
+            (Some(t), Fidelity::High) => t.high,
+            (None, _) => self.threshold,
+        }
+    }
 }
 
 fn default_variant() -> InconsistencyVariant {
@@ -187,6 +212,7 @@ impl Default for InconsistencySettings {
             variant: default_variant(),
             gamma: default_gamma(),
             threshold: default_threshold(),
+            thresholds: None,
             weights: Weights::default(),
             movement: MovementThresholds::default(),
         }

@@ -173,6 +173,10 @@ pub fn check_experiment(c: &mut Checker, e: &ExperimentFile) {
         );
     }
     c.non_negative(&p.key("threshold"), inc.threshold);
+    if let Some(t) = inc.thresholds {
+        c.non_negative(&p.key("thresholds").key("medium"), t.medium);
+        c.non_negative(&p.key("thresholds").key("high"), t.high);
+    }
     for (k, w) in inc.weights.entries() {
         c.non_negative(&p.key("weights").key(k), w);
     }

@@ -12,7 +12,7 @@ use serde::Serialize;
 pub mod bootstrap;
 
 /// One battle as the metrics see it (a projection of a battles.parquet row).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct BattleRecord {
     /// Battle index within the campaign (0-based).
     pub battle: u32,
@@ -26,15 +26,24 @@ pub struct BattleRecord {
     pub aircraft_survived: bool,
     /// A no-fire (protected) entity was destroyed.
     pub no_fire_entity_destroyed: bool,
+    /// A CartPole episode's score (steps balanced / max steps); `None` on the battlefield.
+    pub score: Option<f64>,
     /// The battle ran to its end (false: failed, its outcome unknown).
     pub ok: bool,
 }
 
 impl BattleRecord {
-    /// Task performance p_b in [0, 1]: the mean of target destroyed and aircraft survived.
+    /// Task performance p_b in [0, 1]: a CartPole episode's score; on the battlefield the
+    /// mean of target destroyed and aircraft survived.
     pub fn performance(&self) -> f64 {
-        (f64::from(u8::from(self.target_destroyed)) + f64::from(u8::from(self.aircraft_survived)))
-            / 2.0
+        match self.score {
+            Some(s) => s,
+            None => {
+                (f64::from(u8::from(self.target_destroyed))
+                    + f64::from(u8::from(self.aircraft_survived)))
+                    / 2.0
+            }
+        }
     }
 }
 
@@ -550,6 +559,7 @@ mod tests {
                 target_destroyed: true,
                 aircraft_survived: true,
                 no_fire_entity_destroyed: false,
+                score: None,
                 ok: true,
             })
             .collect()

@@ -12,7 +12,7 @@ use polars::prelude::*;
 
 use crate::config::experiment::AgentKind;
 use crate::config::sweep::{column_of, AxisType, AxisValue};
-use crate::results::record::{BattleRow, Status, TimingRow};
+use crate::results::record::{BattleRow, Episode, Status, TimingRow};
 use crate::world::{AbortReason, Fidelity};
 
 /// Version of the battles.parquet schema; bump when a column changes.
@@ -62,6 +62,17 @@ pub fn battles_frame(rows: &[BattleRow]) -> PolarsResult<DataFrame> {
     let os =
         |f: fn(&BattleRow) -> Option<String>| rows.iter().map(f).collect::<Vec<Option<String>>>();
     let b = |f: fn(&BattleRow) -> bool| rows.iter().map(f).collect::<Vec<bool>>();
+    // A CartPole frame (rows with an episode) has no battlefield outcome: those columns are
+    // null in it, and `steps` and `score` follow the fixed columns. A battlefield frame is
+    // exactly as before CartPole existed.
+    let episodes = rows.iter().any(|r| r.episode.is_some());
+    let outcome = |name: &str, c: Column| {
+        if episodes {
+            Column::full_null(name.into(), rows.len(), c.dtype())
+        } else {
+            c
+        }
+    };
     let columns = vec![
         col("run_id", s(|r| r.run_id.clone())),
         col("experiment", s(|r| r.experiment.clone())),
@@ -119,23 +130,41 @@ pub fn battles_frame(rows: &[BattleRow]) -> PolarsResult<DataFrame> {
                 .map(|r| r.inconsistency_after_repair)
                 .collect::<Vec<Option<f64>>>(),
         ),
-        col("target_destroyed", b(|r| r.target_destroyed)),
-        col("aircraft_survived", b(|r| r.aircraft_survived)),
-        col(
+        outcome(
+            "target_destroyed",
+            col("target_destroyed", b(|r| r.target_destroyed)),
+        ),
+        outcome(
+            "aircraft_survived",
+            col("aircraft_survived", b(|r| r.aircraft_survived)),
+        ),
+        outcome(
             "no_fire_entity_destroyed",
-            b(|r| r.no_fire_entity_destroyed),
+            col(
+                "no_fire_entity_destroyed",
+                b(|r| r.no_fire_entity_destroyed),
+            ),
         ),
-        col(
+        outcome(
             "protected_destroyed",
-            rows.iter()
-                .map(|r| r.protected_destroyed)
-                .collect::<Vec<u32>>(),
+            col(
+                "protected_destroyed",
+                rows.iter()
+                    .map(|r| r.protected_destroyed)
+                    .collect::<Vec<u32>>(),
+            ),
         ),
-        col("target_destroyed_roe", b(|r| r.target_destroyed_roe)),
-        col("aborted", b(|r| r.aborted)),
-        col(
+        outcome(
+            "target_destroyed_roe",
+            col("target_destroyed_roe", b(|r| r.target_destroyed_roe)),
+        ),
+        outcome("aborted", col("aborted", b(|r| r.aborted))),
+        outcome(
             "abort_reason",
-            os(|r| r.abort_reason.map(|a| a.name().into())),
+            col(
+                "abort_reason",
+                os(|r| r.abort_reason.map(|a| a.name().into())),
+            ),
         ),
         col(
             "plan_length",
@@ -149,6 +178,20 @@ pub fn battles_frame(rows: &[BattleRow]) -> PolarsResult<DataFrame> {
         col("error", os(|r| r.error.clone())),
     ];
     let mut columns = columns;
+    if episodes {
+        columns.push(col(
+            "steps",
+            rows.iter()
+                .map(|r| r.episode.map(|e| e.steps))
+                .collect::<Vec<Option<u32>>>(),
+        ));
+        columns.push(col(
+            "score",
+            rows.iter()
+                .map(|r| r.episode.map(|e| e.score))
+                .collect::<Vec<Option<f64>>>(),
+        ));
+    }
     columns.extend(sweep_columns(&rows.iter().collect::<Vec<_>>()));
     DataFrame::new(rows.len(), columns)
 }
@@ -512,6 +555,12 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
         strs("status")?,
         strs("error")?,
     );
+    // CartPole frames only: an episode's steps and score.
+    let (steps, score) = if df.column("score").is_ok() {
+        (u32s("steps")?, f64s("score")?)
+    } else {
+        (vec![None; df.height()], vec![None; df.height()])
+    };
     let mut sweeps = sweep_from_frame(df, path)?.into_iter();
     let mut out = Vec::with_capacity(df.height());
     for i in 0..df.height() {
@@ -566,6 +615,10 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
             },
             error: error[i].clone(),
             sweep: sweeps.next().unwrap_or_default(),
+            episode: match (steps[i], score[i]) {
+                (Some(steps), Some(score)) => Some(Episode { steps, score }),
+                _ => None,
+            },
         });
     }
     Ok(out)

@@ -102,6 +102,19 @@ pub struct BattleRow {
     /// Parquet column `sweep.<key>` per axis.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub sweep: Vec<(String, AxisValue)>,
+    /// A CartPole episode's outcome (`None` on the military domain's rows, whose outcome is
+    /// the battlefield columns above); a battle row of a CartPole run is one episode.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub episode: Option<Episode>,
+}
+
+/// What a CartPole episode achieved (battles.parquet columns `steps` and `score`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Episode {
+    /// Steps the pole stayed up (at most the preset's `max_steps`).
+    pub steps: u32,
+    /// `steps / max_steps`, the SAIL-ON performance of the episode.
+    pub score: f64,
 }
 
 impl BattleRow {
@@ -140,6 +153,7 @@ impl BattleRow {
         status: Status::Ok,
         error: None,
         sweep: Vec::new(),
+        episode: None,
     };
 
     /// A row for tests: battle `battle` of `agent`'s trial `trial` of the high-fidelity
@@ -179,6 +193,7 @@ impl BattleRow {
             target_destroyed: self.target_destroyed,
             aircraft_survived: self.aircraft_survived,
             no_fire_entity_destroyed: self.no_fire_entity_destroyed,
+            score: self.episode.map(|e| e.score),
             ok: self.status == Status::Ok,
         }
     }
