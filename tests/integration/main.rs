@@ -4,6 +4,7 @@ mod agent_classes;
 mod architecture;
 mod campaign;
 mod cartpole;
+mod cartpole_agent;
 mod claims_cli;
 mod common;
 mod config;

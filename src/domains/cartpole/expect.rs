@@ -53,8 +53,10 @@ pub enum ExpectError {
         /// Pushes given.
         pushes: usize,
     },
-    /// `window` must be ≥ 1 and γ in (0, 1].
-    #[error("window {window} and gamma {gamma}: expected window ≥ 1 and 0 < gamma ≤ 1")]
+    /// `window` must be ≥ 1, γ in (0, 1] and every scale > 0.
+    #[error(
+        "window {window} and gamma {gamma}: expected window ≥ 1, 0 < gamma ≤ 1 and scales > 0"
+    )]
     Parameters {
         /// The window.
         window: usize,
@@ -65,7 +67,8 @@ pub enum ExpectError {
 
 /// The windowed, discounted trajectory inconsistency of an episode: `observations[t]` is
 /// the observation before the command `pushes[t]`; `delay` the actuation delay the agent
-/// assumes (0 for the PDDL+ model as it stands).
+/// assumes (0 for the PDDL+ model as it stands). The components' errors are unscaled
+/// ([`Measure`] with every scale 1).
 pub fn inconsistency(
     model: &Physics,
     tau: f64,
@@ -75,37 +78,82 @@ pub fn inconsistency(
     window: usize,
     gamma: f64,
 ) -> Result<f64, ExpectError> {
-    if observations.len() != pushes.len() + 1 {
-        return Err(ExpectError::Lengths {
-            observations: observations.len(),
-            pushes: pushes.len(),
-        });
+    Measure {
+        delay,
+        window,
+        gamma,
+        scale: [1.0; 4],
     }
-    if window == 0 || !(gamma > 0.0 && gamma <= 1.0) {
-        return Err(ExpectError::Parameters { window, gamma });
-    }
-    let (mut total, mut windows) = (0.0, 0u32);
-    let forces = applied_forces(model, pushes, delay);
-    for (w, chunk) in forces.chunks(window).enumerate() {
-        let s = w * window;
-        let predicted = expected(model, tau, observations[s].state(), chunk);
-        let mut discount = 1.0;
-        let mut sum = 0.0;
-        for (j, p) in predicted.iter().enumerate() {
-            discount *= gamma;
-            let o = observations[s + j + 1].0;
-            let d = p.to_array();
-            let err2: f64 = (0..4).map(|i| (o[i] - d[i]) * (o[i] - d[i])).sum();
-            sum += discount * err2.sqrt();
+    .inconsistency(model, tau, observations, pushes)
+}
+
+/// How the trajectory inconsistency is measured: the assumed actuation delay, the window,
+/// the discount, and a scale per component of (x, ẋ, θ, θ̇) that each error is divided by
+/// before the norm, so a component with a large sensor noise (ẋ, θ̇ in the high preset)
+/// need not drown one that shows a model error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measure {
+    /// Steps between a command and its push, as the agent assumes.
+    pub delay: usize,
+    /// Steps per re-anchored window (≥ 1).
+    pub window: usize,
+    /// The discount γ in (0, 1].
+    pub gamma: f64,
+    /// Each component's error is divided by its scale (> 0; 1 = unscaled).
+    pub scale: [f64; 4],
+}
+
+impl Measure {
+    /// The mean over windows of `Σ_{j=1..w} γʲ·‖(o_{s+j} − ŝ_{s+j}) / scale‖₂`.
+    pub fn inconsistency(
+        &self,
+        model: &Physics,
+        tau: f64,
+        observations: &[Observation],
+        pushes: &[Action],
+    ) -> Result<f64, ExpectError> {
+        let (window, gamma, scale) = (self.window, self.gamma, self.scale);
+        if observations.len() != pushes.len() + 1 {
+            return Err(ExpectError::Lengths {
+                observations: observations.len(),
+                pushes: pushes.len(),
+            });
         }
-        total += sum;
-        windows += 1;
+        if window == 0
+            || !(gamma > 0.0 && gamma <= 1.0)
+            || !scale.iter().all(|s| s.is_finite() && *s > 0.0)
+        {
+            return Err(ExpectError::Parameters { window, gamma });
+        }
+        let (mut total, mut windows) = (0.0, 0u32);
+        let forces = applied_forces(model, pushes, self.delay);
+        for (w, chunk) in forces.chunks(window).enumerate() {
+            let s = w * window;
+            let mut state = observations[s].state();
+            let mut discount = 1.0;
+            let mut sum = 0.0;
+            for (j, &f) in chunk.iter().enumerate() {
+                state = model_step(model, &state, f, tau);
+                discount *= gamma;
+                let o = observations[s + j + 1].0;
+                let d = state.to_array();
+                let err2: f64 = (0..4)
+                    .map(|i| {
+                        let e = (o[i] - d[i]) / scale[i];
+                        e * e
+                    })
+                    .sum();
+                sum += discount * err2.sqrt();
+            }
+            total += sum;
+            windows += 1;
+        }
+        Ok(if windows == 0 {
+            0.0
+        } else {
+            total / f64::from(windows)
+        })
     }
-    Ok(if windows == 0 {
-        0.0
-    } else {
-        total / f64::from(windows)
-    })
 }
 
 #[cfg(test)]

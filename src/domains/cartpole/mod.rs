@@ -14,6 +14,7 @@
 //! The PDDL+ domain lives in domains/cartpole/domain.pddl (compiled in); the plug-in
 //! boundary that makes this folder one of several domains is `config`'s (issue #19 item 1).
 
+pub mod agent;
 pub mod control;
 pub mod dynamics;
 pub mod env;
@@ -22,3 +23,4 @@ pub mod numeric;
 pub mod preset;
 pub mod problem;
 pub mod remote;
+pub mod repair;

@@ -128,6 +128,9 @@ pub enum Stream {
     Reset = 1,
     /// Sensor noise, four normals per observation.
     Sensor = 2,
+    /// A trial's episode seeds (one word per episode, in order; the agent's trial, not the
+    /// simulator, draws from it).
+    Trial = 3,
 }
 
 /// SplitMix64 (Steele, Lea, Flood 2014), seeded per (episode seed, stream) by

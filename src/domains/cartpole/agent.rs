@@ -1,0 +1,399 @@
+//! The CartPole agents and one SAIL-ON trial: a sequence of episodes on one environment,
+//! with a novelty from an onset episode on, the agent's model carried from episode to
+//! episode (paper: detect · plan · execute · repair).
+//!
+//! Per episode: reset with the episode's seed (the `episode + 1`-th word of
+//! `SplitMix64::new(plan.seed, Stream::Trial)`) and the novelty once `episode ≥ onset`;
+//! the [`Controller`] acts until the environment says done (or `max_steps` steps); the
+//! score is steps balanced / `max_steps`; the inconsistency C is the [`Measure`] of the
+//! observations against the model the episode was planned with, under the pushes
+//! commanded; detected = C > T. Then, by [`Agent`]:
+//!
+//! - **Hydra** repairs after a detected episode ([`repair`](super::repair::repair), from
+//!   its current model, on that episode) and plans with the repaired model from the next
+//!   episode on if it is strictly more consistent (repair memory).
+//! - **Baseline** records C and detected but keeps its prior.
+//! - **Oracle** plans with the true post-onset constants (given by the caller) from the
+//!   onset on, its prior before; never repairs.
+//!
+//! Invariants: a pure function of (environment, prior, τ, MMOs, agent, options, plan,
+//! oracle model); limits are node and candidate counts; the agent never reads the
+//! simulator's truth (the oracle's model comes from the caller).
+
+use super::control::{ControlError, ControlOptions, Controller};
+use super::dynamics::Physics;
+use super::env::{Action, EnvError, Environment, Novelty, Observation};
+use super::expect::{ExpectError, Measure};
+use super::numeric::{SplitMix64, Stream};
+use super::repair::{repair, CartMmo, RepairError, RepairOptions};
+
+/// Which agent runs the trial.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Agent {
+    /// Plans with its prior throughout; measures and detects, never repairs.
+    Baseline,
+    /// Detects, repairs and keeps the repaired model.
+    Hydra,
+    /// Plans with the true constants from the onset on.
+    Oracle,
+}
+
+impl Agent {
+    /// Every agent.
+    pub const ALL: [Agent; 3] = [Agent::Baseline, Agent::Hydra, Agent::Oracle];
+
+    /// The name in YAML, Parquet and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Agent::Baseline => "baseline",
+            Agent::Hydra => "hydra",
+            Agent::Oracle => "oracle",
+        }
+    }
+}
+
+/// How an agent plans, measures and repairs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AgentOptions {
+    /// The controller; its `assumed_delay_steps` is also the delay the inconsistency and
+    /// the repair assume (the agent's model of its own actuation).
+    pub control: ControlOptions,
+    /// The detection threshold T on C (an experiment setting, per fidelity).
+    pub threshold: f64,
+    /// The discount γ of the inconsistency.
+    pub gamma: f64,
+    /// Steps per re-anchored window of the inconsistency.
+    pub window: u32,
+    /// Per-component scale of (x, ẋ, θ, θ̇) errors (see [`Measure`]).
+    pub scale: [f64; 4],
+    /// Most candidate models one repair evaluates.
+    pub repair_budget: u32,
+    /// Applications per repair move ([`RepairOptions::multipliers`]).
+    pub step_multipliers: Vec<u32>,
+}
+
+impl Default for AgentOptions {
+    /// [`AgentOptions::medium`].
+    fn default() -> Self {
+        AgentOptions::medium()
+    }
+}
+
+impl AgentOptions {
+    /// Recommended for the medium preset (exact sensors, no delay; docs/domains.md
+    /// "Agents"): the controller's defaults, window 5 (the replanning period), γ 0.9,
+    /// unscaled errors, T = 1e-3 (no-novelty C ≈ 1e-6 from the model's sin/cos
+    /// polynomials; the weakest single-constant novelty measured is ≈ 100× above T),
+    /// repair budget 3 000 candidates, multipliers 1, 2, 4, 8, 16, 32.
+    pub fn medium() -> AgentOptions {
+        AgentOptions {
+            control: ControlOptions::default(),
+            threshold: 1e-3,
+            gamma: 0.9,
+            window: 5,
+            scale: [1.0; 4],
+            repair_budget: 3_000,
+            step_multipliers: vec![1, 2, 4, 8, 16, 32],
+        }
+    }
+
+    /// Recommended for the high preset (docs/domains.md "Agents"): the medium options with
+    /// the one-step actuation delay assumed, and the measure and threshold of
+    /// [`HIGH_MEASURE`].
+    pub fn high() -> AgentOptions {
+        AgentOptions {
+            control: ControlOptions {
+                assumed_delay_steps: 1,
+                ..ControlOptions::default()
+            },
+            threshold: HIGH_MEASURE.threshold,
+            gamma: HIGH_MEASURE.gamma,
+            window: HIGH_MEASURE.window,
+            scale: HIGH_MEASURE.scale,
+            ..AgentOptions::medium()
+        }
+    }
+
+    /// The inconsistency measure of these options.
+    pub fn measure(&self) -> Measure {
+        Measure {
+            delay: self.control.assumed_delay_steps as usize,
+            window: self.window as usize,
+            gamma: self.gamma,
+            scale: self.scale,
+        }
+    }
+
+    fn repair_options(&self) -> RepairOptions {
+        RepairOptions {
+            threshold: self.threshold,
+            budget: self.repair_budget,
+            multipliers: self.step_multipliers.clone(),
+        }
+    }
+}
+
+/// The high preset's recommended measure settings (see [`AgentOptions::high`]).
+pub struct HighMeasure {
+    /// T.
+    pub threshold: f64,
+    /// γ.
+    pub gamma: f64,
+    /// Window.
+    pub window: u32,
+    /// Scales.
+    pub scale: [f64; 4],
+}
+
+/// Measured in docs/domains.md "Agents".
+pub const HIGH_MEASURE: HighMeasure = HighMeasure {
+    threshold: 0.09,
+    gamma: 0.9,
+    window: 5,
+    scale: [1.0; 4],
+};
+
+/// One trial.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialPlan {
+    /// Episodes in the trial.
+    pub episodes: u32,
+    /// The first episode with the novelty (`None`: a control trial without it).
+    pub onset: Option<u32>,
+    /// The novelty from the onset on.
+    pub novelty: Novelty,
+    /// The trial's seed; episode seeds derive from it.
+    pub seed: u64,
+    /// The episode length the score is relative to (the preset's `max_steps`); an episode
+    /// is cut here if the environment has not ended it.
+    pub max_steps: u32,
+}
+
+impl TrialPlan {
+    /// The seeds of the episodes, in order: the 1st, 2nd, … word of
+    /// `SplitMix64::new(seed, Stream::Trial)`.
+    pub fn episode_seeds(&self) -> Vec<u64> {
+        let mut g = SplitMix64::new(self.seed, Stream::Trial);
+        (0..self.episodes).map(|_| g.next_u64()).collect()
+    }
+
+    /// Whether episode `e` runs under the novelty.
+    pub fn novelty_active(&self, e: u32) -> bool {
+        self.onset.is_some_and(|o| e >= o)
+    }
+}
+
+/// What one episode of a trial gave.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EpisodeOutcome {
+    /// The episode's index in the trial (from 0).
+    pub episode: u32,
+    /// The novelty was applied.
+    pub novelty_active: bool,
+    /// Steps taken.
+    pub steps: u32,
+    /// Steps / `max_steps`.
+    pub score: f64,
+    /// C of the episode under the model it was planned with.
+    pub inconsistency: f64,
+    /// C > T.
+    pub detected: bool,
+    /// A repair was accepted after this episode.
+    pub repaired: bool,
+    /// The accepted repair's MMOs ([`Repair::mmos`](super::repair::Repair::mmos)).
+    pub repair_mmos: Option<String>,
+    /// Candidates the repair evaluated (0 without a repair).
+    pub repair_candidates: u32,
+    /// The best repaired model's C on this episode, whenever a repair ran (accepted or not).
+    pub inconsistency_after_repair: Option<f64>,
+    /// The model planned with from the next episode on.
+    pub model_after: Physics,
+    /// Planning calls in the episode.
+    pub plans: u32,
+    /// Planner expansions in the episode.
+    pub nodes_expanded: u64,
+    /// Steps without a plan in the episode.
+    pub unplanned_steps: u32,
+}
+
+/// Why a trial stopped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TrialFailure {
+    /// The environment failed.
+    #[error(transparent)]
+    Env(#[from] EnvError),
+    /// The controller could not plan.
+    #[error(transparent)]
+    Control(#[from] ControlError),
+    /// The inconsistency could not be computed (bad options).
+    #[error(transparent)]
+    Expect(#[from] ExpectError),
+    /// The repair could not run (bad MMOs or options).
+    #[error(transparent)]
+    Repair(#[from] RepairError),
+    /// The oracle agent was given no model.
+    #[error("the oracle agent needs the post-onset model")]
+    NoOracleModel,
+}
+
+/// A trial that stopped early: the episodes completed before and the reason.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("episode {episode}: {reason}")]
+pub struct TrialError {
+    /// The episodes completed before the failure.
+    pub completed: Vec<EpisodeOutcome>,
+    /// The episode that failed.
+    pub episode: u32,
+    /// Why.
+    pub reason: TrialFailure,
+}
+
+/// One episode's record for the model side: observations (one more than pushes) and the
+/// commanded pushes.
+struct Played {
+    observations: Vec<Observation>,
+    pushes: Vec<Action>,
+}
+
+fn play(
+    env: &mut dyn Environment,
+    controller: &mut Controller,
+    seed: u64,
+    novelty: &Novelty,
+    max_steps: u32,
+) -> Result<Played, TrialFailure> {
+    let mut observations = vec![env.reset(seed, novelty)?];
+    let mut pushes = Vec::new();
+    controller.start_episode();
+    while pushes.len() < max_steps as usize {
+        let obs = observations[observations.len() - 1];
+        let a = controller.act(&obs)?;
+        let st = env.step(a)?;
+        pushes.push(a);
+        observations.push(st.observation);
+        if st.done {
+            break;
+        }
+    }
+    Ok(Played {
+        observations,
+        pushes,
+    })
+}
+
+/// Run one trial of `agent` (see the module's documentation); `prior` is the agent's
+/// model before any novelty, `tau` the step, `oracle_model` the true post-onset constants
+/// (needed by [`Agent::Oracle`] only).
+#[allow(clippy::too_many_arguments)]
+pub fn run_trial(
+    env: &mut dyn Environment,
+    prior: &Physics,
+    tau: f64,
+    mmos: &[CartMmo],
+    agent: Agent,
+    opts: &AgentOptions,
+    plan: &TrialPlan,
+    oracle_model: Option<&Physics>,
+) -> Result<Vec<EpisodeOutcome>, TrialError> {
+    let mut out = Vec::new();
+    let fail = |out: Vec<EpisodeOutcome>, episode: u32, reason: TrialFailure| TrialError {
+        completed: out,
+        episode,
+        reason,
+    };
+    let oracle = match (agent, oracle_model) {
+        (Agent::Oracle, None) => return Err(fail(out, 0, TrialFailure::NoOracleModel)),
+        (_, m) => m.copied(),
+    };
+    let mut controller = Controller::new(*prior, tau, opts.control.clone())
+        .map_err(|e| fail(Vec::new(), 0, e.into()))?;
+    let measure = opts.measure();
+    let repair_opts = opts.repair_options();
+    for (e, seed) in (0u32..).zip(plan.episode_seeds()) {
+        let active = plan.novelty_active(e);
+        if agent == Agent::Oracle && active {
+            if let Some(m) = oracle {
+                controller.set_model(m);
+            }
+        }
+        match episode(
+            env,
+            &mut controller,
+            tau,
+            mmos,
+            agent,
+            opts,
+            &measure,
+            &repair_opts,
+            plan,
+            e,
+            seed,
+        ) {
+            Ok(o) => out.push(o),
+            Err(reason) => return Err(fail(out, e, reason)),
+        }
+    }
+    Ok(out)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn episode(
+    env: &mut dyn Environment,
+    controller: &mut Controller,
+    tau: f64,
+    mmos: &[CartMmo],
+    agent: Agent,
+    opts: &AgentOptions,
+    measure: &Measure,
+    repair_opts: &RepairOptions,
+    plan: &TrialPlan,
+    e: u32,
+    seed: u64,
+) -> Result<EpisodeOutcome, TrialFailure> {
+    let active = plan.novelty_active(e);
+    let none = Novelty::none();
+    let novelty = if active { &plan.novelty } else { &none };
+    let before = controller.stats();
+    let played = play(env, controller, seed, novelty, plan.max_steps)?;
+    let after = controller.stats();
+    let model = *controller.model();
+    let c = measure.inconsistency(&model, tau, &played.observations, &played.pushes)?;
+    let detected = c > opts.threshold;
+    let steps = played.pushes.len() as u32;
+    let mut outcome = EpisodeOutcome {
+        episode: e,
+        novelty_active: active,
+        steps,
+        score: f64::from(steps) / f64::from(plan.max_steps.max(1)),
+        inconsistency: c,
+        detected,
+        repaired: false,
+        repair_mmos: None,
+        repair_candidates: 0,
+        inconsistency_after_repair: None,
+        model_after: model,
+        plans: after.plans - before.plans,
+        nodes_expanded: after.expanded - before.expanded,
+        unplanned_steps: after.unplanned_steps - before.unplanned_steps,
+    };
+    if agent == Agent::Hydra && detected {
+        let r = repair(
+            &model,
+            tau,
+            measure,
+            &played.observations,
+            &played.pushes,
+            mmos,
+            repair_opts,
+        )?;
+        outcome.repair_candidates = r.candidates;
+        outcome.inconsistency_after_repair = Some(r.inconsistency);
+        if r.improves() {
+            controller.set_model(r.model);
+            outcome.repaired = true;
+            outcome.repair_mmos = Some(r.mmos);
+            outcome.model_after = r.model;
+        }
+    }
+    Ok(outcome)
+}
