@@ -1,7 +1,8 @@
 //! Campaigns: expanding an experiment's matrix into runs (`expand`, pure), flying each run's
-//! battles (`battle`), what a battle records (`record`), and running, resuming and
-//! assembling the runs (`run`).
+//! battles (`battle`), running, resuming and assembling the runs (`run`), and CartPole's
+//! runs and trials of episodes on the same machinery (`cartpole`).
 
 pub mod battle;
+pub mod cartpole;
 pub mod expand;
 pub mod run;

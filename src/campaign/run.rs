@@ -387,25 +387,38 @@ pub fn manifest(sweep: &Sweep, runs: &[Run]) -> Manifest {
             o.insert("sweep".into(), serde_json::json!(keys));
         }
     }
+    let axes = sweep
+        .axes
+        .iter()
+        .map(|a| AxisRecord {
+            key: a.key.clone(),
+            column: column_of(&a.key),
+            kind: a.kind(),
+            values: a.values().cloned().collect(),
+        })
+        .collect();
+    manifest_of(&exp.file.name, exp.file.seed, config, runs, axes)
+}
+
+/// run.json of experiment `name` with its canonical configuration `config` (hashed), for
+/// any domain plug-in.
+pub fn manifest_of(
+    name: &str,
+    seed: u64,
+    config: serde_json::Value,
+    runs: &[Run],
+    axes: Vec<AxisRecord>,
+) -> Manifest {
     Manifest {
         schema_version: RESULTS_SCHEMA_VERSION,
-        experiment: exp.file.name.clone(),
+        experiment: name.to_string(),
         config_hash: hash_json(&config),
         tool_version: env!("CARGO_PKG_VERSION").to_string(),
         git_revision: option_env!("HYDRA_EXP_GIT_REVISION").map(str::to_string),
-        seed: exp.file.seed,
+        seed,
         runs: runs.iter().map(|r| r.id.0.clone()).collect(),
         config,
-        axes: sweep
-            .axes
-            .iter()
-            .map(|a| AxisRecord {
-                key: a.key.clone(),
-                column: column_of(&a.key),
-                kind: a.kind(),
-                values: a.values().cloned().collect(),
-            })
-            .collect(),
+        axes,
     }
 }
 

@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::Path;
 
 use crate::campaign::expand::{expand as expand_runs, Run};
-use crate::config::{self, diag};
+use crate::config::{self, diag, AnyExperiment};
 
 /// Arguments of `expand`.
 pub(super) struct ExpandArgs<'a> {
@@ -26,18 +26,38 @@ pub(super) fn expand(a: ExpandArgs, out: &mut dyn Write, err: &mut dyn Write) ->
         count,
         results,
     } = a;
-    let sweep = match config::load_sweep(file, set, sweeps) {
+    let loaded = match config::load_any_experiment(file, set, sweeps) {
         Ok(s) => s,
         Err(d) => {
             let _ = write!(err, "{}", diag::render_all(&d));
             return exit::BAD_INPUT;
         }
     };
-    let exp = &sweep.base;
-    let runs = match expand_runs(&sweep) {
+    let (runs, points, novelties, unit) = match &loaded {
+        AnyExperiment::Military(sweep) => {
+            let points: String = sweep
+                .axes
+                .iter()
+                .map(|a| format!("{} {} × ", a.values().count(), a.key))
+                .collect();
+            (
+                expand_runs(sweep),
+                points,
+                sweep.base.novelties.len(),
+                "battles",
+            )
+        }
+        AnyExperiment::Cartpole(c) => (
+            crate::campaign::cartpole::expand(c),
+            String::new(),
+            c.novelties.len(),
+            "episodes",
+        ),
+    };
+    let runs = match runs {
         Ok(r) => r,
         Err(e) => {
-            let _ = writeln!(err, "error: {}: {e}", exp.display);
+            let _ = writeln!(err, "error: {}: {e}", loaded.display());
             return exit::BAD_INPUT;
         }
     };
@@ -76,18 +96,12 @@ pub(super) fn expand(a: ExpandArgs, out: &mut dyn Write, err: &mut dyn Write) ->
         }
     } else {
         let _ = write!(out, "{}", table(&runs, states.as_deref()));
-        let f = &exp.file;
-        let points: String = sweep
-            .axes
-            .iter()
-            .map(|a| format!("{} {} × ", a.values().count(), a.key))
-            .collect();
+        let f = loaded.file();
         let _ = writeln!(
             out,
-            "{} runs = {points}{} fidelities × {} novelties × {} agents × {} trials ({} battles each)",
+            "{} runs = {points}{} fidelities × {novelties} novelties × {} agents × {} trials ({} {unit} each)",
             runs.len(),
             f.fidelities.len(),
-            exp.novelties.len(),
             f.agents.len(),
             f.trials,
             f.battles

@@ -6,9 +6,13 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use crate::campaign::battle::StackExecutor;
-use crate::campaign::expand::expand;
-use crate::campaign::run::{run_experiment, RunEvent, RunOptions, Shard};
-use crate::config::{self, diag};
+use crate::campaign::cartpole;
+use crate::campaign::expand::{expand, Run};
+use crate::campaign::run::{
+    manifest, run_runs, CampaignExecutor, CampaignFailure, CampaignOutput, RunEvent, RunOptions,
+    Shard,
+};
+use crate::config::{self, diag, AnyExperiment};
 
 /// Arguments of `run`.
 pub(super) struct RunArgs<'a> {
@@ -25,21 +29,25 @@ pub(super) struct RunArgs<'a> {
 }
 
 pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
-    let sweep = match config::load_sweep(a.file, a.set, a.sweep) {
+    let loaded = match config::load_any_experiment(a.file, a.set, a.sweep) {
         Ok(s) => s,
         Err(d) => {
             let _ = write!(err, "{}", diag::render_all(&d));
             return exit::BAD_INPUT;
         }
     };
-    let exp = &sweep.base;
-    let runs = match expand(&sweep) {
+    let runs = match &loaded {
+        AnyExperiment::Military(sweep) => expand(sweep),
+        AnyExperiment::Cartpole(c) => cartpole::expand(c),
+    };
+    let runs = match runs {
         Ok(r) => r,
         Err(e) => {
-            let _ = writeln!(err, "error: {}: {e}", exp.display);
+            let _ = writeln!(err, "error: {}: {e}", loaded.display());
             return exit::BAD_INPUT;
         }
     };
+    let file = loaded.file();
     let shard = match a.shard.map(Shard::parse) {
         None => None,
         Some(Ok(s)) => Some(s),
@@ -51,8 +59,8 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     let dir = a
         .out
         .map(Path::to_path_buf)
-        .or_else(|| exp.file.output.dir.as_ref().map(PathBuf::from))
-        .unwrap_or_else(|| PathBuf::from("results").join(&exp.file.name));
+        .or_else(|| file.output.dir.as_ref().map(PathBuf::from))
+        .unwrap_or_else(|| PathBuf::from("results").join(&file.name));
     let jobs = a
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -62,12 +70,33 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             return exit::BAD_INPUT;
         }
     }
-    let executor = match StackExecutor::for_sweep(&sweep) {
-        Ok(x) => x.keep_pddl(a.keep_pddl.map(Path::to_path_buf)),
-        Err(e) => {
-            let _ = writeln!(err, "error: {e}");
-            return exit::BAD_INPUT;
+    // The plug-in's campaign of one run, and the run.json it writes.
+    let executor = match &loaded {
+        AnyExperiment::Military(sweep) => match StackExecutor::for_sweep(sweep) {
+            Ok(x) => Some(x.keep_pddl(a.keep_pddl.map(Path::to_path_buf))),
+            Err(e) => {
+                let _ = writeln!(err, "error: {e}");
+                return exit::BAD_INPUT;
+            }
+        },
+        AnyExperiment::Cartpole(_) => None,
+    };
+    let manifest = match &loaded {
+        AnyExperiment::Military(sweep) => manifest(sweep, &runs),
+        AnyExperiment::Cartpole(c) => cartpole::manifest(c, &runs),
+    };
+    let campaign = |r: &Run| match (&loaded, &executor) {
+        (AnyExperiment::Military(sweep), Some(x)) => {
+            x.run_campaign(&sweep.points[r.point].experiment, r)
         }
+        (AnyExperiment::Cartpole(c), _) => cartpole::run_campaign(c, r),
+        (AnyExperiment::Military(_), None) => Err(CampaignFailure {
+            partial: CampaignOutput {
+                battles: Vec::new(),
+                timings: Vec::new(),
+            },
+            error: "internal error: no executor".into(),
+        }),
     };
     let opts = RunOptions {
         jobs,
@@ -89,11 +118,12 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     let (tx, rx) = std::sync::mpsc::channel::<String>();
     let plain = bar.is_none() && !a.quiet;
     let result = std::thread::scope(|scope| {
-        let (sweep, runs, executor, opts, bar) = (&sweep, &runs, &executor, &opts, bar.as_ref());
+        let (manifest, runs, campaign, opts, bar) =
+            (&manifest, &runs, &campaign, &opts, bar.as_ref());
         let worker = scope.spawn(move || {
             // The handler owns the only sender: the drain below ends when it is dropped.
             let on_event = event_handler(tx, bar, plain);
-            run_experiment(sweep, runs, executor, opts, &on_event)
+            run_runs(manifest, runs, campaign, opts, &on_event)
         });
         for line in rx.iter() {
             let _ = writeln!(err, "{line}");
@@ -126,7 +156,7 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 dir.display()
             );
             if s.not_started == 0 && opts.shard.is_none() {
-                if let Err(e) = crate::report::markdown::write_report(&dir, &exp.file.name, None) {
+                if let Err(e) = crate::report::markdown::write_report(&dir, &file.name, None) {
                     let _ = writeln!(err, "error: report: {e}");
                     return exit::FAILED;
                 }

@@ -126,14 +126,14 @@ impl Default for ControlSettings {
     }
 }
 
-/// An external simulator: a command speaking JSON lines over stdio (docs/domains.md).
-/// In `command`, `{fidelity}` becomes the run's fidelity name and `{preset}` the path of
-/// its preset file, so one command serves both presets.
+/// An external simulator: a command speaking JSON lines over stdio (docs/domains.md). It
+/// runs in hydra-exp's working directory; in `command`, `{dir}` becomes the domain folder's
+/// path, `{fidelity}` the run's fidelity name and `{preset}` the path of its preset file,
+/// so one command serves both presets wherever the folder is.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulatorCommand {
-    /// The program and its arguments; relative program paths resolve against the domain
-    /// folder when they exist there.
+    /// The program and its arguments.
     pub command: Vec<String>,
     /// How long one reply may take, ms; the first request's also covers start-up.
     #[serde(default = "default_timeout")]
@@ -145,12 +145,13 @@ fn default_timeout() -> u64 {
 }
 
 impl SimulatorCommand {
-    /// The command for one fidelity, with `{fidelity}` and `{preset}` substituted.
-    pub fn for_fidelity(&self, fidelity: &str, preset: &str) -> Vec<String> {
+    /// The command for one run, with `{dir}`, `{fidelity}` and `{preset}` substituted.
+    pub fn for_run(&self, dir: &str, fidelity: &str, preset: &str) -> Vec<String> {
         self.command
             .iter()
             .map(|a| {
-                a.replace("{fidelity}", fidelity)
+                a.replace("{dir}", dir)
+                    .replace("{fidelity}", fidelity)
                     .replace("{preset}", preset)
             })
             .collect()

@@ -524,6 +524,59 @@ const NOT_CARTPOLE: [(&str, Option<&str>, &str); 5] = [
     ),
 ];
 
+/// An experiment of any plug-in, resolved: the battlefield's as a sweep (one point without
+/// one), CartPole's as one experiment.
+#[derive(Debug, Clone)]
+pub enum AnyExperiment {
+    /// On a military domain.
+    Military(Box<Sweep>),
+    /// On a CartPole domain.
+    Cartpole(Box<CartPoleExperiment>),
+}
+
+impl AnyExperiment {
+    /// The experiment file after overrides.
+    pub fn file(&self) -> &ExperimentFile {
+        match self {
+            AnyExperiment::Military(s) => &s.base.file,
+            AnyExperiment::Cartpole(c) => &c.file,
+        }
+    }
+
+    /// The experiment file as shown to the user.
+    pub fn display(&self) -> &str {
+        match self {
+            AnyExperiment::Military(s) => &s.base.display,
+            AnyExperiment::Cartpole(c) => &c.display,
+        }
+    }
+}
+
+/// Loads an experiment on the plug-in its domain names; `sweeps` are refused on CartPole.
+pub fn load_any_experiment(
+    path: &Path,
+    overrides: &[String],
+    sweeps: &[String],
+) -> Result<AnyExperiment, Vec<ConfigError>> {
+    let doc = load_with_extends(path, None, &rewrite_experiment_paths)?;
+    if experiment_plugin(&doc) != Some(Plugin::Cartpole) {
+        return load_sweep(path, overrides, sweeps).map(|s| AnyExperiment::Military(Box::new(s)));
+    }
+    let swept = doc
+        .value
+        .as_mapping()
+        .is_some_and(|m| m.contains_key("sweep"));
+    if swept || !sweeps.is_empty() {
+        let e = ConfigError::file_level(
+            &doc.display(),
+            "sweeps over a CartPole experiment are not supported yet",
+        )
+        .expected("no `sweep:` section and no --sweep on a cartpole experiment");
+        return Err(vec![e]);
+    }
+    load_cartpole_experiment(path, overrides).map(|c| AnyExperiment::Cartpole(Box::new(c)))
+}
+
 /// The plug-in of the domain an experiment document names, if it names a readable one.
 fn experiment_plugin(doc: &Loaded) -> Option<Plugin> {
     let dir = doc.value.as_mapping()?.get("domain")?.as_str()?;
@@ -1254,25 +1307,7 @@ pub fn validate_path(
 ) -> Result<FileKind, Vec<ConfigError>> {
     let kind = detect_kind(path);
     match kind {
-        FileKind::Experiment => {
-            let doc = load_with_extends(path, None, &rewrite_experiment_paths)?;
-            if experiment_plugin(&doc) != Some(Plugin::Cartpole) {
-                return load_sweep(path, overrides, sweeps).map(|_| kind);
-            }
-            let swept = doc
-                .value
-                .as_mapping()
-                .is_some_and(|m| m.contains_key("sweep"));
-            if swept || !sweeps.is_empty() {
-                let e = ConfigError::file_level(
-                    &doc.display(),
-                    "sweeps over a CartPole experiment are not supported yet",
-                )
-                .expected("no `sweep:` section and no --sweep on a cartpole experiment");
-                return Err(vec![e]);
-            }
-            load_cartpole_experiment(path, overrides).map(|_| kind)
-        }
+        FileKind::Experiment => load_any_experiment(path, overrides, sweeps).map(|_| kind),
         FileKind::Novelty => {
             let doc = load_with_extends(path, None, &no_rewrite)?;
             let mut diags = Vec::new();

@@ -1,6 +1,7 @@
 //! Reports and result files: the only module that knows Parquet (and, later, Markdown).
 
 pub mod agreement;
+pub mod cartpole;
 pub mod cells;
 pub mod claims;
 pub mod false_alarms;

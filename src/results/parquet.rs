@@ -669,6 +669,7 @@ mod tests {
             status: Status::Ok,
             error: None,
             sweep: Vec::new(),
+            episode: None,
         }
     }
 

@@ -5,6 +5,7 @@ mod architecture;
 mod campaign;
 mod cartpole;
 mod cartpole_agent;
+mod cartpole_campaign;
 mod claims_cli;
 mod common;
 mod config;
