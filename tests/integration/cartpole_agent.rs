@@ -91,6 +91,9 @@ struct Tally {
     false_positive: u32,
     repaired_close: u32,
     score: [f64; 3],
+    /// HYDRA's post-novelty mean without the onset episode (played before any repair).
+    hydra_after_onset: f64,
+    repairs: u32,
     post_episodes: u32,
     ms_per_episode: f64,
 }
@@ -129,6 +132,12 @@ fn tally(
             t.score[agent as usize] += sum;
             if agent == Agent::Hydra {
                 t.post_episodes += n;
+                t.repairs += o.iter().filter(|e| e.repaired).count() as u32;
+                t.hydra_after_onset += o
+                    .iter()
+                    .filter(|e| e.novelty_active && Some(e.episode) != p.onset)
+                    .map(|e| e.score)
+                    .sum::<f64>();
                 if o.iter().any(|e| e.detected && !e.novelty_active) {
                     t.false_positive += 1;
                 }
@@ -158,6 +167,7 @@ fn tally(
     for s in &mut t.score {
         *s /= f64::from(t.post_episodes.max(1));
     }
+    t.hydra_after_onset /= f64::from(t.post_episodes.saturating_sub(t.trials).max(1));
     t
 }
 
@@ -246,6 +256,101 @@ fn medium_hydra_scores_like_the_oracle_where_the_baseline_falls() {
     let _ = b;
 }
 
+/// High, short trials on two clearly visible novelties: detected at or after the onset in
+/// every trial, no detection before it (threshold of `AgentOptions::high`).
+#[test]
+fn high_hydra_detects_without_false_positives() {
+    for (c, k) in [(Constant::Length, 2.0), (Constant::ForceMag, 0.7)] {
+        let n = Novelty::none().with(c, Change::Scale(k));
+        let t = tally(Fidelity::High, c, &n, 0..3, 6, (2, 3), &[Agent::Hydra]);
+        assert_eq!((t.detected, t.false_positive), (3, 0), "{c:?} x{k}: {t:?}");
+        assert!(t.repairs >= 3, "{t:?}");
+    }
+}
+
+/// BENCHMARKS.md "CartPole agents": one repair's cost on recorded medium episodes (median of
+/// 20) and a 20-episode HYDRA trial's cost per episode.
+#[test]
+#[ignore]
+fn bench_repair() {
+    use hydra_exp::domains::cartpole::control::Controller;
+    use hydra_exp::domains::cartpole::env::{Environment, Observation};
+    use hydra_exp::domains::cartpole::repair::{repair, RepairOptions};
+    let preset = Preset::shipped(Fidelity::Medium).unwrap();
+    let opts = AgentOptions::medium();
+    for (c, k) in [
+        (Constant::ForceMag, 0.5),
+        (Constant::Gravity, 2.0),
+        (Constant::Length, 4.0),
+        (Constant::Length, 14.0),
+        (Constant::Masspole, 0.5),
+    ] {
+        let n = Novelty::none().with(c, Change::Scale(k));
+        let mut env = CartPole::new(preset.clone());
+        let mut ctl = Controller::new(Physics::GYMNASIUM, 0.02, opts.control.clone()).unwrap();
+        let mut obs: Vec<Observation> = vec![env.reset(11, &n).unwrap()];
+        let mut pushes = Vec::new();
+        loop {
+            let a = ctl.act(obs.last().unwrap()).unwrap();
+            let st = env.step(a).unwrap();
+            pushes.push(a);
+            obs.push(st.observation);
+            if st.done {
+                break;
+            }
+        }
+        for mult in [vec![1, 2, 4, 8, 16, 32], vec![1]] {
+            let ro = RepairOptions {
+                threshold: opts.threshold,
+                budget: opts.repair_budget,
+                multipliers: mult.clone(),
+            };
+            let mut times = Vec::new();
+            let mut last = None;
+            for _ in 0..20 {
+                let t = Instant::now();
+                let r = repair(
+                    &Physics::GYMNASIUM,
+                    0.02,
+                    &opts.measure(),
+                    &obs,
+                    &pushes,
+                    &CartMmo::shipped_set(),
+                    &ro,
+                )
+                .unwrap();
+                times.push(t.elapsed().as_secs_f64() * 1e3);
+                last = Some(r);
+            }
+            times.sort_by(f64::total_cmp);
+            let r = last.unwrap();
+            eprintln!(
+                "| {} x{k} | {mult:?} | {} steps | {} | {} | {:.2e} | {:.2} ms |",
+                c.name(),
+                pushes.len(),
+                r.mmos,
+                r.candidates,
+                r.inconsistency,
+                times[10]
+            );
+        }
+    }
+    for f in Fidelity::ALL {
+        let n = Novelty::none().with(Constant::Length, Change::Scale(2.0));
+        let p = plan(3, 20, (3, 12), &n);
+        let t = Instant::now();
+        let o = trial(f, Agent::Hydra, &p);
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        let steps: u32 = o.iter().map(|e| e.steps).sum();
+        eprintln!(
+            "{f:?} HYDRA trial (length x2, onset {:?}): {:.1} ms per episode, {steps} steps, {} repairs",
+            p.onset,
+            ms / 20.0,
+            o.iter().filter(|e| e.repaired).count()
+        );
+    }
+}
+
 /// A failing environment ends the trial with the episodes before it and the reason.
 #[test]
 fn a_failure_keeps_the_completed_episodes() {
@@ -272,7 +377,7 @@ fn a_failure_keeps_the_completed_episodes() {
     .unwrap_err();
     assert_eq!(e.completed.len(), 2);
     assert_eq!(e.episode, 2);
-    assert!(matches!(e.reason, TrialFailure::Env(_)), "{e}");
+    assert!(matches!(*e.reason, TrialFailure::Env(_)), "{e}");
     assert!(e.to_string().contains("masspole"), "{e}");
 }
 
@@ -292,19 +397,21 @@ fn measure() {
     };
     for f in fids {
         eprintln!("\n{f:?}, {trials} trials of 20 episodes, onset U{{3..12}}");
-        eprintln!("| novelty | detected | FP trials | repaired ±1 step | hydra | baseline | oracle | ms/episode |");
-        eprintln!("|---|---:|---:|---:|---:|---:|---:|---:|");
+        eprintln!("| novelty | detected | FP trials | repaired ±1 step | repairs/trial | hydra | hydra after the onset episode | baseline | oracle | ms/episode |");
+        eprintln!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
         let (mut det, mut fp, mut close, mut tr) = (0, 0, 0, 0);
         for (name, constant, n) in novelties() {
             let t = tally(f, constant, &n, 0..trials, 20, (3, 12), &Agent::ALL);
             eprintln!(
-                "| {name} | {}/{} | {} | {}/{} | {:.3} | {:.3} | {:.3} | {:.1} |",
+                "| {name} | {}/{} | {} | {}/{} | {:.1} | {:.3} | {:.3} | {:.3} | {:.3} | {:.1} |",
                 t.detected,
                 t.trials,
                 t.false_positive,
                 t.repaired_close,
                 t.detected,
+                f64::from(t.repairs) / f64::from(t.trials),
                 t.score[Agent::Hydra as usize],
+                t.hydra_after_onset,
                 t.score[Agent::Baseline as usize],
                 t.score[Agent::Oracle as usize],
                 t.ms_per_episode

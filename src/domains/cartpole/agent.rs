@@ -98,18 +98,18 @@ impl AgentOptions {
     }
 
     /// Recommended for the high preset (docs/domains.md "Agents"): the medium options with
-    /// the one-step actuation delay assumed, and the measure and threshold of
-    /// [`HIGH_MEASURE`].
+    /// the one-step actuation delay assumed (by the controller and by the measure) and
+    /// T = 0.09: the no-novelty C under the prior is 0.079 ± 0.003 (20 episodes, max
+    /// 0.087), from the sensor noise, the unmodelled friction and RK4. Longer windows,
+    /// γ = 1 and scaling the errors by the noise's sd were measured and separate worse
+    /// (the unstable pole amplifies the anchor's noise within a window).
     pub fn high() -> AgentOptions {
         AgentOptions {
             control: ControlOptions {
                 assumed_delay_steps: 1,
                 ..ControlOptions::default()
             },
-            threshold: HIGH_MEASURE.threshold,
-            gamma: HIGH_MEASURE.gamma,
-            window: HIGH_MEASURE.window,
-            scale: HIGH_MEASURE.scale,
+            threshold: 0.09,
             ..AgentOptions::medium()
         }
     }
@@ -132,26 +132,6 @@ impl AgentOptions {
         }
     }
 }
-
-/// The high preset's recommended measure settings (see [`AgentOptions::high`]).
-pub struct HighMeasure {
-    /// T.
-    pub threshold: f64,
-    /// γ.
-    pub gamma: f64,
-    /// Window.
-    pub window: u32,
-    /// Scales.
-    pub scale: [f64; 4],
-}
-
-/// Measured in docs/domains.md "Agents".
-pub const HIGH_MEASURE: HighMeasure = HighMeasure {
-    threshold: 0.09,
-    gamma: 0.9,
-    window: 5,
-    scale: [1.0; 4],
-};
 
 /// One trial.
 #[derive(Debug, Clone, PartialEq)]
@@ -244,8 +224,8 @@ pub struct TrialError {
     pub completed: Vec<EpisodeOutcome>,
     /// The episode that failed.
     pub episode: u32,
-    /// Why.
-    pub reason: TrialFailure,
+    /// Why (boxed: the controller's PDDL diagnostics are large).
+    pub reason: Box<TrialFailure>,
 }
 
 /// One episode's record for the model side: observations (one more than pushes) and the
@@ -299,7 +279,7 @@ pub fn run_trial(
     let fail = |out: Vec<EpisodeOutcome>, episode: u32, reason: TrialFailure| TrialError {
         completed: out,
         episode,
-        reason,
+        reason: Box::new(reason),
     };
     let oracle = match (agent, oracle_model) {
         (Agent::Oracle, None) => return Err(fail(out, 0, TrialFailure::NoOracleModel)),
@@ -396,4 +376,68 @@ fn episode(
         }
     }
     Ok(outcome)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn episode_seeds_derive_from_the_trial_seed_and_the_onset_splits_the_trial() {
+        let p = TrialPlan {
+            episodes: 4,
+            onset: Some(2),
+            novelty: Novelty::none(),
+            seed: 7,
+            max_steps: 200,
+        };
+        let s = p.episode_seeds();
+        let mut g = SplitMix64::new(7, Stream::Trial);
+        assert_eq!(s, (0..4).map(|_| g.next_u64()).collect::<Vec<_>>());
+        assert_ne!(
+            s,
+            TrialPlan {
+                seed: 8,
+                ..p.clone()
+            }
+            .episode_seeds()
+        );
+        let active: Vec<bool> = (0..4).map(|e| p.novelty_active(e)).collect();
+        assert_eq!(active, [false, false, true, true]);
+        assert!(!TrialPlan { onset: None, ..p }.novelty_active(3));
+    }
+
+    #[test]
+    fn the_oracle_needs_its_model_and_options_are_checked() {
+        use crate::domains::cartpole::env::CartPole;
+        use crate::domains::cartpole::preset::Preset;
+        use crate::world::preset::Fidelity;
+        let mut env = CartPole::new(Preset::shipped(Fidelity::Medium).unwrap());
+        let p = TrialPlan {
+            episodes: 1,
+            onset: None,
+            novelty: Novelty::none(),
+            seed: 1,
+            max_steps: 200,
+        };
+        let gym = Physics::GYMNASIUM;
+        let run = |env: &mut CartPole, agent, opts: &AgentOptions| {
+            run_trial(env, &gym, 0.02, &[], agent, opts, &p, None)
+        };
+        let e = run(&mut env, Agent::Oracle, &AgentOptions::medium()).unwrap_err();
+        assert_eq!((e.episode, *e.reason), (0, TrialFailure::NoOracleModel));
+        let bad = AgentOptions {
+            window: 0,
+            ..AgentOptions::medium()
+        };
+        let e = run(&mut env, Agent::Baseline, &bad).unwrap_err();
+        assert!(matches!(*e.reason, TrialFailure::Expect(_)), "{e}");
+        assert!(e.completed.is_empty());
+        assert_eq!(
+            run(&mut env, Agent::Baseline, &AgentOptions::medium())
+                .unwrap()
+                .len(),
+            1
+        );
+    }
 }

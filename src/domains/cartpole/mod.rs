@@ -7,8 +7,9 @@
 //! ([`dynamics`]), the preset files ([`preset`]), the episode interface and the built-in
 //! simulator ([`env`]), an external simulator seen through that interface ([`remote`]),
 //! the PDDL+ domain and the problem of a replanning step ([`problem`]), the planner-driven
-//! controller ([`control`]) and the model's expected trajectory with the trajectory
-//! inconsistency ([`expect`]).
+//! controller ([`control`]), the model's expected trajectory with the trajectory
+//! inconsistency ([`expect`]), model repair by a search over MMOs ([`repair`]), and the
+//! baseline, HYDRA and oracle agents over a SAIL-ON trial of episodes ([`agent`]).
 //!
 //! Must not know: YAML schemas of experiments or novelties (`config`), campaigns, results.
 //! The PDDL+ domain lives in domains/cartpole/domain.pddl (compiled in); the plug-in

@@ -7,16 +7,26 @@
 //! A search node is the vector of net applications per MMO, relative to the current
 //! model; a constant's value is `current + Σ count·delta` over the MMOs that change it, so
 //! a value never drifts by repeated floating-point additions. A node's successors apply
-//! one MMO `±m` times for each step multiplier `m` (1 by the paper; 1, 2, 4, … lets one
-//! expansion cover the 30–130 applications the SAIL-ON pole-length levels need), skipping
-//! values outside the MMO's bounds and nodes already evaluated. The open list is ordered by
-//! inconsistency (ties by evaluation order). The search ends when
+//! one MMO `±m` times for each step multiplier `m` (the paper's single steps are `[1]`;
+//! the default 1, 2, 4, …, 32 lets one expansion cover the 30–130 applications the
+//! SAIL-ON pole-length levels need), skipping values outside the MMO's bounds and nodes
+//! already evaluated. Nodes are ordered by inconsistency, then by fewer MMOs, then fewer
+//! applications (the paper's repair heuristic; see `Key`). Two phases share the budget:
 //!
-//! - the best node found is below the threshold and expanding it found nothing better (a
-//!   consistent model that no single move improves: stopping at the first node below the
-//!   threshold would leave a model several steps off whenever the threshold is loose), or
-//! - `budget` candidate models have been evaluated (the current model counts as one), or
-//! - the open list is empty.
+//! 1. **One aspect**: for each MMO in turn, best-first along that MMO alone from the
+//!    current model until its best node is expanded without finding a better one. If any
+//!    model so far is below the threshold, the search ends here.
+//! 2. **Combinations**: best-first from every node evaluated, moving every MMO, until the
+//!    best node is below the threshold and expanding it finds nothing better (a
+//!    consistent model no single move improves: stopping at the first node below a loose
+//!    threshold would leave a model several steps off).
+//!
+//! Either phase also ends when `budget` candidate models have been evaluated (the current
+//! model counts as one) or its open list is empty. Why one aspect first: the dynamics
+//! depend on masscart, masspole, force_mag and friction only through their ratios, so
+//! combinations fit an episode exactly as well as the single change that happened, and a
+//! greedy descent over all MMOs at once drifts into them (measured: force_mag ×0.5
+//! repaired as `masscart +8; masspole +8; force_mag -1`).
 //!
 //! It returns the best model found, whether or not it is below the threshold; the caller
 //! decides acceptance ([`Repair::improves`]: strictly lower inconsistency than the
