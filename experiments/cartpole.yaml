@@ -25,8 +25,10 @@ novelties:
 domain: ../domains/cartpole
 inconsistency:
   gamma: 0.9
-  threshold: 0.01
+  thresholds:               # the score's floor differs by orders of magnitude per preset
+    medium: 0.001           # exact sensors: no-novelty C ~ 1e-6 (the model's sin/cos polynomials)
+    high: 0.09              # sensor noise and RK4: no-novelty C ~ 0.08 (docs/domains.md, "Agents")
 repair:
-  budget: 500
+  budget: 3000              # candidate models per repair
 output:
   dir: results/cartpole

@@ -145,6 +145,26 @@ impl StackExecutor {
     }
 }
 
+/// The battlefield plug-in's campaigns: a sweep (one point without one) flown by the agent
+/// stack.
+pub struct MilitaryCampaigns<'a> {
+    /// The experiment.
+    pub sweep: &'a crate::config::Sweep,
+    /// The executor of its points.
+    pub executor: StackExecutor,
+}
+
+impl super::run::Campaigns for MilitaryCampaigns<'_> {
+    fn manifest(&self, runs: &[Run]) -> crate::results::manifest::Manifest {
+        super::run::manifest(self.sweep, runs)
+    }
+
+    fn run_campaign(&self, run: &Run) -> Result<CampaignOutput, CampaignFailure> {
+        self.executor
+            .run_campaign(&self.sweep.points[run.point].experiment, run)
+    }
+}
+
 fn fail(partial: &CampaignOutput, error: impl Into<String>) -> CampaignFailure {
     CampaignFailure {
         partial: partial.clone(),

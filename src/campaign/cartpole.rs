@@ -22,7 +22,9 @@ use crate::config::cartpole::{CartPoleNovelty, ChangeKind, ControlSettings};
 use crate::config::domain::Mmo;
 use crate::config::experiment::AgentKind;
 use crate::config::CartPoleExperiment;
-use crate::domains::cartpole::agent::{run_trial, Agent, AgentOptions, EpisodeOutcome, TrialPlan};
+use crate::domains::cartpole::agent::{
+    run_trial, Agent, AgentOptions, DomainText, EpisodeOutcome, TrialPlan,
+};
 use crate::domains::cartpole::control::ControlOptions;
 use crate::domains::cartpole::env::{CartPole, Change, Constant, Environment, Novelty};
 use crate::domains::cartpole::preset::Preset;
@@ -242,10 +244,42 @@ fn row(exp: &CartPoleExperiment, run: &Run, e: &EpisodeOutcome) -> BattleRow {
     }
 }
 
+/// The CartPole plug-in's campaigns: an experiment and its domain's PDDL+ text.
+pub struct CartPoleCampaigns<'a> {
+    exp: &'a CartPoleExperiment,
+    domain: DomainText,
+}
+
+impl<'a> CartPoleCampaigns<'a> {
+    /// The campaigns of `exp`: reads and parses its domain's PDDL+ file once, so a broken
+    /// domain is reported before any run (as a PDDL diagnostic).
+    pub fn new(exp: &'a CartPoleExperiment) -> Result<Self, String> {
+        let path = &exp.domain.pddl_path;
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: {e}"))?;
+        crate::pddl::parse_domain(&text, &file).map_err(|d| d.to_string())?;
+        Ok(CartPoleCampaigns {
+            exp,
+            domain: DomainText { file, text },
+        })
+    }
+}
+
+impl super::run::Campaigns for CartPoleCampaigns<'_> {
+    fn manifest(&self, runs: &[Run]) -> Manifest {
+        manifest(self.exp, runs)
+    }
+
+    fn run_campaign(&self, run: &Run) -> Result<CampaignOutput, CampaignFailure> {
+        run_campaign(self.exp, &self.domain, run)
+    }
+}
+
 /// Runs one CartPole run: its trial of episodes for its agent, on the built-in simulator
-/// or the domain's external one.
-pub fn run_campaign(
+/// or the domain's external one, planning on `domain`.
+fn run_campaign(
     exp: &CartPoleExperiment,
+    domain: &DomainText,
     run: &Run,
 ) -> Result<CampaignOutput, CampaignFailure> {
     let fail = |battles: Vec<BattleRow>, error: String| CampaignFailure {
@@ -301,7 +335,10 @@ pub fn run_campaign(
         preset.tau_s,
         &cart_mmos(&exp.mmos),
         agent,
-        &agent_options(exp, run.fidelity),
+        &AgentOptions {
+            domain: Some(domain.clone()),
+            ..agent_options(exp, run.fidelity)
+        },
         &plan,
         Some(&oracle_model),
     ) {

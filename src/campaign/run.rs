@@ -52,6 +52,16 @@ pub trait CampaignExecutor: Sync {
     fn run_campaign(&self, exp: &Experiment, run: &Run) -> Result<CampaignOutput, CampaignFailure>;
 }
 
+/// A domain plug-in's campaigns, as `hydra-exp run` drives them: the experiment's
+/// run.json and one run's campaign. The battlefield's is [`super::battle::MilitaryCampaigns`],
+/// CartPole's [`super::cartpole::CartPoleCampaigns`]; [`run_runs`] does the rest.
+pub trait Campaigns: Sync {
+    /// run.json of the experiment for `runs` (its expansion).
+    fn manifest(&self, runs: &[Run]) -> Manifest;
+    /// Runs one run's campaign: its battles (episodes) in order.
+    fn run_campaign(&self, run: &Run) -> Result<CampaignOutput, CampaignFailure>;
+}
+
 /// `--shard K/N`: this process runs the runs whose matrix index ≡ K−1 (mod N).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Shard {

@@ -5,13 +5,10 @@ use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use crate::campaign::battle::StackExecutor;
+use crate::campaign::battle::{MilitaryCampaigns, StackExecutor};
 use crate::campaign::cartpole;
 use crate::campaign::expand::{expand, Run};
-use crate::campaign::run::{
-    manifest, run_runs, CampaignExecutor, CampaignFailure, CampaignOutput, RunEvent, RunOptions,
-    Shard,
-};
+use crate::campaign::run::{run_runs, Campaigns, RunEvent, RunOptions, Shard};
 use crate::config::{self, diag, AnyExperiment};
 
 /// Arguments of `run`.
@@ -70,34 +67,28 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             return exit::BAD_INPUT;
         }
     }
-    // The plug-in's campaign of one run, and the run.json it writes.
-    let executor = match &loaded {
+    // The plug-in's campaigns: one run's campaign, and the run.json they write.
+    let plugin: Box<dyn Campaigns> = match &loaded {
         AnyExperiment::Military(sweep) => match StackExecutor::for_sweep(sweep) {
-            Ok(x) => Some(x.keep_pddl(a.keep_pddl.map(Path::to_path_buf))),
+            Ok(x) => Box::new(MilitaryCampaigns {
+                sweep,
+                executor: x.keep_pddl(a.keep_pddl.map(Path::to_path_buf)),
+            }),
             Err(e) => {
                 let _ = writeln!(err, "error: {e}");
                 return exit::BAD_INPUT;
             }
         },
-        AnyExperiment::Cartpole(_) => None,
+        AnyExperiment::Cartpole(c) => match cartpole::CartPoleCampaigns::new(c) {
+            Ok(x) => Box::new(x),
+            Err(e) => {
+                let _ = writeln!(err, "error: {e}");
+                return exit::BAD_INPUT;
+            }
+        },
     };
-    let manifest = match &loaded {
-        AnyExperiment::Military(sweep) => manifest(sweep, &runs),
-        AnyExperiment::Cartpole(c) => cartpole::manifest(c, &runs),
-    };
-    let campaign = |r: &Run| match (&loaded, &executor) {
-        (AnyExperiment::Military(sweep), Some(x)) => {
-            x.run_campaign(&sweep.points[r.point].experiment, r)
-        }
-        (AnyExperiment::Cartpole(c), _) => cartpole::run_campaign(c, r),
-        (AnyExperiment::Military(_), None) => Err(CampaignFailure {
-            partial: CampaignOutput {
-                battles: Vec::new(),
-                timings: Vec::new(),
-            },
-            error: "internal error: no executor".into(),
-        }),
-    };
+    let manifest = plugin.manifest(&runs);
+    let campaign = |r: &Run| plugin.run_campaign(r);
     let opts = RunOptions {
         jobs,
         out: dir.clone(),

@@ -70,6 +70,18 @@ pub struct AgentOptions {
     pub repair_budget: u32,
     /// Applications per repair move ([`RepairOptions::multipliers`]).
     pub step_multipliers: Vec<u32>,
+    /// The PDDL+ domain the controller plans with (`None`: the shipped
+    /// domains/cartpole/domain.pddl); a domain folder's own file comes here.
+    pub domain: Option<DomainText>,
+}
+
+/// A PDDL+ domain's text and the file it was read from (named in parse errors).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DomainText {
+    /// The file.
+    pub file: String,
+    /// Its text.
+    pub text: String,
 }
 
 impl Default for AgentOptions {
@@ -94,6 +106,7 @@ impl AgentOptions {
             scale: [1.0; 4],
             repair_budget: 3_000,
             step_multipliers: vec![1, 2, 4, 8, 16, 32],
+            domain: None,
         }
     }
 
@@ -285,7 +298,11 @@ pub fn run_trial(
         (Agent::Oracle, None) => return Err(fail(out, 0, TrialFailure::NoOracleModel)),
         (_, m) => m.copied(),
     };
-    let mut controller = Controller::new(*prior, tau, opts.control.clone())
+    let text = opts
+        .domain
+        .as_ref()
+        .map(|d| (d.file.as_str(), d.text.as_str()));
+    let mut controller = Controller::with_text(text, *prior, tau, opts.control.clone())
         .map_err(|e| fail(Vec::new(), 0, e.into()))?;
     let measure = opts.measure();
     let repair_opts = opts.repair_options();

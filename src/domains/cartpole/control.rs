@@ -131,6 +131,23 @@ impl Controller {
         Controller::with_domain(domain, model, tau, opts)
     }
 
+    /// A controller on the PDDL+ domain `text` (read from `file`, named in errors), or on
+    /// the shipped domain when `text` is `None`.
+    pub fn with_text(
+        text: Option<(&str, &str)>,
+        model: Physics,
+        tau: f64,
+        opts: ControlOptions,
+    ) -> Result<Controller, ControlError> {
+        match text {
+            None => Controller::new(model, tau, opts),
+            Some((file, text)) => {
+                let domain = parse_domain(text, file).map_err(ControlError::Pddl)?;
+                Controller::with_domain(domain, model, tau, opts)
+            }
+        }
+    }
+
     /// A controller on `domain` (a CartPole domain with the shipped one's symbols).
     pub fn with_domain(
         domain: Domain,
