@@ -14,9 +14,8 @@
 use std::time::Duration;
 
 use serde::Serialize;
-use sha2::{Digest, Sha256};
 
-use super::expand::{ExpandError, Run, RunId, SampledNovelty};
+use super::expand::{run_id, ExpandError, Run, SampledNovelty};
 use super::run::{CampaignFailure, CampaignOutput};
 use crate::config::cartpole::{CartPoleNovelty, ChangeKind, ControlSettings};
 use crate::config::domain::Mmo;
@@ -51,7 +50,8 @@ struct RunConfig<'a> {
     agent: AgentKind,
     novelty: Option<&'a CartPoleNovelty>,
     preset: &'a Preset,
-    prior: &'a crate::config::cartpole::PriorConstants,
+    #[serde(with = "crate::domains::cartpole::preset::PhysicsDef")]
+    prior: crate::domains::cartpole::dynamics::Physics,
     control: &'a ControlSettings,
     mmos: &'a [Mmo],
     gamma: f64,
@@ -108,7 +108,7 @@ pub fn expand(exp: &CartPoleExperiment) -> Result<Vec<Run>, ExpandError> {
                         agent,
                         novelty: novelty.as_ref(),
                         preset: preset(exp, fidelity),
-                        prior: &exp.domain.manifest.prior,
+                        prior: exp.domain.manifest.prior,
                         control: &exp.domain.manifest.control,
                         mmos: &exp.mmos,
                         gamma: f.inconsistency.gamma,
@@ -116,8 +116,7 @@ pub fn expand(exp: &CartPoleExperiment) -> Result<Vec<Run>, ExpandError> {
                         repair_budget: f.repair.budget,
                         pddl_sha256: &exp.domain.pddl_sha256,
                     };
-                    let bytes = serde_json::to_vec(&config).unwrap_or_default();
-                    let id = RunId(crate::config::hex(&Sha256::digest(&bytes)[..8]));
+                    let id = run_id(&config);
                     if let Some(other) = runs.iter().find(|r| r.id == id) {
                         return Err(ExpandError::DuplicateNovelty(
                             other.novelty.clone(),
@@ -328,7 +327,7 @@ fn run_campaign(
         seed: run.trial_seed,
         max_steps: preset.max_steps,
     };
-    let prior = exp.domain.manifest.prior.physics();
+    let prior = exp.domain.manifest.prior;
     match run_trial(
         env.as_mut(),
         &prior,

@@ -227,7 +227,9 @@ fn expand_point(
     }
 }
 
-fn run_id(config: &RunConfig) -> RunId {
+/// The id of a run config: the first 16 hex digits of SHA-256 of its JSON (any plug-in's
+/// canonical config).
+pub fn run_id<T: Serialize>(config: &T) -> RunId {
     // serde_json writes struct fields in declaration order and floats by shortest
     // round-trip, so the bytes depend only on the values.
     let bytes = serde_json::to_vec(config).unwrap_or_default();

@@ -31,7 +31,8 @@ pub struct CartPoleManifest {
     /// The agent's prior model: the six constants it plans with before any repair (the
     /// hand-written model's numbers, not read from a preset: the high preset's friction,
     /// for one, is what the model leaves out).
-    pub prior: PriorConstants,
+    #[serde(with = "crate::domains::cartpole::preset::PhysicsDef")]
+    pub prior: crate::domains::cartpole::dynamics::Physics,
     /// The receding-horizon controller.
     #[serde(default)]
     pub control: ControlSettings,
@@ -71,38 +72,6 @@ pub struct DelaySteps {
     /// On the high preset.
     #[serde(default)]
     pub high: u32,
-}
-
-/// The six constants of the agent's prior model.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PriorConstants {
-    /// g, m/s².
-    pub gravity: f64,
-    /// Cart mass, kg.
-    pub masscart: f64,
-    /// Pole mass, kg.
-    pub masspole: f64,
-    /// Half the pole's length, m.
-    pub length: f64,
-    /// Push magnitude, N.
-    pub force_mag: f64,
-    /// Viscous cart friction, N·s/m.
-    pub friction: f64,
-}
-
-impl PriorConstants {
-    /// As the domain's `Physics`.
-    pub fn physics(&self) -> crate::domains::cartpole::dynamics::Physics {
-        crate::domains::cartpole::dynamics::Physics {
-            gravity: self.gravity,
-            masscart: self.masscart,
-            masspole: self.masspole,
-            length: self.length,
-            force_mag: self.force_mag,
-            friction: self.friction,
-        }
-    }
 }
 
 fn default_horizon() -> u32 {

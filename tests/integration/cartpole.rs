@@ -24,17 +24,6 @@ fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn have_python() -> bool {
-    let ok = std::process::Command::new("python3")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !ok {
-        eprintln!("cartpole: python3 not found, skipping the external-simulator test");
-    }
-    ok
-}
-
 fn command(fidelity: Fidelity, hooks: &[&str]) -> Vec<String> {
     let mut c = vec![
         "python3".to_string(),
@@ -91,7 +80,7 @@ fn episode(
 
 #[test]
 fn the_python_reference_gives_the_built_in_episodes_bit_for_bit() {
-    if !have_python() {
+    if !crate::common::have_python("cartpole: the external-simulator test") {
         return;
     }
     let novelties = [
@@ -157,7 +146,7 @@ fn failure(hooks: &[&str], timeout: Duration) -> ExternalError {
 
 #[test]
 fn a_process_that_exits_mid_episode_is_reported_with_status_and_stderr() {
-    if !have_python() {
+    if !crate::common::have_python("cartpole: the external-simulator test") {
         return;
     }
     let e = failure(&["--fail-after", "4"], Duration::from_secs(20));
@@ -179,7 +168,7 @@ fn a_process_that_exits_mid_episode_is_reported_with_status_and_stderr() {
 
 #[test]
 fn a_process_that_hangs_is_killed_after_its_timeout() {
-    if !have_python() {
+    if !crate::common::have_python("cartpole: the external-simulator test") {
         return;
     }
     // Start-up and the reset get a generous timeout, the steps 200 ms.
@@ -212,7 +201,7 @@ fn a_process_that_hangs_is_killed_after_its_timeout() {
 
 #[test]
 fn a_process_that_prints_garbage_is_reported_with_the_line() {
-    if !have_python() {
+    if !crate::common::have_python("cartpole: the external-simulator test") {
         return;
     }
     let e = failure(&["--garbage-after", "6"], Duration::from_secs(20));
@@ -233,7 +222,7 @@ fn a_process_that_prints_garbage_is_reported_with_the_line() {
 
 #[test]
 fn an_error_reply_and_a_wrong_observation_size_are_typed() {
-    if !have_python() {
+    if !crate::common::have_python("cartpole: the external-simulator test") {
         return;
     }
     // A step before any reset: the reference answers {"error": ...}.
@@ -271,7 +260,7 @@ for line in sys.stdin:
 #[ignore]
 fn bench_planned_episode() {
     bench_one_call();
-    if have_python() {
+    if crate::common::have_python("cartpole: the external-simulator test") {
         // The protocol's cost: 200-step episodes through the Python reference (lean policy).
         let mut py = remote(Fidelity::Medium, &[], Duration::from_secs(20));
         let policy = |o: &Observation, _: usize| lean(o);

@@ -24,17 +24,6 @@ fn hydra(args: &[&str]) -> (i32, String, String) {
     )
 }
 
-fn have_python() -> bool {
-    let ok = std::process::Command::new("python3")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !ok {
-        eprintln!("cartpole_campaign: python3 not found, skipping");
-    }
-    ok
-}
-
 /// A CartPole domain folder in `dir` on the shipped files, with `simulator` (a YAML
 /// mapping, or none) as its simulator.
 fn domain(dir: &Path, simulator: Option<&str>) -> PathBuf {
@@ -112,7 +101,7 @@ fn script() -> String {
 
 #[test]
 fn the_python_reference_campaign_equals_the_built_in_one_byte_for_byte() {
-    if !have_python() {
+    if !crate::common::have_python("cartpole_campaign") {
         return;
     }
     let tmp = tempfile::tempdir().expect("tempdir");
@@ -164,7 +153,7 @@ fn the_python_reference_campaign_equals_the_built_in_one_byte_for_byte() {
 
 #[test]
 fn a_simulator_that_fails_mid_trial_gives_a_failed_run_and_leaves_the_others() {
-    if !have_python() {
+    if !crate::common::have_python("cartpole_campaign") {
         return;
     }
     let tmp = tempfile::tempdir().expect("tempdir");

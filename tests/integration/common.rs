@@ -32,3 +32,15 @@ pub fn run_battles(tag: &str, file: &str, args: &[String]) -> Vec<BattleRow> {
     let _ = std::fs::remove_dir_all(&out);
     rows
 }
+
+/// Whether `python3` runs here; says on stderr that `what` is skipped when it does not.
+pub fn have_python(what: &str) -> bool {
+    let ok = std::process::Command::new("python3")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !ok {
+        eprintln!("{what}: python3 not found, skipping");
+    }
+    ok
+}

@@ -90,15 +90,22 @@ pub struct Preset {
     pub actuation: Actuation,
 }
 
-/// The YAML form of [`Physics`] (which stays free of serde).
+/// The YAML form of [`Physics`] (which stays free of serde), for `#[serde(with)]`: the six
+/// constants by name.
 #[derive(Serialize, Deserialize)]
 #[serde(remote = "Physics", deny_unknown_fields)]
-struct PhysicsDef {
+pub struct PhysicsDef {
+    /// g, m/s².
     gravity: f64,
+    /// Cart mass, kg.
     masscart: f64,
+    /// Pole mass, kg.
     masspole: f64,
+    /// Half the pole's length, m.
     length: f64,
+    /// Push magnitude, N.
     force_mag: f64,
+    /// Viscous cart friction, N·s/m.
     friction: f64,
 }
 
