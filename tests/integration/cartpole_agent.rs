@@ -222,14 +222,15 @@ fn medium_control_trial_never_detects() {
     }
 }
 
-/// The three agents on a novelty that makes the prior's controller lose the pole: HYDRA
-/// recovers to ≥ 0.95 of the oracle's post-novelty score and beats the baseline; the
-/// repair is reported as net MMO applications; trials are bit-identical when repeated.
+/// The three agents on a novelty that makes the prior's controller lose the pole
+/// (force_mag ×2): HYDRA repairs after the onset episode, then scores ≥ 0.95 of the
+/// oracle and above the baseline; the repair is reported as net MMO applications; trials
+/// are bit-identical when repeated.
 #[test]
 fn medium_hydra_scores_like_the_oracle_where_the_baseline_falls() {
-    let n = Novelty::none().with(Constant::ForceMag, Change::Scale(0.5));
+    let n = Novelty::none().with(Constant::ForceMag, Change::Scale(2.0));
     let p = TrialPlan {
-        episodes: 8,
+        episodes: 6,
         onset: Some(2),
         novelty: n,
         seed: 4,
@@ -238,22 +239,26 @@ fn medium_hydra_scores_like_the_oracle_where_the_baseline_falls() {
     let hydra = trial(Fidelity::Medium, Agent::Hydra, &p);
     let base = trial(Fidelity::Medium, Agent::Baseline, &p);
     let oracle = trial(Fidelity::Medium, Agent::Oracle, &p);
-    let mean = |o: &[EpisodeOutcome]| post_mean(o).0 / f64::from(post_mean(o).1);
-    let (h, b, or) = (mean(&hydra), mean(&base), mean(&oracle));
-    eprintln!("force_mag x0.5: hydra {h:.3} baseline {b:.3} oracle {or:.3}");
-    assert!(h >= 0.95 * or, "hydra {h} oracle {or}");
+    let mean = |o: &[EpisodeOutcome]| o.iter().map(|e| e.score).sum::<f64>() / o.len() as f64;
+    let (h, b, or) = (mean(&hydra[3..]), mean(&base[3..]), mean(&oracle[3..]));
+    assert!(
+        h >= 0.95 * or && h > b + 0.3,
+        "hydra {h} baseline {b} oracle {or}"
+    );
+    assert!(mean(&hydra[2..]) > mean(&base[2..]));
     let first = &hydra[2];
     assert!(first.detected && first.repaired, "{first:?}");
-    assert_eq!(first.repair_mmos.as_deref(), Some("force_mag -5"));
+    assert_eq!(first.repair_mmos.as_deref(), Some("force_mag +10"));
     assert!(
         first.inconsistency_after_repair.unwrap() < 1e-4,
         "{first:?}"
     );
+    assert_eq!(first.model_after.force_mag, 20.0);
     assert!(hydra[3..].iter().all(|e| !e.detected), "{hydra:?}");
-    assert!(base.iter().skip(2).all(|e| e.detected && !e.repaired));
+    assert!(hydra[..2].iter().all(|e| !e.detected && !e.novelty_active));
+    assert!(base[2..].iter().all(|e| e.detected && !e.repaired));
     assert!(oracle.iter().all(|e| !e.detected), "{oracle:?}");
     assert_eq!(trial(Fidelity::Medium, Agent::Hydra, &p), hydra);
-    let _ = b;
 }
 
 /// High, short trials on two clearly visible novelties: detected at or after the onset in
