@@ -83,8 +83,8 @@ impl AgentOptions {
     /// Recommended for the medium preset (exact sensors, no delay; docs/domains.md
     /// "Agents"): the controller's defaults, window 5 (the replanning period), γ 0.9,
     /// unscaled errors, T = 1e-3 (no-novelty C ≈ 1e-6 from the model's sin/cos
-    /// polynomials; the weakest single-constant novelty measured is ≈ 100× above T),
-    /// repair budget 3 000 candidates, multipliers 1, 2, 4, 8, 16, 32.
+    /// polynomials; the weakest novelties measured, masspole ×0.7 and friction 0.2, give
+    /// 0.025–0.035), repair budget 3 000 candidates, multipliers 1, 2, 4, 8, 16, 32.
     pub fn medium() -> AgentOptions {
         AgentOptions {
             control: ControlOptions::default(),
