@@ -9,7 +9,7 @@
 //! observations against the model the episode was planned with, under the pushes
 //! commanded; detected = C > T. Then, by [`Agent`]:
 //!
-//! - **Hydra** repairs after a detected episode ([`repair`](super::repair::repair), from
+//! - **Hydra** repairs after a detected episode ([`repair`], from
 //!   its current model, on that episode) and plans with the repaired model from the next
 //!   episode on if it is strictly more consistent (repair memory).
 //! - **Baseline** records C and detected but keeps its prior.
