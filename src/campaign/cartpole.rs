@@ -174,8 +174,9 @@ pub fn manifest(exp: &CartPoleExperiment, runs: &[Run]) -> Manifest {
     super::run::manifest_of(&exp.file.name, exp.file.seed, config, runs, Vec::new())
 }
 
-/// The domain's view of the selected MMOs.
-fn cart_mmos(mmos: &[Mmo]) -> Vec<CartMmo> {
+/// The domain's view of the selected MMOs (each checked numeric, over a constant, with a
+/// step and bounds by `config`).
+pub fn cart_mmos(mmos: &[Mmo]) -> Vec<CartMmo> {
     mmos.iter()
         .filter_map(|m| {
             let constant = Constant::parse(m.variable.as_deref()?)?;

@@ -203,3 +203,13 @@ fn a_simulator_that_fails_mid_trial_gives_a_failed_run_and_leaves_the_others() {
         }
     }
 }
+
+#[test]
+fn the_shipped_mmo_file_is_the_set_the_agent_tests_use() {
+    let d = hydra_exp::config::load_cartpole_domain(&root().join("domains/cartpole"), None)
+        .expect("the shipped CartPole folder loads");
+    assert_eq!(
+        hydra_exp::campaign::cartpole::cart_mmos(&d.mmo.mmos),
+        hydra_exp::domains::cartpole::repair::CartMmo::shipped_set()
+    );
+}
