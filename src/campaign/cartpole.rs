@@ -289,7 +289,7 @@ fn run_campaign(
         },
         error,
     };
-    let preset = preset(exp, run.fidelity).clone();
+    let preset = preset(exp, run.fidelity);
     let novelty = exp
         .novelties
         .iter()

@@ -428,17 +428,7 @@ fn resolve_novelty_entry(
     }
     let mut novelty = novelty;
     if let (Some(x), Some(n)) = (file.strength, novelty.as_mut()) {
-        let s = &mut n.strength;
-        if !s.admits(x) {
-            diags.push(
-                doc.diag(
-                    &KeyPath::root().key("strength"),
-                    format!("strength {x} lies outside novelty `{}`'s range", n.name),
-                )
-                .expected(format!("{} ≤ strength ≤ {} ({})", s.min, s.max, s.param)),
-            );
-        }
-        s.fixed = Some(x);
+        fix_strength(doc, x, &n.name, &mut n.strength, &mut diags);
     }
     match novelty {
         Some(n) if diags.is_empty() => Ok(NoveltyEntry {
@@ -447,6 +437,27 @@ fn resolve_novelty_entry(
         }),
         _ => Err(diags),
     }
+}
+
+/// Fixes novelty `name`'s strength at the experiment's `strength` x, reporting an x outside
+/// its range at the experiment's key.
+fn fix_strength(
+    doc: &Loaded,
+    x: f64,
+    name: &str,
+    s: &mut novelty::Strength,
+    diags: &mut Vec<ConfigError>,
+) {
+    if !s.admits(x) {
+        diags.push(
+            doc.diag(
+                &KeyPath::root().key("strength"),
+                format!("strength {x} lies outside novelty `{name}`'s range"),
+            )
+            .expected(format!("{} ≤ strength ≤ {} ({})", s.min, s.max, s.param)),
+        );
+    }
+    s.fixed = Some(x);
 }
 
 /// The document of one `novelties` entry and its default name (the file's stem), or
@@ -558,7 +569,9 @@ pub fn load_any_experiment(
     overrides: &[String],
     sweeps: &[String],
 ) -> Result<AnyExperiment, Vec<ConfigError>> {
-    let doc = load_with_extends(path, None, &rewrite_experiment_paths)?;
+    // The plug-in is the one of the domain after `--set` (which may name another domain).
+    let mut doc = load_with_extends(path, None, &rewrite_experiment_paths)?;
+    load::apply_overrides(&mut doc, &load::parse_overrides(overrides)?)?;
     if experiment_plugin(&doc) != Some(Plugin::Cartpole) {
         return load_sweep(path, overrides, sweeps).map(|s| AnyExperiment::Military(Box::new(s)));
     }
@@ -574,24 +587,13 @@ pub fn load_any_experiment(
         .expected("no `sweep:` section and no --sweep on a cartpole experiment");
         return Err(vec![e]);
     }
-    load_cartpole_experiment(path, overrides).map(|c| AnyExperiment::Cartpole(Box::new(c)))
+    resolve_cartpole_experiment(&doc).map(|c| AnyExperiment::Cartpole(Box::new(c)))
 }
 
 /// The plug-in of the domain an experiment document names, if it names a readable one.
 fn experiment_plugin(doc: &Loaded) -> Option<Plugin> {
     let dir = doc.value.as_mapping()?.get("domain")?.as_str()?;
     plugin_of(&Path::new(dir).join("domain.yaml"), None).ok()
-}
-
-/// Loads, resolves and checks a CartPole experiment with its `--set` overrides.
-pub fn load_cartpole_experiment(
-    path: &Path,
-    overrides: &[String],
-) -> Result<CartPoleExperiment, Vec<ConfigError>> {
-    let overrides = load::parse_overrides(overrides)?;
-    let mut doc = load_with_extends(path, None, &rewrite_experiment_paths)?;
-    load::apply_overrides(&mut doc, &overrides)?;
-    resolve_cartpole_experiment(&doc)
 }
 
 fn resolve_cartpole_experiment(doc: &Loaded) -> Result<CartPoleExperiment, Vec<ConfigError>> {
@@ -649,19 +651,7 @@ fn resolve_cartpole_experiment(doc: &Loaded) -> Result<CartPoleExperiment, Vec<C
                     );
                 }
                 if let Some(x) = file.strength {
-                    if !n.strength.admits(x) {
-                        diags.push(
-                            doc.diag(
-                                &KeyPath::root().key("strength"),
-                                format!("strength {x} lies outside novelty `{}`'s range", n.name),
-                            )
-                            .expected(format!(
-                                "{} ≤ strength ≤ {} ({})",
-                                n.strength.min, n.strength.max, n.strength.param
-                            )),
-                        );
-                    }
-                    n.strength.fixed = Some(x);
+                    fix_strength(doc, x, &n.name, &mut n.strength, &mut diags);
                     n.levels = None;
                 }
                 (n.name.clone(), Some(n))
@@ -949,8 +939,8 @@ pub fn load_domain(
 /// The error of an experiment whose domain is another plug-in's than the military one.
 fn not_military(name: &str, site: Option<(&Loaded, &KeyPath)>) -> ConfigError {
     let message = format!(
-        "domain `{name}` is a cartpole domain: campaigns run on the military plug-in only \
-         so far (CartPole campaigns are issue #19's next step)"
+        "domain `{name}` is a cartpole domain, where a military one is needed (a sweep's \
+         points, and `hydra-exp sim`, stay on one plug-in)"
     );
     match site {
         Some((doc, at)) => doc.diag(at, message),
