@@ -63,6 +63,17 @@ fn every_shipped_file_validates() {
         assert_eq!(code, 0, "{err}");
         assert!(out.starts_with("ok: "), "{out}");
     }
+    // An experiment's plug-in is its domain's after --set.
+    let (code, out, err) = hydra(&[
+        "validate",
+        "experiments/smoke.yaml",
+        "--set",
+        "domain=domains/cartpole",
+        "--set",
+        "novelties=[none]",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("ok: "), "{out}");
     // The CartPole files are checked by CartPole's schemas, not the battlefield's.
     for (file, kind) in [
         ("domains/cartpole/mmo.yaml", "(CartPole MMO set)"),
