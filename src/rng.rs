@@ -193,10 +193,7 @@ impl Rng {
     }
 }
 
-/// Round half away from zero (SIMULATION.md §5: integer novelty parameters).
-pub fn round_half_away(x: f64) -> f64 {
-    libm::round(x)
-}
+pub use crate::world::settings::round_half_away;
 
 #[cfg(test)]
 mod tests {

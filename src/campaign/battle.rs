@@ -11,20 +11,20 @@ use std::time::Instant;
 
 use super::expand::Run;
 use super::run::{CampaignExecutor, CampaignFailure, CampaignOutput};
-use crate::agent::mission::Mission;
-use crate::agent::model::Model;
-use crate::agent::stack::{Agent, Watch};
 use crate::config::experiment::{AgentKind, InconsistencySettings};
 use crate::config::Experiment;
+use crate::domains::military::agent::mission::Mission;
+use crate::domains::military::agent::model::Model;
+use crate::domains::military::agent::stack::{Agent, Watch};
+use crate::domains::military::sim::high::route::run_scripted_high;
+use crate::domains::military::sim::high::HighSim;
+use crate::domains::military::sim::medium::route::{run_scripted, ScriptedPlan, Shot};
+use crate::domains::military::sim::medium::MediumSim;
+use crate::domains::military::sim::observation::{Survey, TerminalObservation};
+use crate::domains::military::sim::truth::{Fate, GroundTruth, NoveltyEffect, NoveltyInstance};
+use crate::domains::military::sim::{AgentView, Simulator};
 use crate::results::record::{BattleRow, TimingRow};
 use crate::rng::BattleKey;
-use crate::sim::high::route::run_scripted_high;
-use crate::sim::high::HighSim;
-use crate::sim::medium::route::{run_scripted, ScriptedPlan, Shot};
-use crate::sim::medium::MediumSim;
-use crate::sim::observation::{Survey, TerminalObservation};
-use crate::sim::truth::{Fate, GroundTruth, NoveltyEffect, NoveltyInstance};
-use crate::sim::{AgentView, Simulator};
 use crate::world::Dir8;
 use crate::world::Fidelity;
 
@@ -80,7 +80,7 @@ impl Sims {
         }
     }
 
-    fn outcome(&self) -> crate::sim::truth::BattleOutcome {
+    fn outcome(&self) -> crate::domains::military::sim::truth::BattleOutcome {
         match self {
             Sims::Medium(s) => s.outcome(),
             Sims::High(s, _) => s.outcome(),
@@ -259,7 +259,7 @@ impl CampaignExecutor for StackExecutor {
             })?;
         let instance = match &entry.novelty {
             Some(n) => Some(
-                crate::novelty::instantiate(n, scenario, f.seed, run.trial)
+                crate::domains::military::novelty::instantiate(n, scenario, f.seed, run.trial)
                     .map_err(|e| fail(&out, e.to_string()))?,
             ),
             None => None,

@@ -119,10 +119,10 @@ struct NoveltyCanon<'a> {
     params: &'a crate::config::novelty::NoveltyParams,
 }
 
-/// t_N and strength of `trial`: the novelty's own draw ([`crate::novelty::draw`]), which
+/// t_N and strength of `trial`: the novelty's own draw ([`crate::domains::military::novelty::draw`]), which
 /// the simulators' novelty instance is made from too.
 pub fn sample_novelty(seed: u64, trial: u32, n: &Novelty) -> SampledNovelty {
-    let (d, _) = crate::novelty::draw(n, seed, trial);
+    let (d, _) = crate::domains::military::novelty::draw(n, seed, trial);
     SampledNovelty {
         strength: d.strength,
         applied: d.applied,

@@ -180,7 +180,7 @@ pub(super) fn plan(a: &PlanArgs<'_>, out: &mut dyn Write, err: &mut dyn Write) -
             r.result
         })
     } else if domain_heuristic {
-        use crate::agent::heuristic::{plan_with_domain_heuristic, NOT_BOUND};
+        use crate::domains::military::agent::heuristic::{plan_with_domain_heuristic, NOT_BOUND};
         match plan_with_domain_heuristic(&planner, &opts) {
             Some(r) => r,
             None => {

@@ -16,17 +16,17 @@ use crate::config::load::{deserialize_collect, load_with_extends};
 use crate::config::novelty::{Novelty, NoveltyFile, NoveltyParams};
 use crate::config::validate::{check_novelty, check_novelty_params, parse_route, Checker};
 use crate::config::{self, DomainFolder};
-use crate::novelty::NoveltyError;
+use crate::domains::military::novelty::NoveltyError;
+use crate::domains::military::sim::high::route::run_scripted_high;
+use crate::domains::military::sim::high::HighSim;
+use crate::domains::military::sim::map::{self, MapText};
+use crate::domains::military::sim::medium::route::{run_scripted, ScriptedPlan};
+use crate::domains::military::sim::medium::MediumSim;
+use crate::domains::military::sim::observation::Survey;
+use crate::domains::military::sim::trace::{Recorder, Trace, TraceHeader};
+use crate::domains::military::sim::truth::{BattleOutcome, Fate, GroundTruth, NoveltyInstance};
+use crate::domains::military::sim::{AgentView, Simulator};
 use crate::rng::BattleKey;
-use crate::sim::high::route::run_scripted_high;
-use crate::sim::high::HighSim;
-use crate::sim::map::{self, MapText};
-use crate::sim::medium::route::{run_scripted, ScriptedPlan};
-use crate::sim::medium::MediumSim;
-use crate::sim::observation::Survey;
-use crate::sim::trace::{Recorder, Trace, TraceHeader};
-use crate::sim::truth::{BattleOutcome, Fate, GroundTruth, NoveltyInstance};
-use crate::sim::{AgentView, Simulator};
 use crate::world::{format_moves, route_cells, Dir8};
 use crate::world::{Cell, Scenario};
 use crate::world::{Fidelity, NoveltyVariant};
@@ -196,7 +196,7 @@ fn fly<S, F>(
     run: F,
 ) -> Result<Flown, String>
 where
-    S: Simulator + crate::sim::trace::Inspect + GroundTruth,
+    S: Simulator + crate::domains::military::sim::trace::Inspect + GroundTruth,
     F: Fn(&mut AgentView<'_, Recorder<S>>, &Survey, &ScriptedPlan),
 {
     let mut rec = Recorder::new(sim, every);
@@ -284,7 +284,7 @@ fn load_inputs(a: &SimArgs<'_>, err: &mut dyn Write) -> Result<Inputs, i32> {
     let instance = match &novelty {
         None => None,
         Some(n) => Some(
-            crate::novelty::instantiate_acting(n, a.strength, &scenario, a.seed, a.trial).map_err(
+            crate::domains::military::novelty::instantiate_acting(n, a.strength, &scenario, a.seed, a.trial).map_err(
                 |e| {
                     let _ = match e {
                         NoveltyError::StrengthOutOfBounds { strength, min, max } => writeln!(

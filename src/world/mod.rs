@@ -10,9 +10,11 @@
 mod abort;
 mod briefing;
 mod geometry;
-mod novelty;
+pub mod mmo;
+pub mod novelty;
 pub mod preset;
 mod scenario;
+pub mod settings;
 
 pub use abort::AbortReason;
 pub use briefing::Briefing;

@@ -1,9 +1,10 @@
 //! The layering of src/ (ARCHITECTURE.md): no import cycle among the top-level modules nor
 //! among the files, `campaign` and `report` apart (both read the results schema of
-//! `results`), `pddl` and `planner` on `diagnostic` alone, `world` at the bottom and `sim`
-//! free of `config`, and the planner's two searches joined only by its driver. A source
-//! scan: paths outside `#[cfg(test)]` code count as imports (`crate::` paths for modules;
-//! for files also `super::`, `self::` and a child module by name, comments left out).
+//! `results`), `pddl` and `planner` on `diagnostic` alone, `world` at the bottom and
+//! `domains` (simulators and agents) free of `config`, and the planner's two searches
+//! joined only by its driver. A source scan: paths outside `#[cfg(test)]` code count as
+//! imports (`crate::` paths for modules; for files also `super::`, `self::` and a child
+//! module by name, comments left out).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -129,18 +130,18 @@ fn pddl_and_planner_know_only_the_renderer_below_them() {
 }
 
 #[test]
-fn world_is_at_the_bottom_and_sim_knows_no_configuration() {
+fn world_is_at_the_bottom() {
     let g = graph();
     assert!(g["world"].is_empty(), "`world` imports {:?}", g["world"]);
-    assert!(!g["sim"].contains("config"), "`sim` imports `config`");
 }
 
-/// The domain plug-ins know their physics, PDDL+ and planner, never YAML schemas,
-/// campaigns or results (ARCHITECTURE.md, `domains`).
+/// The domain plug-ins (the battlefield's simulators, agent and novelties among them) know
+/// their physics, PDDL+, planner and the seeded streams, never YAML schemas, campaigns or
+/// results (ARCHITECTURE.md, `domains`): `config` hands them typed values of `world`.
 #[test]
 fn domains_know_no_configuration_campaign_or_results() {
     let g = graph();
-    let allowed = ["world", "pddl", "planner", "diagnostic"];
+    let allowed = ["world", "pddl", "planner", "diagnostic", "rng"];
     let extra: Vec<_> = g["domains"]
         .iter()
         .filter(|t| !allowed.contains(&t.as_str()))

@@ -93,25 +93,29 @@ fn generated_reference_problem_accepts_the_reference_plan() {
 }
 
 /// The default model of the reference scenario, as the agent holds it before any repair.
-fn reference_model() -> hydra_exp::agent::model::Model {
+fn reference_model() -> hydra_exp::domains::military::agent::model::Model {
     let s = hydra_exp::config::load_scenario(
         std::path::Path::new("domains/military/scenario.yaml"),
         None,
     )
     .expect("scenario");
-    hydra_exp::agent::model::Model::from_briefing(&hydra_exp::world::Briefing::of(&s), 1, 2)
-        .with_comms(14.0, 10.0)
+    hydra_exp::domains::military::agent::model::Model::from_briefing(
+        &hydra_exp::world::Briefing::of(&s),
+        1,
+        2,
+    )
+    .with_comms(14.0, 10.0)
 }
 
 /// An observed terminal state: aircraft outcomes, the objective's HP, the news count; every
 /// other enemy as the model believes it.
 fn observed(
-    m: &hydra_exp::agent::model::Model,
+    m: &hydra_exp::domains::military::agent::model::Model,
     aircraft: Vec<(bool, hydra_exp::world::Cell)>,
     target_hp: f64,
     news: f64,
-) -> hydra_exp::agent::inconsistency::TerminalSummary {
-    hydra_exp::agent::inconsistency::TerminalSummary {
+) -> hydra_exp::domains::military::agent::inconsistency::TerminalSummary {
+    hydra_exp::domains::military::agent::inconsistency::TerminalSummary {
         aircraft,
         enemy_hp: m
             .enemies
@@ -126,10 +130,10 @@ fn observed(
 
 /// C of `m` on `observed` after the reference plan.
 fn score(
-    m: &hydra_exp::agent::model::Model,
-    observed: &hydra_exp::agent::inconsistency::TerminalSummary,
+    m: &hydra_exp::domains::military::agent::model::Model,
+    observed: &hydra_exp::domains::military::agent::inconsistency::TerminalSummary,
 ) -> Option<f64> {
-    use hydra_exp::agent::{expect, inconsistency};
+    use hydra_exp::domains::military::agent::{expect, inconsistency};
     let d = pddl::parse_domain(&read("domains/military/domain.pddl"), "domain.pddl").ok()?;
     let p = pddl::parse_problem(&m.problem("candidate"), "candidate").ok()?;
     let g = pddl::ground(&d, &p, &pddl::GroundOptions::default()).ok()?;
@@ -145,8 +149,8 @@ fn repair_for(
     aircraft: Vec<(bool, hydra_exp::world::Cell)>,
     target_hp: f64,
     news: f64,
-) -> (f64, hydra_exp::agent::repair::Repair) {
-    use hydra_exp::agent::repair::{aspects, search, RepairLimits};
+) -> (f64, hydra_exp::domains::military::agent::repair::Repair) {
+    use hydra_exp::domains::military::agent::repair::{aspects, search, RepairLimits};
     let m = reference_model();
     let observed = observed(&m, aircraft, target_hp, news);
     let before = score(&m, &observed).expect("scores");
@@ -189,7 +193,7 @@ fn agent_novelty_is_repaired_with_red_weapon_range_plus_one() {
 #[test]
 fn hardening_is_repaired_with_enemy_hp_plus_one() {
     // Target HP 2: one release leaves it standing (BDA intact).
-    let hp = hydra_exp::agent::inconsistency::observed_hp(false, 1.0, 1.0);
+    let hp = hydra_exp::domains::military::agent::inconsistency::observed_hp(false, 1.0, 1.0);
     let (before, r) = repair_for(vec![(false, HOME), (false, HOME)], hp, 0.0);
     assert_eq!(before, 1.0, "Table 1: relation inconsistency 1");
     assert_eq!(r.mmos, vec!["enemy_hp TGT +1".to_string()]);
@@ -212,13 +216,13 @@ fn object_novelty_is_repaired_with_a_no_fire_entity() {
 
 /// Plans `m` with GBFS and the domain heuristic; returns the parsed model, the problem and the result.
 fn plan_with_domain_heuristic(
-    m: &hydra_exp::agent::model::Model,
+    m: &hydra_exp::domains::military::agent::model::Model,
 ) -> (
     pddl::Domain,
     pddl::Problem,
     hydra_exp::planner::SearchResult,
 ) {
-    use hydra_exp::agent::heuristic::MilitaryHeuristic;
+    use hydra_exp::domains::military::agent::heuristic::MilitaryHeuristic;
     use hydra_exp::planner::{HeuristicKind, PlanOptions, Planner, SearchKind};
     let d =
         pddl::parse_domain(&read("domains/military/domain.pddl"), "domain.pddl").expect("domain");
@@ -317,11 +321,11 @@ fn repaired_models_plan_around_the_larger_sam_range() {
 /// relays from the mission's relay cell.
 #[test]
 fn two_planned_routes_are_flown_as_two_routes() {
-    use hydra_exp::agent::mission::Mission;
+    use hydra_exp::domains::military::agent::mission::Mission;
+    use hydra_exp::domains::military::sim::observation::Observation;
+    use hydra_exp::domains::military::sim::truth::GroundTruth;
+    use hydra_exp::domains::military::sim::{AgentView, Simulator};
     use hydra_exp::rng::{column_of, BattleKey, CONTROL_COLUMN};
-    use hydra_exp::sim::observation::Observation;
-    use hydra_exp::sim::truth::GroundTruth;
-    use hydra_exp::sim::{AgentView, Simulator};
     use hydra_exp::world::Cell;
 
     let m = reference_model();
@@ -392,12 +396,12 @@ fn two_planned_routes_are_flown_as_two_routes() {
     )
     .expect("medium preset");
     let retry = medium.fire.retry_ticks;
-    let mut sim = hydra_exp::sim::medium::MediumSim::new(medium);
+    let mut sim = hydra_exp::domains::military::sim::medium::MediumSim::new(medium);
     let survey = sim.reset(key, &scenario, None);
     let script = hydra_exp::campaign::battle::scripted(&mission, &survey, &m);
     assert_eq!(script.routes.len(), 1, "A2 flies a route of its own");
     let (mut seen, mut uav) = (Vec::new(), survey.home);
-    let t = hydra_exp::sim::medium::route::run_scripted(
+    let t = hydra_exp::domains::military::sim::medium::route::run_scripted(
         &mut AgentView::new(&mut sim),
         &survey,
         &script,
@@ -413,11 +417,11 @@ fn two_planned_routes_are_flown_as_two_routes() {
         None,
     )
     .expect("high preset");
-    let mut sim = hydra_exp::sim::high::HighSim::new(high);
+    let mut sim = hydra_exp::domains::military::sim::high::HighSim::new(high);
     let survey = sim.reset(key, &scenario, None);
     let script = hydra_exp::campaign::battle::scripted(&mission, &survey, &m);
     let (mut seen, mut uav) = (Vec::new(), survey.home);
-    hydra_exp::sim::high::route::run_scripted_high(
+    hydra_exp::domains::military::sim::high::route::run_scripted_high(
         &mut AgentView::new(&mut sim),
         &survey,
         &script,
@@ -436,7 +440,7 @@ fn two_planned_routes_are_flown_as_two_routes() {
 /// take over the releases.
 #[test]
 fn an_aircraft_without_releases_escorts_the_first_shooter() {
-    use hydra_exp::agent::mission::Mission;
+    use hydra_exp::domains::military::agent::mission::Mission;
     let m = reference_model();
     let mut text = String::from("0: (move a1 n)\n0: (land a2)\n");
     for t in 1..14 {

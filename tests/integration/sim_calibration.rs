@@ -9,15 +9,15 @@ use std::path::Path;
 
 use hydra_exp::config::experiment::{MovementThreshold, Weights};
 use hydra_exp::config::novelty::{IndexRange, Novelty, NoveltyParams};
-use hydra_exp::novelty::{corridor, instantiate, shortest_route};
-use hydra_exp::rng::BattleKey;
-use hydra_exp::sim::medium::route::{run_scripted, ScriptedPlan};
-use hydra_exp::sim::medium::MediumSim;
-use hydra_exp::sim::observation::{
+use hydra_exp::domains::military::novelty::{corridor, instantiate, shortest_route};
+use hydra_exp::domains::military::sim::medium::route::{run_scripted, ScriptedPlan};
+use hydra_exp::domains::military::sim::medium::MediumSim;
+use hydra_exp::domains::military::sim::observation::{
     AircraftStatus, EntityStatus, Observation, Survey, TerminalObservation,
 };
-use hydra_exp::sim::truth::{BattleOutcome, GroundTruth, NoveltyInstance};
-use hydra_exp::sim::{AgentView, Simulator};
+use hydra_exp::domains::military::sim::truth::{BattleOutcome, GroundTruth, NoveltyInstance};
+use hydra_exp::domains::military::sim::{AgentView, Simulator};
+use hydra_exp::rng::BattleKey;
 use hydra_exp::world::preset::MediumPreset;
 use hydra_exp::world::{AbortReason, Cell, Scenario};
 
@@ -328,14 +328,18 @@ fn test4_weather_zone() {
     });
     // The avoiding route: the corridor rule with the zone cells avoided too.
     let probe = zone(0);
-    let Some(hydra_exp::sim::truth::NoveltyEffect::WeatherZone { center, radius, .. }) =
-        probe.map(|p| p.effect)
+    let Some(hydra_exp::domains::military::sim::truth::NoveltyEffect::WeatherZone {
+        center,
+        radius,
+        ..
+    }) = probe.map(|p| p.effect)
     else {
         panic!("weather effect expected")
     };
     let sc = &s.scenario;
     let avoid = shortest_route(sc, &|c: Cell| {
-        hydra_exp::novelty::corridor::in_nominal_sam_range(sc, c) || c.dist(center) <= radius
+        hydra_exp::domains::military::novelty::corridor::in_nominal_sam_range(sc, c)
+            || c.dist(center) <= radius
     })
     .unwrap_or_else(|| panic!("no avoiding route"));
     let around = battles(&s, 4, 2000, &avoid.notation(), 1, &zone);
@@ -536,11 +540,11 @@ fn mf_throughput() {
 mod hf_components {
     //! Test 10 (HF components), seed 20240611.
     use super::*;
-    use hydra_exp::rng::Stream;
-    use hydra_exp::sim::high::physics::{
+    use hydra_exp::domains::military::sim::high::physics::{
         guidance_error, intercept_time, missile_pk, missile_step, ou_step, rankine, sam_radar_pd,
         MissileState, V2,
     };
+    use hydra_exp::rng::Stream;
     use hydra_exp::world::preset::HighPreset;
 
     fn high() -> HighPreset {
@@ -683,8 +687,8 @@ mod hf_components {
 mod hf_battles {
     //! Tests 8 and 9 (HF battles under the translated P2/P3 plans).
     use super::*;
-    use hydra_exp::sim::high::route::run_scripted_high;
-    use hydra_exp::sim::high::HighSim;
+    use hydra_exp::domains::military::sim::high::route::run_scripted_high;
+    use hydra_exp::domains::military::sim::high::HighSim;
     use hydra_exp::world::preset::HighPreset;
 
     fn high() -> HighPreset {
@@ -913,8 +917,11 @@ mod hf_battles {
         let lost = frac(&p2, |r| r.outcome.losses() > 0);
         // The avoiding route: straight legs between cell centres whose every point is at
         // least r_c + 5 km from the core's centre.
-        let Some(hydra_exp::sim::truth::NoveltyEffect::WeatherZone { center, radius, .. }) =
-            zone(0).map(|p| p.effect)
+        let Some(hydra_exp::domains::military::sim::truth::NoveltyEffect::WeatherZone {
+            center,
+            radius,
+            ..
+        }) = zone(0).map(|p| p.effect)
         else {
             panic!("weather effect expected")
         };
@@ -976,15 +983,17 @@ mod hf_battles {
                 let target = plan.shots[0].target;
                 plan.shots = shooters
                     .iter()
-                    .map(|id| hydra_exp::sim::medium::route::Shot {
-                        shooter: survey
-                            .aircraft
-                            .iter()
-                            .find(|a| a.id == *id)
-                            .map(|a| a.aircraft)
-                            .unwrap_or_else(|| panic!("{id}")),
-                        target,
-                    })
+                    .map(
+                        |id| hydra_exp::domains::military::sim::medium::route::Shot {
+                            shooter: survey
+                                .aircraft
+                                .iter()
+                                .find(|a| a.id == *id)
+                                .map(|a| a.aircraft)
+                                .unwrap_or_else(|| panic!("{id}")),
+                            target,
+                        },
+                    )
                     .collect();
                 plan
             }
@@ -1107,7 +1116,7 @@ fn every_novelty_runs_from_onset() {
         let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/military/fidelity/high.yaml");
         hydra_exp::config::load_high(&p, None).unwrap_or_else(|_| panic!("high.yaml"))
     };
-    let mut hf = hydra_exp::sim::high::HighSim::new(high.clone());
+    let mut hf = hydra_exp::domains::military::sim::high::HighSim::new(high.clone());
     for n in &s.novelties {
         for trial in 0..40 {
             let inst = instantiate(n, &s.scenario, SEED, trial)
@@ -1134,7 +1143,7 @@ fn every_novelty_runs_from_onset() {
                 let plan = ScriptedPlan::strike(&survey, &s.route("P2"), "TGT", "A1", 1)
                     .unwrap_or_else(|e| panic!("plan: {e}"));
                 let mut view = AgentView::new(&mut hf);
-                let t = hydra_exp::sim::high::route::run_scripted_high(
+                let t = hydra_exp::domains::military::sim::high::route::run_scripted_high(
                     &mut view,
                     &survey,
                     &plan,

@@ -7,14 +7,14 @@ use std::path::{Path, PathBuf};
 
 use hydra_exp::cli;
 use hydra_exp::config::DomainFolder;
+use hydra_exp::domains::military::sim::high::route::run_scripted_high;
+use hydra_exp::domains::military::sim::high::HighSim;
+use hydra_exp::domains::military::sim::medium::route::{run_scripted, ScriptedPlan};
+use hydra_exp::domains::military::sim::medium::MediumSim;
+use hydra_exp::domains::military::sim::trace::Recorder;
+use hydra_exp::domains::military::sim::truth::{BattleOutcome, Fate, GroundTruth, NoveltyInstance};
+use hydra_exp::domains::military::sim::{AgentView, Simulator};
 use hydra_exp::rng::BattleKey;
-use hydra_exp::sim::high::route::run_scripted_high;
-use hydra_exp::sim::high::HighSim;
-use hydra_exp::sim::medium::route::{run_scripted, ScriptedPlan};
-use hydra_exp::sim::medium::MediumSim;
-use hydra_exp::sim::trace::Recorder;
-use hydra_exp::sim::truth::{BattleOutcome, Fate, GroundTruth, NoveltyInstance};
-use hydra_exp::sim::{AgentView, Simulator};
 use hydra_exp::world::Scenario;
 use serde_json::Value;
 
@@ -158,7 +158,8 @@ fn sam_range(scenario: &Scenario, seed: u64, trial: u32) -> NoveltyInstance {
         .filter_map(|n| n.novelty.clone())
         .find(|n| n.name == "sam_range")
         .unwrap_or_else(|| panic!("smoke.yaml has no sam_range ({})", p.display()));
-    let mut inst = hydra_exp::novelty::instantiate(&n, scenario, seed, trial).expect("place");
+    let mut inst = hydra_exp::domains::military::novelty::instantiate(&n, scenario, seed, trial)
+        .expect("place");
     inst.t_n = 0;
     inst
 }

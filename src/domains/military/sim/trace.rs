@@ -8,7 +8,7 @@
 //! `observe`), so a recorded battle draws exactly the same random numbers and ends exactly
 //! as an unrecorded one (an integration test compares outcomes). Like [`super::truth`], this
 //! is ground truth: runners and tools only, never the agent (the boundary test in
-//! [`crate::sim`] also scans for this module's name).
+//! [`crate::domains::military::sim`] also scans for this module's name).
 //! Positions are given in *map units*: cells as reals, cell `(x, y)` spanning
 //! `[x, x+1) × [y, y+1)`, so a cell's centre is `(x + 0.5, y + 0.5)` and HF metres divide
 //! by the cell size. Both fidelities then share one drawing.
@@ -45,8 +45,10 @@ pub enum EntityRole {
 
 impl EntityRole {
     /// The role of a ground entity from how the survey lists it (`None`: kept out of it).
-    pub fn from_survey(kind: Option<crate::sim::observation::SurveyKind>) -> Self {
-        use crate::sim::observation::SurveyKind;
+    pub fn from_survey(
+        kind: Option<crate::domains::military::sim::observation::SurveyKind>,
+    ) -> Self {
+        use crate::domains::military::sim::observation::SurveyKind;
         match kind {
             Some(SurveyKind::Enemy(k)) => EntityRole::Enemy(k),
             Some(SurveyKind::Neutral(k)) => EntityRole::Neutral(k),

@@ -7,9 +7,11 @@
 //!
 //! Must not know: ground truth, the novelty, RNG state.
 
-use crate::sim::medium::route::ScriptedPlan;
-use crate::sim::observation::{AircraftId, Event, Observation, Survey, TerminalObservation};
-use crate::sim::{AgentView, Simulator};
+use crate::domains::military::sim::medium::route::ScriptedPlan;
+use crate::domains::military::sim::observation::{
+    AircraftId, Event, Observation, Survey, TerminalObservation,
+};
+use crate::domains::military::sim::{AgentView, Simulator};
 use crate::world::Cell;
 use crate::world::{route_cells, Dir8};
 

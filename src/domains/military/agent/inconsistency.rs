@@ -6,7 +6,7 @@
 //! experiment file; the weak-fault location threshold τ_xy is learned only from battles the
 //! agent itself judged consistent (it never learns which battles were pre-novelty).
 
-use crate::config::experiment::{MovementThreshold, Weights};
+use crate::world::settings::{MovementThreshold, Weights};
 use crate::world::Cell;
 
 /// The terminal state of a battle as compared by the checker (observed or expected).

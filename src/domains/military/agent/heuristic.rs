@@ -274,7 +274,7 @@ impl Heuristic for MilitaryHeuristic {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::agent::model::{object, Model};
+    use crate::domains::military::agent::model::{object, Model};
     use crate::pddl::GroundOptions;
 
     /// The constructor the agent used before the heuristic read the problem alone: from

@@ -1,8 +1,8 @@
-//! Reading the MF battle's true state for [`crate::sim::trace`]: the layout after reset
+//! Reading the MF battle's true state for [`crate::domains::military::sim::trace`]: the layout after reset
 //! (novelty applied) and per-tick snapshots. Read-only: nothing here touches the RNG
 //! streams or the battle state.
 
-use crate::sim::trace::{
+use crate::domains::military::sim::trace::{
     centre, AircraftState, EntityInfo, EntityRole, EntityState, FighterInfo, FighterState,
     FlightStatus, Inspect, Layout, Snapshot, TraceZone, ZoneEffect, ZoneShape,
 };

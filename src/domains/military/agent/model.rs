@@ -12,7 +12,7 @@
 
 use std::fmt::Write as _;
 
-use crate::config::domain::ZoneKind;
+use crate::world::mmo::ZoneKind;
 use crate::world::{Briefing, Cell, EnemyKind};
 
 /// A zone slot of the model; inactive while its radius is 0 and it lies off the grid.

@@ -18,7 +18,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use super::model::{Model, Zone};
-use crate::config::domain::{EntityClass, Mmo, MmoKind, ZoneKind};
+use crate::world::mmo::{EntityClass, Mmo, MmoKind, ZoneKind};
 
 /// One aspect a repair may change.
 #[derive(Debug, Clone, PartialEq)]
@@ -291,7 +291,7 @@ pub fn aspects(mmos: &[Mmo], m: &Model) -> Vec<Aspect> {
                             entity,
                         }
                     } else {
-                        let b = mmo.bounds.unwrap_or(crate::config::domain::Bounds {
+                        let b = mmo.bounds.unwrap_or(crate::world::mmo::Bounds {
                             min: f64::MIN,
                             max: f64::MAX,
                         });
@@ -345,7 +345,7 @@ pub fn placements(
         }
         let b = mmo
             .bounds
-            .unwrap_or(crate::config::domain::Bounds { min: 0.5, max: 3.0 });
+            .unwrap_or(crate::world::mmo::Bounds { min: 0.5, max: 3.0 });
         for &(c, wanted) in cells {
             // The radius the evidence asks for (at least 1 cell), or the one cell where a
             // radius of 1 would reach HOME.
@@ -373,7 +373,7 @@ fn slot_aspects(mmo: &Mmo, slot: usize) -> [Aspect; 3] {
     let step = mmo.position_step.unwrap_or(1) as f64;
     let b = mmo
         .bounds
-        .unwrap_or(crate::config::domain::Bounds { min: 0.5, max: 3.0 });
+        .unwrap_or(crate::world::mmo::Bounds { min: 0.5, max: 3.0 });
     let position = |axis| Aspect::ZonePosition {
         mmo: mmo.id.clone(),
         slot,
@@ -567,7 +567,7 @@ pub fn search(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::domain::Bounds;
+    use crate::world::mmo::Bounds;
 
     fn model() -> Model {
         let path =

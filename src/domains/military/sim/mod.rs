@@ -58,14 +58,14 @@ pub trait Simulator {
 /// It cannot reset the battle, read ground truth or reach the simulator:
 ///
 /// ```compile_fail
-/// use hydra_exp::sim::{AgentView, medium::MediumSim, truth::GroundTruth};
+/// use hydra_exp::domains::military::sim::{AgentView, medium::MediumSim, truth::GroundTruth};
 /// fn peek(view: &AgentView<'_, MediumSim>) {
 ///     let _ = view.outcome(); // no such method: the view hides ground truth
 /// }
 /// ```
 ///
 /// ```compile_fail
-/// use hydra_exp::sim::{AgentView, medium::MediumSim};
+/// use hydra_exp::domains::military::sim::{AgentView, medium::MediumSim};
 /// fn peek(view: &AgentView<'_, MediumSim>) -> &MediumSim {
 ///     &view.sim // private field
 /// }
@@ -107,7 +107,8 @@ mod tests {
     /// truth.
     #[test]
     fn agent_sources_never_name_ground_truth() {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/agent");
+        let dir =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/domains/military/agent");
         let mut stack = vec![dir];
         let forbidden = [
             "sim::truth",

@@ -9,17 +9,17 @@
 //! order documented in docs/simulation.md); aircraft, entities, missiles in index order.
 //! Must not know: PDDL, the agent.
 
-use crate::rng::{BattleKey, Rng, Stream};
-use crate::sim::observation::{
+use crate::domains::military::sim::observation::{
     AircraftId, AircraftRecord, AircraftStatus, Bda, EntityId, EntityStatus, Event, FireResult,
     NewsItem, NewsReport, Observation, StepObservation, Survey, SurveyAircraft, SurveyEntity,
     SurveyKind, TerminalAircraft, TerminalObservation,
 };
-use crate::sim::truth::{
+use crate::domains::military::sim::truth::{
     AircraftOutcome, BattleOutcome, Fate, GroundTruth, NoveltyEffect, NoveltyInstance,
     PrimitiveCounts,
 };
-use crate::sim::{SimTime, Simulator};
+use crate::domains::military::sim::{SimTime, Simulator};
+use crate::rng::{BattleKey, Rng, Stream};
 use crate::world::preset::HighPreset;
 use crate::world::AbortReason;
 use crate::world::{Cell, EnemyKind, Scenario};

@@ -14,11 +14,11 @@
 //! Unlinked aircraft are dead-reckoned along their commanded moves.
 //! Must not know: ground truth, the novelty, RNG state.
 
-use crate::sim::observation::{
+use crate::domains::military::sim::observation::{
     AircraftId, AircraftStatus, EntityId, Event, FireResult, Observation, StepObservation, Survey,
     TerminalObservation,
 };
-use crate::sim::{AgentView, Simulator};
+use crate::domains::military::sim::{AgentView, Simulator};
 use crate::world::Cell;
 use crate::world::{parse_moves, route_cells, step, Dir8, MoveNotationError};
 

@@ -1,8 +1,8 @@
-//! Reading the HF battle's true state for [`crate::sim::trace`]: the layout after reset
+//! Reading the HF battle's true state for [`crate::domains::military::sim::trace`]: the layout after reset
 //! (novelty applied) and per-step snapshots, metres converted to map units (cells).
 //! Read-only: nothing here touches the RNG streams or the battle state.
 
-use crate::sim::trace::{
+use crate::domains::military::sim::trace::{
     AircraftState, EntityInfo, EntityRole, EntityState, FighterInfo, FighterState, FlightStatus,
     Inspect, Layout, MapPoint, Snapshot, TraceZone, ZoneEffect, ZoneShape,
 };

@@ -12,9 +12,9 @@
 
 pub mod corridor;
 
-use crate::config::novelty::{Novelty, NoveltyParams};
+use crate::domains::military::sim::truth::{NoveltyEffect, NoveltyInstance};
 use crate::rng::{round_half_away, BattleKey, Rng, Stream};
-use crate::sim::truth::{NoveltyEffect, NoveltyInstance};
+use crate::world::novelty::{Novelty, NoveltyParams};
 use crate::world::{Cell, EnemyKind, Engager, Scenario};
 
 pub use corridor::{corridor, shortest_route, Route};

@@ -14,16 +14,16 @@ use crate::rng::{BattleKey, Rng, Stream};
 use crate::world::preset::MediumPreset;
 use crate::world::{step as grid_step, Cell, Dir8, Engager, Grid, Scenario};
 
-use crate::sim::observation::{
+use crate::domains::military::sim::observation::{
     AircraftId, AircraftRecord, AircraftStatus, Bda, EntityId, EntityStatus, Event, FireResult,
     NewsItem, NewsReport, Observation, StepObservation, Survey, SurveyAircraft, SurveyEntity,
     SurveyKind, TerminalAircraft, TerminalObservation,
 };
-use crate::sim::truth::{
+use crate::domains::military::sim::truth::{
     AircraftOutcome, BattleOutcome, Fate, GroundTruth, NoveltyEffect, NoveltyInstance,
     PrimitiveCounts,
 };
-use crate::sim::{SimTime, Simulator};
+use crate::domains::military::sim::{SimTime, Simulator};
 use crate::world::AbortReason;
 
 /// An aircraft's action for one tick (SIMULATION.md §3).

@@ -10,15 +10,15 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::time::Instant;
 
-use crate::config::domain::Mmo;
-use crate::config::experiment::{
-    AgentKind, HeuristicSetting, InconsistencySettings, MovementThreshold, PlannerSettings,
-    RepairSettings, Search,
+use crate::domains::military::sim::observation::{
+    AircraftStatus, EntityStatus, Event, Observation, Survey, TerminalObservation,
 };
 use crate::pddl::{self, ground::Grounded, GroundOptions};
 use crate::planner::{HeuristicKind, Limit, Outcome, PlanOptions, Planner, SearchKind};
-use crate::sim::observation::{
-    AircraftStatus, EntityStatus, Event, Observation, Survey, TerminalObservation,
+use crate::world::mmo::Mmo;
+use crate::world::settings::{
+    AgentKind, HeuristicSetting, InconsistencySettings, MovementThreshold, PlannerSettings,
+    RepairSettings, Search,
 };
 use crate::world::{AbortReason, Cell};
 
@@ -30,7 +30,7 @@ use super::inconsistency::{
 use super::mission::Mission;
 use super::model::Model;
 use super::repair::{self, Repair, RepairLimits};
-use crate::config::domain::ZoneKind;
+use crate::world::mmo::ZoneKind;
 
 /// Why the stack cannot run.
 #[derive(Debug, thiserror::Error)]
@@ -703,7 +703,7 @@ fn most_displaced(obs: &TerminalSummary, exp: &TerminalSummary) -> Option<Cell> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::experiment::{MovementThresholds, PlannerSettings, RepairSettings};
+    use crate::world::settings::{MovementThresholds, PlannerSettings, RepairSettings};
 
     fn agent_and_model() -> (Agent, Model) {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -732,7 +732,9 @@ mod tests {
     /// repair names every zone it made active, as a placement at the evidence cell.
     #[test]
     fn zones_come_only_from_the_repair_search() {
-        use crate::sim::observation::{AircraftId, AircraftRecord, StepObservation};
+        use crate::domains::military::sim::observation::{
+            AircraftId, AircraftRecord, StepObservation,
+        };
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
         let domain =
             crate::config::load_domain(&root.join("domains/military"), None).expect("domain");
