@@ -25,6 +25,7 @@ use crate::domains::cartpole::agent::{
     run_trial, Agent, AgentOptions, DomainText, EpisodeOutcome, TrialPlan,
 };
 use crate::domains::cartpole::control::ControlOptions;
+use crate::domains::cartpole::dynamics::Physics;
 use crate::domains::cartpole::env::{CartPole, Change, Constant, Environment, Novelty};
 use crate::domains::cartpole::preset::Preset;
 use crate::domains::cartpole::remote::RemoteCartPole;
@@ -225,8 +226,41 @@ fn agent_options(exp: &CartPoleExperiment, fidelity: Fidelity) -> AgentOptions {
     }
 }
 
+/// What a novelty trial's rows measure the agent's model against: the constant the novelty
+/// changes, its value in the simulator from the onset on, and the smallest step of the MMOs
+/// that change it. The runner's knowledge, for the record; never the agent's.
+#[derive(Debug, Clone, Copy)]
+struct Truth {
+    constant: Constant,
+    value: f64,
+    step: f64,
+}
+
+impl Truth {
+    /// The truth of a trial under `novelty` with `mmos` (`None`: a control trial, or no
+    /// MMO changes the constant).
+    fn of(novelty: Option<&CartPoleNovelty>, truth: &Physics, mmos: &[CartMmo]) -> Option<Truth> {
+        let constant = novelty?.constant;
+        let step = mmos
+            .iter()
+            .filter(|m| m.constant == constant)
+            .map(|m| m.delta)
+            .min_by(f64::total_cmp)?;
+        Some(Truth {
+            constant,
+            value: constant.get(truth),
+            step,
+        })
+    }
+
+    /// `|model − true| / step` of `model`'s constant.
+    fn error_steps(&self, model: &Physics) -> f64 {
+        (self.constant.get(model) - self.value).abs() / self.step
+    }
+}
+
 /// The row of one episode.
-fn row(exp: &CartPoleExperiment, run: &Run, e: &EpisodeOutcome) -> BattleRow {
+fn row(exp: &CartPoleExperiment, run: &Run, truth: Option<Truth>, e: &EpisodeOutcome) -> BattleRow {
     BattleRow {
         detected: e.detected,
         inconsistency: Some(e.inconsistency),
@@ -239,6 +273,9 @@ fn row(exp: &CartPoleExperiment, run: &Run, e: &EpisodeOutcome) -> BattleRow {
         episode: Some(Episode {
             steps: e.steps,
             score: e.score,
+            constant_error_steps: truth
+                .filter(|_| e.novelty_active)
+                .map(|t| t.error_steps(&e.model_after)),
         }),
         ..BattleRow::for_run(&exp.file.name, run, e.episode)
     }
@@ -329,11 +366,13 @@ fn run_campaign(
         max_steps: preset.max_steps,
     };
     let prior = exp.domain.manifest.prior;
+    let mmos = cart_mmos(&exp.mmos);
+    let truth = Truth::of(novelty, &oracle_model, &mmos);
     match run_trial(
         env.as_mut(),
         &prior,
         preset.tau_s,
-        &cart_mmos(&exp.mmos),
+        &mmos,
         agent,
         &AgentOptions {
             domain: Some(domain.clone()),
@@ -343,11 +382,14 @@ fn run_campaign(
         Some(&oracle_model),
     ) {
         Ok(episodes) => Ok(CampaignOutput {
-            battles: episodes.iter().map(|e| row(exp, run, e)).collect(),
+            battles: episodes.iter().map(|e| row(exp, run, truth, e)).collect(),
             timings: Vec::new(),
         }),
         Err(e) => Err(fail(
-            e.completed.iter().map(|x| row(exp, run, x)).collect(),
+            e.completed
+                .iter()
+                .map(|x| row(exp, run, truth, x))
+                .collect(),
             e.to_string(),
         )),
     }

@@ -50,6 +50,14 @@ impl Trial<'_> {
             .collect();
         (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
     }
+
+    /// Whether the model the trial ends with has the changed constant within one MMO step
+    /// of the truth (`None`: the rows do not say, as in a control trial).
+    fn repaired_within_one_step(&self) -> Option<bool> {
+        let e = self.rows.last()?.episode?.constant_error_steps?;
+        // One step, allowing for the rounding of `|model − true| / step`.
+        Some(e <= 1.0 + 1e-9)
+    }
 }
 
 /// Whether `rows` are a CartPole experiment's (their rows carry episodes).
@@ -92,7 +100,7 @@ fn mean(v: &[Option<f64>]) -> Option<f64> {
 pub fn section(o: &mut String, rows: &[BattleRow], seed: u64) -> Vec<(String, String, String)> {
     let all = trials(rows);
     let _ = writeln!(o, "## CartPole: SAIL-ON metrics\n");
-    let _ = writeln!(o, "Each run is one SAIL-ON trial of episodes (a row of battles.parquet is an episode; `score` = steps balanced / the preset's max steps). Per fidelity, one row per novelty and agent. **M2** (detection): correctly detected trials (a detection at or after t_N, none before) among novel trials; **M2.1**: trials with a false positive (a detection before t_N), of all trials; both counted per trial, with Wilson intervals; only HYDRA acts on a detection (the baseline never repairs, the oracle is given the truth), so theirs are `-`. **M1**: mean episodes from t_N to the first detection, over correctly detected trials. **Score pre / post**: mean episode score before t_N and from t_N on. **NRP**: the agent's mean score over the last 10 % of the trial (at least one episode) over the baseline's pre-novelty mean; **OPTI**: Σ post-novelty score of the agent / (that + the baseline's), paired by trial. Means carry a trial-cluster bootstrap 95 % interval (B = 2000). Repairs: accepted repairs per trial.\n");
+    let _ = writeln!(o, "Each run is one SAIL-ON trial of episodes (a row of battles.parquet is an episode; `score` = steps balanced / the preset's max steps). Per fidelity, one row per novelty and agent. **M2** (detection): correctly detected trials (a detection at or after t_N, none before) among novel trials; **M2.1**: trials with a false positive (a detection before t_N), of all trials; both counted per trial, with Wilson intervals; only HYDRA acts on a detection (the baseline never repairs, the oracle is given the truth), so theirs are `-`. **M1**: mean episodes from t_N to the first detection, over correctly detected trials. **Score pre / post**: mean episode score before t_N and from t_N on. **NRP**: the agent's mean score over the last 10 % of the trial (at least one episode) over the baseline's pre-novelty mean; **OPTI**: Σ post-novelty score of the agent / (that + the baseline's), paired by trial. Means carry a trial-cluster bootstrap 95 % interval (B = 2000). **Repaired ≤ 1 step**: of HYDRA's correctly detected trials, those that end with the changed constant within one MMO step of its true value (`constant_error_steps` ≤ 1 in the trial's last episode), with Wilson intervals. Repairs: accepted repairs per trial.\n");
     let failed = all.iter().filter(|t| !t.ok()).count();
     if failed > 0 {
         let _ = writeln!(
@@ -110,8 +118,8 @@ pub fn section(o: &mut String, rows: &[BattleRow], seed: u64) -> Vec<(String, St
     let mut svgs = Vec::new();
     for fid in fids {
         let _ = writeln!(o, "### {fid} fidelity\n");
-        let _ = writeln!(o, "| Novelty | Agent | Trials | M2 detection % | M2.1 false-positive trials % | M1 episodes | Score pre | Score post | NRP | OPTI | Repairs |");
-        let _ = writeln!(o, "|---|---|---:|---|---|---|---|---|---|---|---:|");
+        let _ = writeln!(o, "| Novelty | Agent | Trials | M2 detection % | M2.1 false-positive trials % | M1 episodes | Repaired ≤ 1 step % | Score pre | Score post | NRP | OPTI | Repairs |");
+        let _ = writeln!(o, "|---|---|---:|---|---|---|---|---|---|---|---|---:|");
         let mut novelties: Vec<&str> = Vec::new();
         for t in all.iter().filter(|t| t.first().fidelity.name() == fid) {
             let n = t.first().novelty.as_str();
@@ -148,12 +156,16 @@ pub fn section(o: &mut String, rows: &[BattleRow], seed: u64) -> Vec<(String, St
                     .extend(mine.iter().copied());
                 let boot = Resamples::new(seed, &format!("cartpole/{fid}/{nov}"), mine.len());
                 let (mut m2, mut m21) = (Rate::new(0, 0), Rate::new(0, 0));
+                let mut close = Rate::new(0, 0);
                 let mut m1 = Vec::new();
                 for t in &mine {
                     if let Ok(tm) = TrialMetrics::compute(&t.campaign()) {
                         m21.add(Rate::new(u64::from(tm.is_fp_trial), 1));
                         if tm.t_n < tm.battles {
                             m2.add(Rate::new(u64::from(tm.is_cdt), 1));
+                            if let Some(ok) = t.repaired_within_one_step().filter(|_| tm.is_cdt) {
+                                close.add(Rate::new(u64::from(ok), 1));
+                            }
                             m1.push(tm.is_cdt.then_some(f64::from(tm.false_negatives)));
                         } else {
                             m1.push(None);
@@ -185,7 +197,7 @@ pub fn section(o: &mut String, rows: &[BattleRow], seed: u64) -> Vec<(String, St
                 let m1v = mean(&m1);
                 let _ = writeln!(
                     o,
-                    "| {nov} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} |",
+                    "| {nov} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} |",
                     agent.name(),
                     mine.len(),
                     rate(m2),
@@ -195,6 +207,7 @@ pub fn section(o: &mut String, rows: &[BattleRow], seed: u64) -> Vec<(String, St
                     } else {
                         "-".into()
                     },
+                    rate(close),
                     ci(mean(&pre), boot.mean(&pre), 3),
                     ci(mean(&post), boot.mean(&post), 3),
                     ci(mean(&nrp), boot.mean(&nrp), 3),
@@ -361,6 +374,7 @@ mod tests {
             episode: Some(Episode {
                 steps: (score * 200.0) as u32,
                 score,
+                constant_error_steps: None,
             }),
             detected,
             t_n: Some(2),
@@ -388,6 +402,17 @@ mod tests {
                 rows.push(episode("hydra", trial, e, 1.0, det));
             }
         }
+        // HYDRA's model ends half a step from the truth, except in trial 2 (three steps).
+        for r in rows
+            .iter_mut()
+            .filter(|r| r.agent == AgentKind::Hydra && r.novelty_active)
+        {
+            let error = if r.trial == 2 { 3.0 } else { 0.5 };
+            r.episode = r.episode.map(|e| Episode {
+                constant_error_steps: Some(error),
+                ..e
+            });
+        }
         assert!(is_cartpole(&rows));
         let mut o = String::new();
         let svgs = section(&mut o, &rows, 1);
@@ -400,6 +425,9 @@ mod tests {
         // M2: 3 of 4 novel trials correctly detected; M2.1: 1 of 4 with a false positive.
         assert!(hydra.contains("| 75 (3/4)"), "{hydra}");
         assert!(hydra.contains("| 25 (1/4)"), "{hydra}");
+        // Repaired within one step: trials 0 and 1 of the three correctly detected (trial 3
+        // had a false positive, so it is not counted).
+        assert!(hydra.contains("| 67 (2/3)"), "{hydra}");
         // M1 is 0 episodes (detected at t_N); OPTI = 4 / (4 + 2) per trial.
         assert!(hydra.contains("| 0.0 [0.0, 0.0] |"), "{hydra}");
         assert!(hydra.contains("0.667 [0.667, 0.667]"), "{hydra}");
@@ -407,6 +435,6 @@ mod tests {
             .lines()
             .find(|l| l.starts_with("| sam_range | baseline |"))
             .expect(&o);
-        assert!(base.contains("| - | - | - |"), "{base}");
+        assert!(base.contains("| - | - | - | - |"), "{base}");
     }
 }

@@ -191,6 +191,12 @@ pub fn battles_frame(rows: &[BattleRow]) -> PolarsResult<DataFrame> {
                 .map(|r| r.episode.map(|e| e.score))
                 .collect::<Vec<Option<f64>>>(),
         ));
+        columns.push(col(
+            "constant_error_steps",
+            rows.iter()
+                .map(|r| r.episode.and_then(|e| e.constant_error_steps))
+                .collect::<Vec<Option<f64>>>(),
+        ));
     }
     columns.extend(sweep_columns(&rows.iter().collect::<Vec<_>>()));
     DataFrame::new(rows.len(), columns)
@@ -555,11 +561,17 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
         strs("status")?,
         strs("error")?,
     );
-    // CartPole frames only: an episode's steps and score.
+    // CartPole frames only: an episode's steps, score and the model's error in MMO steps
+    // (a column added after the first CartPole results: absent reads as null).
     let (steps, score) = if df.column("score").is_ok() {
         (u32s("steps")?, f64s("score")?)
     } else {
         (vec![None; df.height()], vec![None; df.height()])
+    };
+    let constant_error_steps = if df.column("constant_error_steps").is_ok() {
+        f64s("constant_error_steps")?
+    } else {
+        vec![None; df.height()]
     };
     let mut sweeps = sweep_from_frame(df, path)?.into_iter();
     let mut out = Vec::with_capacity(df.height());
@@ -616,7 +628,11 @@ pub fn battles_from_frame(df: &DataFrame, path: &str) -> Result<Vec<BattleRow>, 
             error: error[i].clone(),
             sweep: sweeps.next().unwrap_or_default(),
             episode: match (steps[i], score[i]) {
-                (Some(steps), Some(score)) => Some(Episode { steps, score }),
+                (Some(steps), Some(score)) => Some(Episode {
+                    steps,
+                    score,
+                    constant_error_steps: constant_error_steps[i],
+                }),
                 _ => None,
             },
         });
@@ -728,6 +744,35 @@ mod tests {
         let back = battles_from_frame(&read(&a).expect("read"), "a").expect("rows");
         assert_eq!(back, rows);
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// CartPole rows keep their episode columns through a round trip, and a frame written
+    /// before `constant_error_steps` existed reads with it null.
+    #[test]
+    fn cartpole_episodes_round_trip_and_an_older_frame_reads_without_the_error_column() {
+        let rows: Vec<BattleRow> = (0..4)
+            .map(|i| BattleRow {
+                episode: Some(Episode {
+                    steps: 50 * i,
+                    score: f64::from(i) / 4.0,
+                    constant_error_steps: (i >= 2).then_some(0.25 * f64::from(i)),
+                }),
+                // A CartPole frame has no battlefield outcome (null columns, read as unset).
+                target_destroyed: false,
+                aircraft_survived: false,
+                target_destroyed_roe: false,
+                ..row(i)
+            })
+            .collect();
+        let mut df = battles_frame(&rows).expect("frame");
+        assert_eq!(battles_from_frame(&df, "c").expect("rows"), rows);
+        df.drop_in_place("constant_error_steps").expect("column");
+        let back = battles_from_frame(&df, "c").expect("rows");
+        for (b, r) in back.iter().zip(&rows) {
+            let (be, re) = (b.episode.expect("episode"), r.episode.expect("episode"));
+            assert_eq!((be.steps, be.score), (re.steps, re.score));
+            assert_eq!(be.constant_error_steps, None);
+        }
     }
 
     #[test]

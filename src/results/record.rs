@@ -115,6 +115,11 @@ pub struct Episode {
     pub steps: u32,
     /// `steps / max_steps`, the SAIL-ON performance of the episode.
     pub score: f64,
+    /// From the onset on, in a novelty trial: how far the agent's model of the constant
+    /// the novelty changed is from the simulator's value after the episode (after any
+    /// repair), in steps of that constant's smallest MMO (`|model − true| / delta`). `None`
+    /// before the onset, in control trials, and when no MMO changes the constant.
+    pub constant_error_steps: Option<f64>,
 }
 
 impl BattleRow {

@@ -213,3 +213,55 @@ fn the_shipped_mmo_file_is_the_set_the_agent_tests_use() {
         hydra_exp::domains::cartpole::repair::CartMmo::shipped_set()
     );
 }
+
+/// battles.parquet's `constant_error_steps` (docs/results.md): null before the onset and in
+/// control trials; from the onset on, the baseline's never-repaired model stays the
+/// novelty's whole distance from the truth, while HYDRA's medium-fidelity model ends within
+/// one MMO step of it (the report's "Repaired ≤ 1 step").
+#[test]
+fn the_model_error_in_mmo_steps_is_recorded_per_episode() {
+    use hydra_exp::results::parquet;
+    use hydra_exp::world::settings::AgentKind;
+    let dir = std::env::temp_dir().join(format!("hydra-exp-cp-error-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let exp = experiment(&dir, &domain(&dir, None), "[baseline, hydra]", 1);
+    let out = dir.join("out");
+    let (code, err) = run(&exp, &out);
+    assert_eq!(code, 0, "{err}");
+    let p = out.join("battles.parquet");
+    let rows =
+        parquet::battles_from_frame(&parquet::read(&p).expect("read"), "battles").expect("rows");
+    let error = |r: &hydra_exp::results::record::BattleRow| {
+        r.episode.expect("a CartPole row").constant_error_steps
+    };
+    let mut checked = 0;
+    for r in &rows {
+        match (r.novelty.as_str(), r.novelty_active) {
+            ("none", _) | (_, false) => assert_eq!(error(r), None, "{r:?}"),
+            (_, true) => assert!(error(r).is_some(), "{r:?}"),
+        }
+    }
+    for novelty in ["cartpole_length_up", "cartpole_force_mag_down"] {
+        let of = |agent: AgentKind| -> Vec<f64> {
+            rows.iter()
+                .filter(|r| r.novelty == novelty && r.agent == agent && r.novelty_active)
+                .filter(|r| r.fidelity.name() == "medium")
+                .filter_map(error)
+                .collect()
+        };
+        let (base, hydra) = (of(AgentKind::Baseline), of(AgentKind::Hydra));
+        assert!(!base.is_empty() && !hydra.is_empty(), "{novelty}");
+        assert!(
+            base.iter().all(|&e| e == base[0] && e > 1.0),
+            "{novelty}: {base:?}"
+        );
+        let last = hydra[hydra.len() - 1];
+        assert!(last <= 1.0 + 1e-9, "{novelty}: HYDRA ends {last} steps off");
+        checked += 1;
+    }
+    assert_eq!(checked, 2);
+    let report = std::fs::read_to_string(out.join("report.md")).expect("report");
+    assert!(report.contains("Repaired ≤ 1 step"), "{report}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
