@@ -28,11 +28,6 @@ use crate::rng::BattleKey;
 use crate::world::Dir8;
 use crate::world::Fidelity;
 
-/// Fuel ticks the agent's model holds back for actuation slips, beyond the bingo margin:
-/// with 3, a mission flies at most 17 ticks out (2·17 + 1 release + 4 ≤ 40 fuel), which
-/// tolerates 3 slips before the bingo rule aborts it.
-const SLIP_RESERVE_TICKS: u32 = 3;
-
 /// The simulator of a run's fidelity preset.
 enum Sims {
     Medium(Box<MediumSim>),
@@ -264,15 +259,7 @@ impl CampaignExecutor for StackExecutor {
             ),
             None => None,
         };
-        // The designers know their aircraft's bingo rule: plan with its margin plus a
-        // few ticks for slips held back (docs/agent.md).
-        let prior = Model::from_briefing(
-            &crate::world::Briefing::of(scenario),
-            preset.fire.collateral_chebyshev,
-            3,
-        )
-        .with_comms(preset.comms.home_radius, preset.comms.relay_radius)
-        .with_fuel_reserve(f64::from(preset.fuel.bingo_margin + SLIP_RESERVE_TICKS));
+        let prior = crate::domains::military::agent::planning::prior(scenario, preset);
         let domain_text = self.domains.get(&exp.domain.pddl_path).ok_or_else(|| {
             fail(
                 &out,

@@ -1005,6 +1005,43 @@ fn file_sha256(path: &Path) -> Option<String> {
     }
 }
 
+/// The plug-in's planning step on the folder's PDDL+ domain at `path`, for the manifest
+/// `doc` ([`domains::planning::check`](crate::domains::planning::check)): an error at the
+/// manifest's `pddl` key when the file cannot be read, does not parse or check, lacks an
+/// action the plug-in reads its commands from, or does not ground the problem the plug-in
+/// writes from the folder's prior. Catches a domain edited out of step with its plug-in
+/// before any run, not in every run.
+fn check_planning<M: crate::domains::planning::PlanningModel>(
+    doc: &Loaded,
+    path: &Path,
+    m: &M,
+    situation: &M::Situation,
+) -> Option<ConfigError> {
+    let at = KeyPath::root().key("pddl");
+    let file = path.display().to_string();
+    let expected = "a PDDL+ domain the plug-in can plan and act with";
+    let fail = |why: String| Some(doc.diag(&at, why).expected(expected));
+    let text = match std::fs::metadata(path) {
+        Ok(meta) if meta.len() <= load::MAX_FILE_BYTES => std::fs::read_to_string(path).ok(),
+        _ => None,
+    };
+    let Some(text) = text else {
+        return fail(format!("cannot read `{file}`"));
+    };
+    let domain = match crate::pddl::parse_domain(&text, &file) {
+        Ok(d) => d,
+        Err(d) => return fail(format!("`{file}` does not parse:\n{d}")),
+    };
+    let diags = crate::pddl::check::check_domain(&domain, Default::default());
+    if crate::pddl::check::has_errors(&diags) {
+        let shown: Vec<String> = diags.iter().map(|d| d.to_string()).collect();
+        return fail(format!("`{file}` does not check:\n{}", shown.join("\n")));
+    }
+    crate::domains::planning::check(m, situation, &domain)
+        .err()
+        .and_then(|e| fail(format!("`{file}`: {e}")))
+}
+
 /// Loads and checks a CartPole domain folder: its manifest, MMO set, presets and PDDL+
 /// domain (which must exist: the controller plans with it).
 pub fn load_cartpole_domain(
@@ -1051,6 +1088,23 @@ pub fn load_cartpole_domain(
             doc.diag(&at("pddl"), format!("cannot read `{}`", manifest.pddl))
                 .expected("the PDDL+ domain file the controller plans with"),
         );
+    } else if let Some(preset) = &medium {
+        use crate::domains::cartpole::planning::StepPlanning;
+        use crate::domains::cartpole::problem::Horizon;
+        let step = StepPlanning {
+            model: manifest.prior,
+            horizon: Horizon {
+                steps: manifest.control.horizon_steps,
+                tau: preset.tau_s,
+            },
+            limits: crate::domains::cartpole::control::ControlOptions::default().limits,
+        };
+        diags.extend(check_planning(
+            &doc,
+            &pddl_path,
+            &step,
+            &StepPlanning::at_rest(),
+        ));
     }
     match (mmo, medium, high, pddl_sha256) {
         (Some(mmo), Some(medium), Some(high), Some(pddl_sha256)) if diags.is_empty() => {
@@ -1120,9 +1174,15 @@ fn load_military_domain(
     )
     .map_err(|mut e| diags.append(&mut e))
     .ok();
-    // The PDDL domain is only declared here; its content feeds the run ids when present.
+    // The PDDL domain's content feeds the run ids; it must serve the agent's planning
+    // step on the folder's prior.
     let pddl_path = PathBuf::from(&manifest.pddl);
     let pddl_sha256 = file_sha256(&pddl_path);
+    if let (Some(scenario), Some(medium)) = (&scenario, &medium) {
+        use crate::domains::military::agent::planning::{prior, BattlePlanning};
+        let model = prior(scenario, medium);
+        diags.extend(check_planning(&doc, &pddl_path, &BattlePlanning, &model));
+    }
     match (scenario, mmo, observation, medium, high) {
         (Some(scenario), Some(mmo), Some(observation), Some(medium), Some(high))
             if diags.is_empty() =>

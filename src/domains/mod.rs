@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 pub mod cartpole;
 pub mod external;
 pub mod military;
+pub mod planning;
 
 /// The plug-in a domain folder belongs to: which Rust code reads its files and runs it.
 #[derive(

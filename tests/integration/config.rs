@@ -390,3 +390,76 @@ fn merge_needs_out_and_existing_shards() {
     assert_eq!(code, 2);
     assert!(err.contains("no run.json"), "{err}");
 }
+
+/// A copy of `domains/<name>` in a fresh temporary directory, with `from` replaced by `to`
+/// in its domain.pddl.
+fn domain_copy_with(name: &str, from: &str, to: &str) -> (tempfile::TempDir, PathBuf) {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let src = root().join("domains").join(name);
+    let dst = tmp.path().join(name);
+    for sub in ["", "fidelity"] {
+        std::fs::create_dir_all(dst.join(sub)).expect("dir");
+        for e in std::fs::read_dir(src.join(sub))
+            .expect("domain dir")
+            .flatten()
+        {
+            if e.path().is_file() {
+                std::fs::copy(e.path(), dst.join(sub).join(e.file_name())).expect("copy");
+            }
+        }
+    }
+    let pddl = dst.join("domain.pddl");
+    let text = std::fs::read_to_string(&pddl).expect("domain.pddl");
+    assert!(
+        text.contains(from),
+        "{name}: `{from}` is not in domain.pddl"
+    );
+    std::fs::write(&pddl, text.replace(from, to)).expect("write domain.pddl");
+    (tmp, dst)
+}
+
+/// Each plug-in's planning step (`domains::planning`) checks its folder's PDDL+ domain at
+/// load: a domain without an action the plug-in reads its commands from, or one the
+/// plug-in's problem does not ground against, is an error at domain.yaml's `pddl` key
+/// (exit 2, before any run), for the folder and for an experiment on it; the shipped
+/// folders pass (`every_shipped_file_validates`).
+#[test]
+fn a_domain_out_of_step_with_its_plug_in_is_an_error_before_any_run() {
+    for (name, from, to, expected, experiment) in [
+        (
+            "military",
+            "(:action fire",
+            "(:action shoot",
+            "no action `fire` with 2 parameter(s)",
+            "experiments/smoke.yaml",
+        ),
+        (
+            "cartpole",
+            "(gravity)",
+            "(g)",
+            "undefined function `gravity`",
+            "experiments/cartpole.yaml",
+        ),
+        (
+            "cartpole",
+            "(:action push_left",
+            "(:action push_l",
+            "no action `push_left` with 0 parameter(s)",
+            "experiments/cartpole.yaml",
+        ),
+    ] {
+        let (_tmp, dir) = domain_copy_with(name, from, to);
+        let d = dir.display().to_string();
+        let (code, _, err) = hydra(&["validate", &d]);
+        assert_eq!(code, 2, "{name} {from}: {err}");
+        assert!(err.contains(expected), "{name} {from}: {err}");
+        assert!(err.contains("domain.yaml:5:7"), "{name} {from}: {err}");
+        let set = format!("domain={d}");
+        let (code, _, err) = hydra(&["validate", experiment, "--set", &set]);
+        assert_eq!(code, 2, "{name} {from} via {experiment}: {err}");
+        assert!(
+            err.contains(expected),
+            "{name} {from} via {experiment}: {err}"
+        );
+    }
+}

@@ -21,6 +21,7 @@ pub mod dynamics;
 pub mod env;
 pub mod expect;
 pub mod numeric;
+pub mod planning;
 pub mod preset;
 pub mod problem;
 pub mod remote;

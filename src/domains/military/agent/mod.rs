@@ -9,5 +9,6 @@ pub mod heuristic;
 pub mod inconsistency;
 pub mod mission;
 pub mod model;
+pub mod planning;
 pub mod repair;
 pub mod stack;

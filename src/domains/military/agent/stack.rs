@@ -29,8 +29,19 @@ use super::inconsistency::{
 };
 use super::mission::Mission;
 use super::model::Model;
+use super::planning::BattlePlanning;
 use super::repair::{self, Repair, RepairLimits};
+use crate::domains::planning::{self, PlanningError, PlanningModel};
 use crate::world::mmo::ZoneKind;
+
+/// A problem that does not parse is the stack's problem error, with the diagnostics as
+/// they were before the planning step had its trait.
+fn problem_error(e: PlanningError) -> StackError {
+    match e {
+        PlanningError::Problem(d) => StackError::Problem(d),
+        other => StackError::Problem(other.to_string()),
+    }
+}
 
 /// Why the stack cannot run.
 #[derive(Debug, thiserror::Error)]
@@ -293,8 +304,7 @@ impl Agent {
     }
 
     fn ground(&self, m: &Model) -> Result<Grounded, StackError> {
-        let p = pddl::parse_problem(&m.problem("battle"), "battle")
-            .map_err(|d| StackError::Problem(d.to_string()))?;
+        let p = planning::problem(&BattlePlanning, m).map_err(problem_error)?;
         pddl::ground(&self.domain, &p, &GroundOptions::default())
             .map_err(|d| StackError::Problem(d.to_string()))
     }
@@ -303,8 +313,7 @@ impl Agent {
     /// with abort reason `no_plan`, never an error.
     pub fn plan(&self, m: &Model) -> Result<BattlePlan, StackError> {
         let start = Instant::now();
-        let p = pddl::parse_problem(&m.problem("battle"), "battle")
-            .map_err(|d| StackError::Problem(d.to_string()))?;
+        let p = planning::problem(&BattlePlanning, m).map_err(problem_error)?;
         let planner = Planner::from_model(&self.domain, &p, &GroundOptions::default())
             .map_err(|e| StackError::Problem(e.to_string()))?;
         let opts = PlanOptions {
@@ -343,7 +352,7 @@ impl Agent {
         }
         let (mission, abort_reason, plan_length) = match &result.outcome {
             Outcome::Solved(found) => (
-                Mission::from_plan(&found.plan, m),
+                BattlePlanning.commands(m, planner.grounded(), found),
                 None,
                 found.actions() as u32,
             ),
