@@ -12,6 +12,17 @@ mod config;
 #[path = "../../../src/diagnostic.rs"]
 #[allow(dead_code, unused_imports)]
 mod diagnostic;
+// `config` reads domain folders by their plug-in and checks their PDDL+ file with the
+// plug-in's planning step, so the plug-ins, the PDDL+ library and the planner come along.
+#[path = "../../../src/domains/mod.rs"]
+#[allow(dead_code, unused_imports)]
+mod domains;
+#[path = "../../../src/pddl/mod.rs"]
+#[allow(dead_code, unused_imports)]
+mod pddl;
+#[path = "../../../src/planner/mod.rs"]
+#[allow(dead_code, unused_imports)]
+mod planner;
 #[path = "../../../src/rng.rs"]
 #[allow(dead_code, unused_imports)]
 mod rng;
