@@ -310,6 +310,10 @@ impl super::run::Campaigns for CartPoleCampaigns<'_> {
     fn run_campaign(&self, run: &Run) -> Result<CampaignOutput, CampaignFailure> {
         run_campaign(self.exp, &self.domain, run)
     }
+
+    fn unit(&self) -> &'static str {
+        "episodes"
+    }
 }
 
 /// Runs one CartPole run: its trial of episodes for its agent, on the built-in simulator

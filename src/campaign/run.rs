@@ -60,6 +60,10 @@ pub trait Campaigns: Sync {
     fn manifest(&self, runs: &[Run]) -> Manifest;
     /// Runs one run's campaign: its battles (episodes) in order.
     fn run_campaign(&self, run: &Run) -> Result<CampaignOutput, CampaignFailure>;
+    /// What one row of a campaign is called in progress lines, plural ("battles").
+    fn unit(&self) -> &'static str {
+        "battles"
+    }
 }
 
 /// `--shard K/N`: this process runs the runs whose matrix index ≡ K−1 (mod N).

@@ -108,12 +108,13 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     // them over a channel that this thread drains while the campaign runs.
     let (tx, rx) = std::sync::mpsc::channel::<String>();
     let plain = bar.is_none() && !a.quiet;
+    let unit = plugin.unit();
     let result = std::thread::scope(|scope| {
         let (manifest, runs, campaign, opts, bar) =
             (&manifest, &runs, &campaign, &opts, bar.as_ref());
         let worker = scope.spawn(move || {
             // The handler owns the only sender: the drain below ends when it is dropped.
-            let on_event = event_handler(tx, bar, plain);
+            let on_event = event_handler(tx, bar, plain, unit);
             run_runs(manifest, runs, campaign, opts, &on_event)
         });
         for line in rx.iter() {
@@ -174,15 +175,17 @@ pub(super) fn run(a: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     }
 }
 
-/// The progress handler: drives the bar, or sends plain log lines; failures always reach
-/// `tx` (through the bar's own printing when there is one).
-fn event_handler(
+/// The progress handler: drives the bar, or sends plain log lines counting `unit` (the
+/// plug-in's rows); failures always reach `tx` (through the bar's own printing when there
+/// is one).
+fn event_handler<'a>(
     tx: std::sync::mpsc::Sender<String>,
-    bar: Option<&indicatif::ProgressBar>,
+    bar: Option<&'a indicatif::ProgressBar>,
     plain: bool,
-) -> impl Fn(RunEvent) + Sync + '_ {
+    unit: &'static str,
+) -> impl Fn(RunEvent) + Sync + 'a {
     let started = std::time::Instant::now();
-    // (battles done, runs done, runs to do)
+    // (battles or episodes done, runs done, runs to do)
     let progress = Mutex::new((0usize, 0usize, 0usize));
     let tx = Mutex::new(tx);
     let send = move |line: String| {
@@ -216,7 +219,7 @@ fn event_handler(
             match (bar, &error) {
                 (Some(b), _) => {
                     b.inc(1);
-                    b.set_message(format!("{rate:.0} battles/s"));
+                    b.set_message(format!("{rate:.0} {unit}/s"));
                     if let Some(e) = &error {
                         b.println(format!("run {run_id} failed: {e}"));
                     }
@@ -224,7 +227,7 @@ fn event_handler(
                 // A failure is printed even with --quiet.
                 (None, Some(e)) => send(format!("run {run_id} failed: {e}")),
                 (None, None) if plain => send(format!(
-                    "run {run_id} done ({done}/{todo} runs, {battles} battles, {rate:.0} battles/s)"
+                    "run {run_id} done ({done}/{todo} runs, {battles} {unit}, {rate:.0} {unit}/s)"
                 )),
                 (None, None) => {}
             }

@@ -159,6 +159,17 @@ impl Loaded {
                     }
                 }
             }
+            // A key no file writes but an override sets below it (`--set planner.delta_t=1`
+            // made `planner`) is the override's, not the enclosing mapping's.
+            if probe == *path {
+                for origin in &self.origins {
+                    if let Origin::Overrides(list) = origin {
+                        if let Some(o) = list.iter().rev().find(|o| o.path.starts_with(path)) {
+                            return o.location();
+                        }
+                    }
+                }
+            }
             if probe.0.pop().is_none() {
                 break;
             }

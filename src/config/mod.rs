@@ -288,7 +288,11 @@ fn resolve_experiment(
     else {
         return Err(diags);
     };
-    validate::check_experiment(&mut Checker::new(doc, KeyPath::root(), &mut diags), &file);
+    validate::check_experiment(
+        &mut Checker::new(doc, KeyPath::root(), &mut diags),
+        &file,
+        validate::Unit::Battle,
+    );
 
     let domain_at = KeyPath::root().key("domain");
     let mut domain = match load_domain(Path::new(&file.domain), Some((doc, &domain_at))) {
@@ -424,7 +428,13 @@ fn resolve_novelty_entry(
     // With an experiment-level `injection`, the onset was checked there already.
     if let (Some(n), true, None) = (&novelty, diags.is_empty(), file.injection) {
         let mut c = Checker::new(&ndoc, KeyPath::root(), &mut diags);
-        validate::check_onset(&mut c, &KeyPath::root().key("onset"), n.onset, file.battles);
+        validate::check_onset(
+            &mut c,
+            &KeyPath::root().key("onset"),
+            n.onset,
+            file.battles,
+            validate::Unit::Battle,
+        );
     }
     let mut novelty = novelty;
     if let (Some(x), Some(n)) = (file.strength, novelty.as_mut()) {
@@ -602,7 +612,11 @@ fn resolve_cartpole_experiment(doc: &Loaded) -> Result<CartPoleExperiment, Vec<C
     else {
         return Err(diags);
     };
-    validate::check_experiment(&mut Checker::new(doc, KeyPath::root(), &mut diags), &file);
+    validate::check_experiment(
+        &mut Checker::new(doc, KeyPath::root(), &mut diags),
+        &file,
+        validate::Unit::Episode,
+    );
     for (key, sub, why) in NOT_CARTPOLE {
         let mut at = KeyPath::root().key(key);
         if let Some(s) = sub {
@@ -648,6 +662,7 @@ fn resolve_cartpole_experiment(doc: &Loaded) -> Result<CartPoleExperiment, Vec<C
                         &KeyPath::root().key("onset"),
                         n.onset,
                         file.battles,
+                        validate::Unit::Episode,
                     );
                 }
                 if let Some(x) = file.strength {

@@ -96,7 +96,7 @@ fn root() -> KeyPath {
 }
 
 /// Checks an experiment file's own values (references are checked by the resolver).
-pub fn check_experiment(c: &mut Checker, e: &ExperimentFile) {
+pub fn check_experiment(c: &mut Checker, e: &ExperimentFile, unit: Unit) {
     if e.name.trim().is_empty() {
         c.err(&root().key("name"), "is empty", "a short name, e.g. paper");
     } else if !e
@@ -161,7 +161,7 @@ pub fn check_experiment(c: &mut Checker, e: &ExperimentFile) {
         }
     }
     if let Some(inj) = e.injection {
-        check_onset(c, &root().key("injection"), inj, e.battles);
+        check_onset(c, &root().key("injection"), inj, e.battles, unit);
     }
     let inc = &e.inconsistency;
     let p = root().key("inconsistency");
@@ -228,9 +228,29 @@ pub fn check_experiment(c: &mut Checker, e: &ExperimentFile) {
     }
 }
 
-/// Checks that an onset range lies inside a campaign of `battles` battles, leaving at least
-/// one pre-novelty battle (which calibrates the movement threshold).
-pub fn check_onset(c: &mut Checker, path: &KeyPath, onset: Onset, battles: u32) {
+/// What the `battles` of an experiment are: the battlefield's battles or CartPole's
+/// episodes (the word its diagnostics use).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unit {
+    /// A battle of a campaign.
+    Battle,
+    /// An episode of a trial.
+    Episode,
+}
+
+impl Unit {
+    fn word(self) -> &'static str {
+        match self {
+            Unit::Battle => "battle",
+            Unit::Episode => "episode",
+        }
+    }
+}
+
+/// Checks that an onset range lies inside a campaign of `battles` battles (or a trial of
+/// that many episodes), leaving at least one before the novelty (which calibrates the
+/// movement threshold and gives the pre-novelty score).
+pub fn check_onset(c: &mut Checker, path: &KeyPath, onset: Onset, battles: u32, unit: Unit) {
     if onset.min > onset.max {
         c.err(
             path,
@@ -243,12 +263,20 @@ pub fn check_onset(c: &mut Checker, path: &KeyPath, onset: Onset, battles: u32) 
         c.err(
             path,
             format!(
-                "t_N in {}..={} is outside the campaign of {battles} battles",
-                onset.min, onset.max
+                "t_N in {}..={} is outside the {} of {battles} {}s",
+                onset.min,
+                onset.max,
+                if unit == Unit::Battle {
+                    "campaign"
+                } else {
+                    "trial"
+                },
+                unit.word()
             ),
             format!(
-                "1 ≤ min ≤ max ≤ {} (battles are numbered 0..{battles}, battle 0 is pre-novelty)",
-                battles.saturating_sub(1)
+                "1 ≤ min ≤ max ≤ {} ({w}s are numbered 0..{battles}, {w} 0 is pre-novelty)",
+                battles.saturating_sub(1),
+                w = unit.word()
             ),
         );
     }

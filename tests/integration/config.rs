@@ -133,6 +133,21 @@ fn cases() -> Vec<(String, Vec<String>)> {
             ],
         ));
     }
+    // A key CartPole does not use, set on the command line, is located at the argument; an
+    // onset outside a CartPole trial is worded in episodes.
+    for (name, set) in [
+        ("cartpole_set_not_cartpole", "planner.delta_t=1"),
+        ("cartpole_set_onset_outside", "injection={min: 3, max: 40}"),
+    ] {
+        list.push((
+            name.to_string(),
+            vec![
+                "experiments/cartpole.yaml".into(),
+                "--set".into(),
+                set.into(),
+            ],
+        ));
+    }
     for dir in ["cartpole_domain", "cartpole_plugin_typo"] {
         list.push((
             dir.to_string(),
