@@ -774,6 +774,26 @@ pub fn deserialize_collect<T: DeserializeOwned>(
     at: &KeyPath,
     diags: &mut Vec<ConfigError>,
 ) -> Option<T> {
+    collect_with::<T>(doc, at, diags, &[])
+}
+
+/// [`deserialize_collect`] of a whole document whose loader takes `document_keys` off
+/// before deserialising (an experiment's `extends` and `sweep`): an unknown top-level key
+/// lists them among the keys it expected and may be told it meant one of them.
+pub fn deserialize_document<T: DeserializeOwned>(
+    doc: &Loaded,
+    diags: &mut Vec<ConfigError>,
+    document_keys: &[&str],
+) -> Option<T> {
+    collect_with::<T>(doc, &KeyPath::root(), diags, document_keys)
+}
+
+fn collect_with<T: DeserializeOwned>(
+    doc: &Loaded,
+    at: &KeyPath,
+    diags: &mut Vec<ConfigError>,
+    document_keys: &[&str],
+) -> Option<T> {
     let mut value = match get(&doc.value, &at.0) {
         Some(v) => v.clone(),
         None => Value::Null,
@@ -802,10 +822,16 @@ pub fn deserialize_collect<T: DeserializeOwned>(
             if path.last() != Some(&Seg::Key(bad.to_string())) {
                 path.push(Seg::Key(bad.to_string()));
             }
-            let choices: Vec<&str> = names.iter().skip(1).copied().collect();
+            let mut choices: Vec<&str> = names.iter().skip(1).copied().collect();
+            let mut expected = expected_of(&raw);
+            if at.0.is_empty() && path.len() == 1 && !document_keys.is_empty() {
+                choices.extend(document_keys);
+                let more: Vec<String> = document_keys.iter().map(|k| format!("`{k}`")).collect();
+                expected = expected.map(|e| format!("{e}, {}", more.join(", ")));
+            }
             let help =
                 did_you_mean(bad, choices.iter().copied()).map(|s| format!("did you mean `{s}`?"));
-            let expected = expected_of(&raw).map(|e| format!("a key: {e}"));
+            let expected = expected.map(|e| format!("a key: {e}"));
             (format!("unknown key `{bad}`"), expected, help, true, false)
         } else if raw.starts_with("unknown variant") {
             let bad = names.first().copied().unwrap_or_default();

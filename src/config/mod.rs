@@ -284,7 +284,8 @@ fn resolve_experiment(
     _overrides: &[Override],
 ) -> Result<Experiment, Vec<ConfigError>> {
     let mut diags = Vec::new();
-    let Some(file) = deserialize_collect::<ExperimentFile>(doc, &KeyPath::root(), &mut diags)
+    let Some(file) =
+        load::deserialize_document::<ExperimentFile>(doc, &mut diags, EXPERIMENT_DOCUMENT_KEYS)
     else {
         return Err(diags);
     };
@@ -601,6 +602,9 @@ pub fn load_any_experiment(
 }
 
 /// The plug-in of the domain an experiment document names, if it names a readable one.
+/// The keys of an experiment document its loaders take off before the schema sees it.
+const EXPERIMENT_DOCUMENT_KEYS: &[&str] = &["extends", "sweep"];
+
 fn experiment_plugin(doc: &Loaded) -> Option<Plugin> {
     let dir = doc.value.as_mapping()?.get("domain")?.as_str()?;
     plugin_of(&Path::new(dir).join("domain.yaml"), None).ok()
@@ -608,7 +612,8 @@ fn experiment_plugin(doc: &Loaded) -> Option<Plugin> {
 
 fn resolve_cartpole_experiment(doc: &Loaded) -> Result<CartPoleExperiment, Vec<ConfigError>> {
     let mut diags = Vec::new();
-    let Some(file) = deserialize_collect::<ExperimentFile>(doc, &KeyPath::root(), &mut diags)
+    let Some(file) =
+        load::deserialize_document::<ExperimentFile>(doc, &mut diags, EXPERIMENT_DOCUMENT_KEYS)
     else {
         return Err(diags);
     };
