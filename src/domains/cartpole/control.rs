@@ -15,10 +15,12 @@
 
 use super::dynamics::{Physics, State};
 use super::env::{Action, Observation};
-use super::problem::{problem_text, Horizon, PlanLimits, Snapshot, DOMAIN_PDDL};
+use super::planning::StepPlanning;
+use super::problem::{Horizon, PlanLimits, Snapshot, DOMAIN_PDDL};
+use crate::domains::planning::PlanningModel;
 use crate::pddl::{parse_domain, parse_problem, Diagnostic, Domain};
 use crate::planner::{
-    Happening, HeuristicKind, Outcome, PlanError, PlanOptions, Planner, SearchKind,
+    HeuristicKind, Outcome, PlanError, PlanOptions, Planner, SearchKind,
 };
 use std::collections::VecDeque;
 
@@ -103,8 +105,6 @@ pub enum ControlError {
 #[derive(Debug, Clone)]
 struct Grounding {
     planner: Planner,
-    left: usize,
-    right: usize,
 }
 
 /// The receding-horizon controller.
@@ -224,22 +224,27 @@ impl Controller {
         Ok(self.grounding.insert(g))
     }
 
+    /// The planning step of the current model and horizon.
+    fn step_planning(&self) -> StepPlanning {
+        StepPlanning {
+            model: self.model,
+            horizon: self.horizon(),
+            limits: self.opts.limits,
+        }
+    }
+
     fn ground(&self, now: &Snapshot) -> Result<Grounding, ControlError> {
-        let text = problem_text(now, &self.model, &self.horizon(), &self.opts.limits);
-        let problem = parse_problem(&text, "cartpole-step.pddl").map_err(ControlError::Pddl)?;
+        let step = self.step_planning();
+        let problem = parse_problem(&step.problem_text(now), step.problem_file())
+            .map_err(ControlError::Pddl)?;
         let planner = Planner::from_model(&self.domain, &problem, &Default::default())?;
-        let g = planner.grounded();
-        let left = g
-            .action_index("push_left", &[])
-            .ok_or(ControlError::MissingAction("push_left"))?;
-        let right = g
-            .action_index("push_right", &[])
-            .ok_or(ControlError::MissingAction("push_right"))?;
-        Ok(Grounding {
-            planner,
-            left,
-            right,
-        })
+        for &(name, _) in step.command_actions() {
+            planner
+                .grounded()
+                .action_index(name, &[])
+                .ok_or(ControlError::MissingAction(name))?;
+        }
+        Ok(Grounding { planner })
     }
 
     /// One planning call from `now`: the pushes of each step of the plan, or `None` if no
@@ -254,6 +259,7 @@ impl Controller {
             time_limit: None,
             ..PlanOptions::default()
         };
+        let step = self.step_planning();
         let g = self.grounding(now)?;
         let s = &now.state;
         for (name, v) in [
@@ -266,25 +272,17 @@ impl Controller {
             g.planner.set_initial_value(name, &[], v)?;
         }
         let result = g.planner.plan(&opts)?;
-        let (left, right) = (g.left, g.right);
+        let steps = match &result.outcome {
+            Outcome::Solved(found) => Some(step.commands(now, g.planner.grounded(), found)),
+            _ => None,
+        };
         self.stats.plans += 1;
         self.stats.expanded += result.stats.expanded;
-        let Outcome::Solved(found) = result.outcome else {
-            self.stats.unsolved += 1;
-            return Ok(None);
-        };
-        self.stats.solved += 1;
-        let mut push = now.push;
-        let mut steps = Vec::new();
-        for h in &found.happenings {
-            match *h {
-                Happening::Action { action, .. } if action == left => push = Action::Left,
-                Happening::Action { action, .. } if action == right => push = Action::Right,
-                Happening::Action { .. } => {}
-                Happening::Wait { .. } => steps.push(push),
-            }
+        match steps {
+            Some(_) => self.stats.solved += 1,
+            None => self.stats.unsolved += 1,
         }
-        Ok(Some(steps))
+        Ok(steps)
     }
 
     /// The push for the next step, given the latest observation.
@@ -368,6 +366,7 @@ mod tests {
     use crate::domains::cartpole::dynamics::euler_step;
     use crate::domains::cartpole::env::{CartPole, Environment, Novelty};
     use crate::domains::cartpole::numeric::sin_cos;
+    use crate::domains::cartpole::problem::problem_text;
     use crate::domains::cartpole::preset::Preset;
     use crate::world::preset::Fidelity;
 
