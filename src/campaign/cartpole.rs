@@ -221,7 +221,10 @@ fn agent_options(exp: &CartPoleExperiment, fidelity: Fidelity) -> AgentOptions {
         gamma: f.inconsistency.gamma,
         window: c.replan_every,
         repair_budget: f.repair.budget,
-        ..AgentOptions::default()
+        ..match fidelity {
+            Fidelity::Medium => AgentOptions::medium(),
+            Fidelity::High => AgentOptions::high(),
+        }
     }
 }
 

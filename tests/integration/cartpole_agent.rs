@@ -500,3 +500,151 @@ fn high_separation() {
         eprintln!("  min/max_none (episodes above max none): {line}");
     }
 }
+
+#[test]
+#[ignore]
+fn explore_high() {
+    use hydra_exp::domains::cartpole::control::Controller;
+    use hydra_exp::domains::cartpole::env::{Action, Environment, Observation};
+    use hydra_exp::domains::cartpole::expect::{shifts, Shift};
+    let preset = Preset::shipped(Fidelity::High).unwrap();
+    let opts = options(Fidelity::High);
+    let gym = Physics::GYMNASIUM;
+    let dirs: Vec<(Constant, f64)> = CartMmo::shipped_set()
+        .iter()
+        .map(|m| (m.constant, m.delta))
+        .collect();
+    let n_seeds: u64 = std::env::var("SEEDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(200);
+    let mut rows = vec![("none".to_string(), Novelty::none())];
+    for (c, k) in [
+        (Constant::Masspole, 1.25),
+        (Constant::Masspole, 0.8),
+        (Constant::Gravity, 1.25),
+    ] {
+        rows.push((
+            format!("{} x{k}", c.name()),
+            Novelty::none().with(c, Change::Scale(k)),
+        ));
+    }
+    for f in [0.15, 0.2] {
+        rows.push((
+            format!("friction ={f}"),
+            Novelty::none().with(Constant::Friction, Change::Set(f)),
+        ));
+    }
+    for (name, n) in &rows {
+        let seeds = if name == "none" { n_seeds } else { 40 };
+        let mut per: Vec<Vec<Shift>> = Vec::new();
+        let mut cs = Vec::new();
+        for seed in 0..seeds {
+            let mut env = CartPole::new(preset.clone());
+            let mut c = Controller::new(gym, 0.02, opts.control.clone()).unwrap();
+            let mut obs: Vec<Observation> = vec![env.reset(seed * 7919 + 1, n).unwrap()];
+            let mut pushes: Vec<Action> = Vec::new();
+            loop {
+                let a = c.act(obs.last().unwrap()).unwrap();
+                let st = env.step(a).unwrap();
+                pushes.push(a);
+                obs.push(st.observation);
+                if st.done {
+                    break;
+                }
+            }
+            cs.push(
+                opts.measure()
+                    .inconsistency(&gym, 0.02, &obs, &pushes)
+                    .unwrap(),
+            );
+            per.push(
+                shifts(
+                    &gym,
+                    0.02,
+                    1,
+                    &obs,
+                    &pushes,
+                    &dirs,
+                    &hydra_exp::domains::cartpole::expect::Region {
+                        x: 2.0,
+                        theta: 6.0f64.to_radians(),
+                    },
+                )
+                .unwrap(),
+            );
+        }
+        let zmax = |v: &[Shift]| v.iter().map(|s| s.z().abs()).fold(0.0, f64::max);
+        let mut single: Vec<f64> = per.iter().map(|v| zmax(v)).collect();
+        let mut pooled: Vec<f64> = per
+            .windows(3)
+            .map(|w| {
+                let s: Vec<Shift> = (0..dirs.len())
+                    .map(|k| w[0][k].add(w[1][k]).add(w[2][k]))
+                    .collect();
+                zmax(&s)
+            })
+            .collect();
+        single.sort_by(f64::total_cmp);
+        pooled.sort_by(f64::total_cmp);
+        cs.sort_by(f64::total_cmp);
+        let q = |v: &[f64], p: f64| v[((v.len() - 1) as f64 * p) as usize];
+        let argmax: Vec<usize> = per
+            .iter()
+            .map(|v| {
+                (0..v.len())
+                    .max_by(|&a, &b| v[a].z().abs().total_cmp(&v[b].z().abs()))
+                    .unwrap()
+            })
+            .collect();
+        let mut counts = [0; 6];
+        for a in argmax {
+            counts[a] += 1;
+        }
+        eprintln!(
+            "{name:14} single max|z| q0 {:.1} q10 {:.1} q50 {:.1} q90 {:.1} q99 {:.1} max {:.1} | pooled3 q0 {:.1} q10 {:.1} q50 {:.1} max {:.1} | C q50 {:.4} max {:.4} | argmax {counts:?}",
+            q(&single, 0.0), q(&single, 0.1), q(&single, 0.5), q(&single, 0.9), q(&single, 0.99), q(&single, 1.0),
+            q(&pooled, 0.0), q(&pooled, 0.1), q(&pooled, 0.5), q(&pooled, 1.0), q(&cs, 0.5), q(&cs, 1.0)
+        );
+    }
+}
+
+#[test]
+#[ignore]
+fn explore_fp() {
+    let trials: u64 = std::env::var("TRIALS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(100);
+    let mut all = Vec::new();
+    let mut c = Vec::new();
+    for seed in 0..trials {
+        let p = TrialPlan {
+            episodes: 12,
+            onset: None,
+            novelty: Novelty::none(),
+            seed: seed * 1000 + 7,
+            max_steps: 200,
+        };
+        let o = trial(Fidelity::High, Agent::Hydra, &p);
+        let mut m: f64 = 0.0;
+        for e in &o {
+            m = m.max(e.shift_z);
+            c.push(e.inconsistency);
+            if e.shift_z > 5.0 || e.detected {
+                eprintln!(
+                    "seed {seed} ep {} z {:.2} C {:.4} steps {} det {} {:?}",
+                    e.episode, e.shift_z, e.inconsistency, e.steps, e.detected, e.repair_mmos
+                );
+            }
+        }
+        all.push(m);
+    }
+    all.sort_by(f64::total_cmp);
+    c.sort_by(f64::total_cmp);
+    eprintln!(
+        "per-trial max z: {:?}",
+        &all[all.len().saturating_sub(10)..]
+    );
+    eprintln!("C top: {:?}", &c[c.len() - 5..]);
+}

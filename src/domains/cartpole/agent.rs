@@ -22,10 +22,11 @@
 
 use super::control::{ControlError, ControlOptions, Controller};
 use super::dynamics::Physics;
+use super::env::Constant;
 use super::env::{Action, EnvError, Environment, Novelty, Observation};
-use super::expect::{ExpectError, Measure};
+use super::expect::{shifts, ExpectError, Measure, Region, Shift};
 use super::numeric::{SplitMix64, Stream};
-use super::repair::{repair, CartMmo, RepairError, RepairOptions};
+use super::repair::{repair, repair_by, repair_on, CartMmo, RepairError, RepairOptions};
 
 /// Which agent runs the trial.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -70,6 +71,23 @@ pub struct AgentOptions {
     pub repair_budget: u32,
     /// Applications per repair move ([`RepairOptions::multipliers`]).
     pub step_multipliers: Vec<u32>,
+    /// Within-episode detection: every `check_every` steps (0: never, only after the
+    /// episode) from step `check_from` on, C of the episode so far against the current
+    /// model; above `check_threshold` it is a detection, and HYDRA repairs on the steps so
+    /// far and plays the rest of the episode with the repaired model (once per episode).
+    pub check_every: u32,
+    /// The first step at which a within-episode check is made.
+    pub check_from: u32,
+    /// The threshold of the within-episode check (on fewer steps than an episode, C
+    /// varies more, so a noisy preset needs a higher one than T).
+    pub check_threshold: f64,
+    /// The shift test ([`shifts`]): after an episode, a detection also when the
+    /// standardised one-step residual statistic of some MMO's constant, on the episode or
+    /// on the episodes pooled since the last detection (at most `shift_episodes`), exceeds
+    /// this in absolute value (`None`: off; for sensors whose noise makes C's floor high).
+    pub shift_z: Option<f64>,
+    /// Most episodes the shift test and a repair after a repeated detection pool.
+    pub shift_episodes: u32,
     /// The PDDL+ domain the controller plans with (`None`: the shipped
     /// domains/cartpole/domain.pddl); a domain folder's own file comes here.
     pub domain: Option<DomainText>,
@@ -106,6 +124,11 @@ impl AgentOptions {
             scale: [1.0; 4],
             repair_budget: 3_000,
             step_multipliers: vec![1, 2, 4, 8, 16, 32],
+            check_every: 5,
+            check_from: 10,
+            check_threshold: 1e-3,
+            shift_z: None,
+            shift_episodes: 1,
             domain: None,
         }
     }
@@ -122,7 +145,11 @@ impl AgentOptions {
                 assumed_delay_steps: 1,
                 ..ControlOptions::default()
             },
-            threshold: 0.09,
+            threshold: 0.12,
+            check_every: 0,
+            check_threshold: 0.3,
+            shift_z: Some(8.0),
+            shift_episodes: 4,
             ..AgentOptions::medium()
         }
     }
@@ -189,7 +216,10 @@ pub struct EpisodeOutcome {
     pub score: f64,
     /// C of the episode under the model it was planned with.
     pub inconsistency: f64,
-    /// C > T.
+    /// The largest |z| of the shift test after the episode, on it alone or pooled with the
+    /// regime's recent episodes (0 with the test off).
+    pub shift_z: f64,
+    /// C > T, or the shift test or a within-episode check fired.
     pub detected: bool,
     /// A repair was accepted after this episode.
     pub repaired: bool,
@@ -243,22 +273,90 @@ pub struct TrialError {
 
 /// One episode's record for the model side: observations (one more than pushes) and the
 /// commanded pushes.
+#[derive(Debug, Clone)]
 struct Played {
     observations: Vec<Observation>,
     pushes: Vec<Action>,
 }
 
+impl Played {
+    fn data(&self) -> (&[Observation], &[Action]) {
+        (&self.observations, &self.pushes)
+    }
+}
+
+/// A repair made during an episode, on the steps played so far.
+struct WithinRepair {
+    repair: super::repair::Repair,
+}
+
+/// What the within-episode checks of one episode found.
+#[derive(Default)]
+struct Within {
+    /// A check exceeded its threshold.
+    detected: bool,
+    /// HYDRA's repair at that check (accepted or not).
+    repair: Option<WithinRepair>,
+}
+
+/// The models and settings an episode is played, measured and repaired with.
+struct Ctx<'a> {
+    tau: f64,
+    mmos: &'a [CartMmo],
+    agent: Agent,
+    opts: &'a AgentOptions,
+    measure: Measure,
+    repair_opts: RepairOptions,
+    directions: Vec<(Constant, f64)>,
+    /// Where the shift test counts steps: the controller's planning limits.
+    region: Region,
+}
+
+/// Play one episode; at each within-episode check point (see [`AgentOptions`]) measure
+/// the steps so far against the controller's model and, for HYDRA, repair once.
 fn play(
     env: &mut dyn Environment,
     controller: &mut Controller,
+    ctx: &Ctx<'_>,
     seed: u64,
     novelty: &Novelty,
     max_steps: u32,
-) -> Result<Played, TrialFailure> {
+) -> Result<(Played, Within), TrialFailure> {
     let mut observations = vec![env.reset(seed, novelty)?];
     let mut pushes = Vec::new();
+    let mut within = Within::default();
+    let opts = ctx.opts;
     controller.start_episode();
     while pushes.len() < max_steps as usize {
+        let t = pushes.len() as u32;
+        let check = opts.check_every > 0
+            && t >= opts.check_from.max(1)
+            && t % opts.check_every == 0
+            && within.repair.is_none();
+        if check {
+            let model = *controller.model();
+            let c = ctx
+                .measure
+                .inconsistency(&model, ctx.tau, &observations, &pushes)?;
+            if c > opts.check_threshold {
+                within.detected = true;
+                if ctx.agent == Agent::Hydra {
+                    let r = repair(
+                        &model,
+                        ctx.tau,
+                        &ctx.measure,
+                        &observations,
+                        &pushes,
+                        ctx.mmos,
+                        &ctx.repair_opts,
+                    )?;
+                    if r.improves() {
+                        controller.set_model(r.model);
+                    }
+                    within.repair = Some(WithinRepair { repair: r });
+                }
+            }
+        }
         let obs = observations[observations.len() - 1];
         let a = controller.act(&obs)?;
         let st = env.step(a)?;
@@ -268,10 +366,13 @@ fn play(
             break;
         }
     }
-    Ok(Played {
-        observations,
-        pushes,
-    })
+    Ok((
+        Played {
+            observations,
+            pushes,
+        },
+        within,
+    ))
 }
 
 /// Run one trial of `agent` (see the module's documentation); `prior` is the agent's
@@ -304,8 +405,20 @@ pub fn run_trial(
         .map(|d| (d.file.as_str(), d.text.as_str()));
     let mut controller = Controller::with_text(text, *prior, tau, opts.control.clone())
         .map_err(|e| fail(Vec::new(), 0, e.into()))?;
-    let measure = opts.measure();
-    let repair_opts = opts.repair_options();
+    let ctx = Ctx {
+        tau,
+        mmos,
+        agent,
+        opts,
+        measure: opts.measure(),
+        repair_opts: opts.repair_options(),
+        directions: mmos.iter().map(|m| (m.constant, m.delta)).collect(),
+        region: Region {
+            x: opts.control.limits.x,
+            theta: opts.control.limits.theta,
+        },
+    };
+    let mut regime = Regime::default();
     for (e, seed) in (0u32..).zip(plan.episode_seeds()) {
         let active = plan.novelty_active(e);
         if agent == Agent::Oracle && active {
@@ -313,19 +426,7 @@ pub fn run_trial(
                 controller.set_model(m);
             }
         }
-        match episode(
-            env,
-            &mut controller,
-            tau,
-            mmos,
-            agent,
-            opts,
-            &measure,
-            &repair_opts,
-            plan,
-            e,
-            seed,
-        ) {
+        match episode(env, &mut controller, &ctx, &mut regime, plan, e, seed) {
             Ok(o) => out.push(o),
             Err(reason) => return Err(fail(out, e, reason)),
         }
@@ -333,29 +434,95 @@ pub fn run_trial(
     Ok(out)
 }
 
-#[allow(clippy::too_many_arguments)]
+/// The episodes since the last detection (at most `shift_episodes`, newest last), and
+/// whether a detection started them (else they are the trial's first).
+#[derive(Default)]
+struct Regime {
+    episodes: Vec<Played>,
+    after_detection: bool,
+}
+
+/// The largest |z| of the shift test over the MMOs' constants, on `episodes` pooled.
+fn shift_evidence(
+    model: &Physics,
+    ctx: &Ctx<'_>,
+    episodes: &[Played],
+) -> Result<f64, TrialFailure> {
+    let mut pooled = vec![Shift::default(); ctx.directions.len()];
+    for p in episodes {
+        let one = shifts(
+            model,
+            ctx.tau,
+            ctx.measure.delay,
+            &p.observations,
+            &p.pushes,
+            &ctx.directions,
+            &ctx.region,
+        )?;
+        for (a, b) in pooled.iter_mut().zip(one) {
+            *a = a.add(b);
+        }
+    }
+    Ok(max_abs_z(&pooled))
+}
+
+/// The largest |z| of `shifts`.
+fn max_abs_z(shifts: &[Shift]) -> f64 {
+    shifts.iter().map(|s| s.z().abs()).fold(0.0, f64::max)
+}
+
 fn episode(
     env: &mut dyn Environment,
     controller: &mut Controller,
-    tau: f64,
-    mmos: &[CartMmo],
-    agent: Agent,
-    opts: &AgentOptions,
-    measure: &Measure,
-    repair_opts: &RepairOptions,
+    ctx: &Ctx<'_>,
+    regime: &mut Regime,
     plan: &TrialPlan,
     e: u32,
     seed: u64,
 ) -> Result<EpisodeOutcome, TrialFailure> {
+    let opts = ctx.opts;
     let active = plan.novelty_active(e);
     let none = Novelty::none();
     let novelty = if active { &plan.novelty } else { &none };
     let before = controller.stats();
-    let played = play(env, controller, seed, novelty, plan.max_steps)?;
+    let planned_with = *controller.model();
+    let (played, within) = play(env, controller, ctx, seed, novelty, plan.max_steps)?;
     let after = controller.stats();
     let model = *controller.model();
-    let c = measure.inconsistency(&model, tau, &played.observations, &played.pushes)?;
-    let detected = c > opts.threshold;
+    // The episode's C is measured against the model it started with.
+    let c =
+        ctx.measure
+            .inconsistency(&planned_with, ctx.tau, &played.observations, &played.pushes)?;
+    // After the episode: C against the model now held, and the shift test on this
+    // episode alone and pooled with the regime's recent episodes.
+    let c_now = if model == planned_with {
+        c
+    } else {
+        ctx.measure
+            .inconsistency(&model, ctx.tau, &played.observations, &played.pushes)?
+    };
+    let keep = opts.shift_episodes.max(1) as usize;
+    let episodes = &mut regime.episodes;
+    episodes.push(played);
+    if episodes.len() > keep {
+        episodes.drain(..episodes.len() - keep);
+    }
+    let evidence = match opts.shift_z {
+        None => 0.0,
+        Some(_) => {
+            let single = shift_evidence(&model, ctx, &episodes[episodes.len() - 1..])?;
+            let pooled = if episodes.len() > 1 {
+                shift_evidence(&model, ctx, episodes)?
+            } else {
+                0.0
+            };
+            single.max(pooled)
+        }
+    };
+    let shifted = opts.shift_z.is_some_and(|z| evidence > z);
+    let after_detected = c_now > opts.threshold || shifted;
+    let detected = within.detected || c > opts.threshold || after_detected;
+    let played = &episodes[episodes.len() - 1];
     let steps = played.pushes.len() as u32;
     let mut outcome = EpisodeOutcome {
         episode: e,
@@ -363,6 +530,7 @@ fn episode(
         steps,
         score: f64::from(steps) / f64::from(plan.max_steps.max(1)),
         inconsistency: c,
+        shift_z: evidence,
         detected,
         repaired: false,
         repair_mmos: None,
@@ -373,24 +541,79 @@ fn episode(
         nodes_expanded: after.expanded - before.expanded,
         unplanned_steps: after.unplanned_steps - before.unplanned_steps,
     };
-    if agent == Agent::Hydra && detected {
-        let r = repair(
-            &model,
-            tau,
-            measure,
-            &played.observations,
-            &played.pushes,
-            mmos,
-            repair_opts,
-        )?;
-        outcome.repair_candidates = r.candidates;
+    if ctx.agent != Agent::Hydra {
+        return Ok(outcome);
+    }
+    if let Some(w) = &within.repair {
+        outcome.repair_candidates += w.repair.candidates;
+        outcome.inconsistency_after_repair = Some(w.repair.inconsistency);
+        if w.repair.improves() {
+            outcome.repaired = true;
+            outcome.repair_mmos = Some(w.repair.mmos.clone());
+        }
+    }
+    if after_detected {
+        // A first detection repairs on this episode alone (the regime's older episodes
+        // may predate the change); a repeated one on the regime's episodes together.
+        let data: Vec<(&[Observation], &[Action])> = if regime.after_detection {
+            episodes.iter().map(Played::data).collect()
+        } else {
+            vec![played.data()]
+        };
+        let r = match opts.shift_z {
+            // Noisy sensors: the model the shift test finds consistent with the data.
+            Some(z) => {
+                let score = |p: &Physics| -> Result<f64, ExpectError> {
+                    let mut pooled = vec![Shift::default(); ctx.directions.len()];
+                    for (observations, pushes) in &data {
+                        let one = shifts(
+                            p,
+                            ctx.tau,
+                            ctx.measure.delay,
+                            observations,
+                            pushes,
+                            &ctx.directions,
+                            &ctx.region,
+                        )?;
+                        for (a, b) in pooled.iter_mut().zip(one) {
+                            *a = a.add(b);
+                        }
+                    }
+                    Ok(max_abs_z(&pooled))
+                };
+                let ro = RepairOptions {
+                    threshold: z,
+                    ..ctx.repair_opts.clone()
+                };
+                repair_by(&model, &score, ctx.mmos, &ro)?
+            }
+            None => repair_on(
+                &model,
+                ctx.tau,
+                &ctx.measure,
+                &data,
+                ctx.mmos,
+                &ctx.repair_opts,
+            )?,
+        };
+        outcome.repair_candidates += r.candidates;
         outcome.inconsistency_after_repair = Some(r.inconsistency);
         if r.improves() {
             controller.set_model(r.model);
             outcome.repaired = true;
-            outcome.repair_mmos = Some(r.mmos);
+            outcome.repair_mmos = Some(match (&outcome.repair_mmos, within.repair) {
+                (Some(first), Some(w)) if w.repair.improves() => {
+                    format!("{first} then {}", r.mmos)
+                }
+                _ => r.mmos,
+            });
             outcome.model_after = r.model;
         }
+    }
+    if detected {
+        // A new regime starts with this episode.
+        episodes.drain(..episodes.len() - 1);
+        regime.after_detection = true;
     }
     Ok(outcome)
 }

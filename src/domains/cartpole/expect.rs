@@ -15,7 +15,7 @@
 
 use super::control::model_step;
 use super::dynamics::{Physics, State};
-use super::env::{Action, Observation};
+use super::env::{Action, Constant, Observation};
 
 /// The states the model expects from `start` under the applied `forces` (N), one per
 /// step.
@@ -154,6 +154,161 @@ impl Measure {
             total / f64::from(windows)
         })
     }
+}
+
+/// The evidence of one episode (or several, added) that one constant of the model is
+/// off: the score statistic of the one-step velocity residuals along the direction in
+/// which changing that constant moves the model's prediction.
+///
+/// For step t, the residual is `r_t = o_{t+1} − step(model, o_t, F_t)` on (ẋ, θ̇) and the
+/// direction `g_t = (step(model + δ, o_t, F_t) − step(model, o_t, F_t)) / δ` for the
+/// constant's step δ. The statistic is `sum = Σ_t Σ_c g_{t,c}·r_{t,c} / σ_c²`, which is
+/// 0 in expectation when the model is right and grows linearly in the number of steps
+/// when that constant is off (the sign says which way), while the noise only grows like
+/// its square root. Its variance under the stated noise model (each observed velocity is
+/// the true one plus white noise of variance σ_c², the one-step prediction otherwise
+/// right) is `var = Σ_c Σ_u (g_{u−1,c} − g_{u,c})² / σ_c²` (with `g_{−1} = g_n = 0`): a
+/// residual is `n_{t+1} − n_t`, so the sum telescopes over each observation's noise.
+/// σ_c² is estimated from the episode itself, as half the variance of its residuals
+/// (a model error inflates it, which only makes the test conservative).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Shift {
+    /// `Σ g·r / σ²`.
+    pub sum: f64,
+    /// Its variance under the noise model.
+    pub var: f64,
+}
+
+impl Shift {
+    /// The evidence of two independent data sets together.
+    pub fn add(self, other: Shift) -> Shift {
+        Shift {
+            sum: self.sum + other.sum,
+            var: self.var + other.var,
+        }
+    }
+
+    /// The standardised statistic `sum / √var` (0 without variance): ≈ N(0, 1) when the
+    /// model is right.
+    pub fn z(&self) -> f64 {
+        if self.var > 0.0 {
+            self.sum / self.var.sqrt()
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Where the shift test uses a step: the observation's |x| and |θ| within these.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Region {
+    /// |x| at most this (m).
+    pub x: f64,
+    /// |θ| at most this (rad).
+    pub theta: f64,
+}
+
+impl Region {
+    /// Every step.
+    pub const ALL: Region = Region {
+        x: f64::INFINITY,
+        theta: f64::INFINITY,
+    };
+}
+
+/// The [`Shift`] of each `(constant, step)` in `directions` for one episode
+/// (`observations[t]` before the command `pushes[t]`, under an actuation delay of `delay`
+/// steps as [`applied_forces`]). Only the steps from an observation inside `region`
+/// (|x| ≤ `region.x`, |θ| ≤ `region.theta`: where the model is used to plan) count: a
+/// falling pole or a cart at the track's end shows what the model leaves out (the
+/// integrator, unmodelled friction at speed) far more than a change of its constants.
+/// An episode without such steps, or whose residuals do not vary (no noise to measure
+/// them against), gives no evidence (all zero).
+pub fn shifts(
+    model: &Physics,
+    tau: f64,
+    delay: usize,
+    observations: &[Observation],
+    pushes: &[Action],
+    directions: &[(Constant, f64)],
+    region: &Region,
+) -> Result<Vec<Shift>, ExpectError> {
+    if observations.len() != pushes.len() + 1 {
+        return Err(ExpectError::Lengths {
+            observations: observations.len(),
+            pushes: pushes.len(),
+        });
+    }
+    let n = pushes.len();
+    let mut out = vec![Shift::default(); directions.len()];
+    let inside: Vec<bool> = (0..n)
+        .map(|t| {
+            let o = observations[t].0;
+            o[0].abs() <= region.x && o[2].abs() <= region.theta
+        })
+        .collect();
+    let counted = inside.iter().filter(|&&i| i).count();
+    if counted < 2 {
+        return Ok(out);
+    }
+    let velocities = |s: State| [s.x_dot, s.theta_dot];
+    let forces = applied_forces(model, pushes, delay);
+    let predicted: Vec<[f64; 2]> = (0..n)
+        .map(|t| velocities(model_step(model, &observations[t].state(), forces[t], tau)))
+        .collect();
+    let residuals: Vec<[f64; 2]> = (0..n)
+        .map(|t| {
+            let o = observations[t + 1].0;
+            [o[1] - predicted[t][0], o[3] - predicted[t][1]]
+        })
+        .collect();
+    let mut noise = [0.0; 2];
+    let used = || {
+        residuals
+            .iter()
+            .zip(&inside)
+            .filter(|(_, &i)| i)
+            .map(|(r, _)| r)
+    };
+    for (c, sigma2) in noise.iter_mut().enumerate() {
+        let mean = used().map(|r| r[c]).sum::<f64>() / counted as f64;
+        let var = used().map(|r| (r[c] - mean).powi(2)).sum::<f64>() / counted as f64;
+        *sigma2 = var / 2.0;
+    }
+    if !noise.iter().all(|s| s.is_finite() && *s > 0.0) {
+        return Ok(out);
+    }
+    for (shift, &(constant, step)) in out.iter_mut().zip(directions) {
+        let mut moved = *model;
+        constant.set(&mut moved, constant.get(model) + step);
+        let moved_forces = applied_forces(&moved, pushes, delay);
+        let mut previous = [0.0; 2];
+        for t in 0..n {
+            let m = velocities(model_step(
+                &moved,
+                &observations[t].state(),
+                moved_forces[t],
+                tau,
+            ));
+            for c in 0..2 {
+                // A step left out has no weight, so the telescoping sum stays exact.
+                let g = if inside[t] {
+                    (m[c] - predicted[t][c]) / step
+                } else {
+                    0.0
+                };
+                shift.sum += g * residuals[t][c] / noise[c];
+                shift.var += (g - previous[c]).powi(2) / noise[c];
+                previous[c] = g;
+            }
+        }
+        shift.var += previous
+            .iter()
+            .zip(noise)
+            .map(|(g, s)| g * g / s)
+            .sum::<f64>();
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

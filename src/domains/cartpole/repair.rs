@@ -360,9 +360,42 @@ pub fn repair(
     mmos: &[CartMmo],
     opts: &RepairOptions,
 ) -> Result<Repair, RepairError> {
+    repair_on(current, tau, measure, &[(observations, pushes)], mmos, opts)
+}
+
+/// Algorithm 1 on several episodes at once (each `(observations, pushes)` as [`repair`]
+/// takes one): a model's inconsistency is the mean of its inconsistencies on the
+/// episodes, so noise that is independent per episode averages down while a persistent
+/// change does not.
+pub fn repair_on(
+    current: &Physics,
+    tau: f64,
+    measure: &Measure,
+    episodes: &[(&[Observation], &[Action])],
+    mmos: &[CartMmo],
+    opts: &RepairOptions,
+) -> Result<Repair, RepairError> {
+    let score = |p: &Physics| -> Result<f64, ExpectError> {
+        let mut total = 0.0;
+        for (observations, pushes) in episodes {
+            total += measure.inconsistency(p, tau, observations, pushes)?;
+        }
+        Ok(total / episodes.len().max(1) as f64)
+    };
+    repair_by(current, &score, mmos, opts)
+}
+
+/// Algorithm 1 with any inconsistency `score` of a model on the data (lower is more
+/// consistent; `opts.threshold` is its consistency threshold); a NaN score counts as +∞.
+pub fn repair_by(
+    current: &Physics,
+    score: &dyn Fn(&Physics) -> Result<f64, ExpectError>,
+    mmos: &[CartMmo],
+    opts: &RepairOptions,
+) -> Result<Repair, RepairError> {
     check(mmos, opts)?;
     let score = |p: &Physics| -> Result<f64, ExpectError> {
-        let c = measure.inconsistency(p, tau, observations, pushes)?;
+        let c = score(p)?;
         // A model whose simulation blows up is as inconsistent as can be.
         Ok(if c.is_nan() { f64::INFINITY } else { c })
     };
