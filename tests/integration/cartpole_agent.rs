@@ -223,14 +223,15 @@ fn medium_control_trial_never_detects() {
 }
 
 /// The three agents on a novelty that makes the prior's controller lose the pole
-/// (force_mag ×2): HYDRA repairs after the onset episode, then scores ≥ 0.95 of the
-/// oracle and above the baseline; the repair is reported as net MMO applications; trials
-/// are bit-identical when repeated.
+/// (force_mag ×2): HYDRA detects it within the onset episode, repairs on the steps so far
+/// and plays the rest of that episode with the repaired model, so its post-novelty score,
+/// the onset episode included, is ≥ 0.95 of the oracle's and above the baseline's; the
+/// repair is reported as net MMO applications; trials are bit-identical when repeated.
 #[test]
 fn medium_hydra_scores_like_the_oracle_where_the_baseline_falls() {
     let n = Novelty::none().with(Constant::ForceMag, Change::Scale(2.0));
     let p = TrialPlan {
-        episodes: 6,
+        episodes: 10,
         onset: Some(2),
         novelty: n,
         seed: 4,
@@ -240,14 +241,15 @@ fn medium_hydra_scores_like_the_oracle_where_the_baseline_falls() {
     let base = trial(Fidelity::Medium, Agent::Baseline, &p);
     let oracle = trial(Fidelity::Medium, Agent::Oracle, &p);
     let mean = |o: &[EpisodeOutcome]| o.iter().map(|e| e.score).sum::<f64>() / o.len() as f64;
-    let (h, b, or) = (mean(&hydra[3..]), mean(&base[3..]), mean(&oracle[3..]));
+    let (h, b, or) = (mean(&hydra[2..]), mean(&base[2..]), mean(&oracle[2..]));
     assert!(
         h >= 0.95 * or && h > b + 0.3,
         "hydra {h} baseline {b} oracle {or}"
     );
-    assert!(mean(&hydra[2..]) > mean(&base[2..]));
     let first = &hydra[2];
     assert!(first.detected && first.repaired, "{first:?}");
+    // Repaired at the first check (step 10), it keeps the pole up longer than the prior.
+    assert!(first.steps > base[2].steps, "{first:?} {:?}", base[2]);
     assert_eq!(first.repair_mmos.as_deref(), Some("force_mag +10"));
     assert!(
         first.inconsistency_after_repair.unwrap() < 1e-4,
@@ -261,15 +263,88 @@ fn medium_hydra_scores_like_the_oracle_where_the_baseline_falls() {
     assert_eq!(trial(Fidelity::Medium, Agent::Hydra, &p), hydra);
 }
 
-/// High, short trials on two clearly visible novelties: detected at or after the onset in
-/// every trial, no detection before it (threshold of `AgentOptions::high`).
+/// Medium, issue #19's score criterion on every fixed-strength novelty (×0.5, ×0.7, ×1.5,
+/// ×2 of each constant, friction 0.2 and 0.5): over short trials (5 episodes, onset 1,
+/// two seeds), HYDRA's post-novelty mean score, the onset episode included, is ≥ 0.95 of
+/// the oracle's.
+#[test]
+fn medium_hydra_is_within_five_percent_of_the_oracle_from_the_onset_episode_on() {
+    let mut below = Vec::new();
+    for (name, constant, n) in novelties() {
+        let t = tally(
+            Fidelity::Medium,
+            constant,
+            &n,
+            0..2,
+            5,
+            (1, 1),
+            &[Agent::Hydra, Agent::Oracle],
+        );
+        let (h, o) = (
+            t.score[Agent::Hydra as usize],
+            t.score[Agent::Oracle as usize],
+        );
+        if h < 0.95 * o {
+            below.push(format!("{name}: hydra {h:.3} oracle {o:.3}"));
+        }
+    }
+    assert!(below.is_empty(), "{below:?}");
+}
+
+/// High, short trials: two clearly visible novelties (C above its floor) and three that
+/// lie inside C's noise floor (pole mass ×1.5 and ×0.7, friction 0.5; found by the shift
+/// test) are detected at or after the onset in every trial, with no detection before it
+/// (`AgentOptions::high`); control trials of 12 episodes never detect.
 #[test]
 fn high_hydra_detects_without_false_positives() {
-    for (c, k) in [(Constant::Length, 2.0), (Constant::ForceMag, 0.7)] {
+    for (c, k, episodes) in [
+        (Constant::Length, 2.0, 6),
+        (Constant::ForceMag, 0.7, 6),
+        (Constant::Masspole, 1.5, 8),
+        (Constant::Masspole, 0.7, 8),
+    ] {
         let n = Novelty::none().with(c, Change::Scale(k));
-        let t = tally(Fidelity::High, c, &n, 0..3, 6, (2, 3), &[Agent::Hydra]);
+        let t = tally(
+            Fidelity::High,
+            c,
+            &n,
+            0..3,
+            episodes,
+            (2, 3),
+            &[Agent::Hydra],
+        );
         assert_eq!((t.detected, t.false_positive), (3, 0), "{c:?} x{k}: {t:?}");
         assert!(t.repairs >= 3, "{t:?}");
+    }
+    let n = Novelty::none().with(Constant::Friction, Change::Set(0.5));
+    let t = tally(
+        Fidelity::High,
+        Constant::Friction,
+        &n,
+        0..3,
+        8,
+        (2, 3),
+        &[Agent::Hydra],
+    );
+    assert_eq!(
+        (t.detected, t.false_positive),
+        (3, 0),
+        "friction 0.5: {t:?}"
+    );
+    for seed in 0..3 {
+        let p = TrialPlan {
+            episodes: 12,
+            onset: None,
+            novelty: Novelty::none(),
+            seed: 100 + seed,
+            max_steps: 200,
+        };
+        let o = trial(Fidelity::High, Agent::Hydra, &p);
+        for e in &o {
+            assert!(!e.detected && !e.repaired, "{e:?}");
+            assert!(e.shift_z < 6.0, "{e:?}");
+        }
+        assert_eq!(o[11].model_after, Physics::GYMNASIUM);
     }
 }
 
@@ -499,152 +574,4 @@ fn high_separation() {
         }
         eprintln!("  min/max_none (episodes above max none): {line}");
     }
-}
-
-#[test]
-#[ignore]
-fn explore_high() {
-    use hydra_exp::domains::cartpole::control::Controller;
-    use hydra_exp::domains::cartpole::env::{Action, Environment, Observation};
-    use hydra_exp::domains::cartpole::expect::{shifts, Shift};
-    let preset = Preset::shipped(Fidelity::High).unwrap();
-    let opts = options(Fidelity::High);
-    let gym = Physics::GYMNASIUM;
-    let dirs: Vec<(Constant, f64)> = CartMmo::shipped_set()
-        .iter()
-        .map(|m| (m.constant, m.delta))
-        .collect();
-    let n_seeds: u64 = std::env::var("SEEDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(200);
-    let mut rows = vec![("none".to_string(), Novelty::none())];
-    for (c, k) in [
-        (Constant::Masspole, 1.25),
-        (Constant::Masspole, 0.8),
-        (Constant::Gravity, 1.25),
-    ] {
-        rows.push((
-            format!("{} x{k}", c.name()),
-            Novelty::none().with(c, Change::Scale(k)),
-        ));
-    }
-    for f in [0.15, 0.2] {
-        rows.push((
-            format!("friction ={f}"),
-            Novelty::none().with(Constant::Friction, Change::Set(f)),
-        ));
-    }
-    for (name, n) in &rows {
-        let seeds = if name == "none" { n_seeds } else { 40 };
-        let mut per: Vec<Vec<Shift>> = Vec::new();
-        let mut cs = Vec::new();
-        for seed in 0..seeds {
-            let mut env = CartPole::new(preset.clone());
-            let mut c = Controller::new(gym, 0.02, opts.control.clone()).unwrap();
-            let mut obs: Vec<Observation> = vec![env.reset(seed * 7919 + 1, n).unwrap()];
-            let mut pushes: Vec<Action> = Vec::new();
-            loop {
-                let a = c.act(obs.last().unwrap()).unwrap();
-                let st = env.step(a).unwrap();
-                pushes.push(a);
-                obs.push(st.observation);
-                if st.done {
-                    break;
-                }
-            }
-            cs.push(
-                opts.measure()
-                    .inconsistency(&gym, 0.02, &obs, &pushes)
-                    .unwrap(),
-            );
-            per.push(
-                shifts(
-                    &gym,
-                    0.02,
-                    1,
-                    &obs,
-                    &pushes,
-                    &dirs,
-                    &hydra_exp::domains::cartpole::expect::Region {
-                        x: 2.0,
-                        theta: 6.0f64.to_radians(),
-                    },
-                )
-                .unwrap(),
-            );
-        }
-        let zmax = |v: &[Shift]| v.iter().map(|s| s.z().abs()).fold(0.0, f64::max);
-        let mut single: Vec<f64> = per.iter().map(|v| zmax(v)).collect();
-        let mut pooled: Vec<f64> = per
-            .windows(3)
-            .map(|w| {
-                let s: Vec<Shift> = (0..dirs.len())
-                    .map(|k| w[0][k].add(w[1][k]).add(w[2][k]))
-                    .collect();
-                zmax(&s)
-            })
-            .collect();
-        single.sort_by(f64::total_cmp);
-        pooled.sort_by(f64::total_cmp);
-        cs.sort_by(f64::total_cmp);
-        let q = |v: &[f64], p: f64| v[((v.len() - 1) as f64 * p) as usize];
-        let argmax: Vec<usize> = per
-            .iter()
-            .map(|v| {
-                (0..v.len())
-                    .max_by(|&a, &b| v[a].z().abs().total_cmp(&v[b].z().abs()))
-                    .unwrap()
-            })
-            .collect();
-        let mut counts = [0; 6];
-        for a in argmax {
-            counts[a] += 1;
-        }
-        eprintln!(
-            "{name:14} single max|z| q0 {:.1} q10 {:.1} q50 {:.1} q90 {:.1} q99 {:.1} max {:.1} | pooled3 q0 {:.1} q10 {:.1} q50 {:.1} max {:.1} | C q50 {:.4} max {:.4} | argmax {counts:?}",
-            q(&single, 0.0), q(&single, 0.1), q(&single, 0.5), q(&single, 0.9), q(&single, 0.99), q(&single, 1.0),
-            q(&pooled, 0.0), q(&pooled, 0.1), q(&pooled, 0.5), q(&pooled, 1.0), q(&cs, 0.5), q(&cs, 1.0)
-        );
-    }
-}
-
-#[test]
-#[ignore]
-fn explore_fp() {
-    let trials: u64 = std::env::var("TRIALS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(100);
-    let mut all = Vec::new();
-    let mut c = Vec::new();
-    for seed in 0..trials {
-        let p = TrialPlan {
-            episodes: 12,
-            onset: None,
-            novelty: Novelty::none(),
-            seed: seed * 1000 + 7,
-            max_steps: 200,
-        };
-        let o = trial(Fidelity::High, Agent::Hydra, &p);
-        let mut m: f64 = 0.0;
-        for e in &o {
-            m = m.max(e.shift_z);
-            c.push(e.inconsistency);
-            if e.shift_z > 5.0 || e.detected {
-                eprintln!(
-                    "seed {seed} ep {} z {:.2} C {:.4} steps {} det {} {:?}",
-                    e.episode, e.shift_z, e.inconsistency, e.steps, e.detected, e.repair_mmos
-                );
-            }
-        }
-        all.push(m);
-    }
-    all.sort_by(f64::total_cmp);
-    c.sort_by(f64::total_cmp);
-    eprintln!(
-        "per-trial max z: {:?}",
-        &all[all.len().saturating_sub(10)..]
-    );
-    eprintln!("C top: {:?}", &c[c.len() - 5..]);
 }

@@ -579,10 +579,18 @@ fn episode(
                             *a = a.add(b);
                         }
                     }
-                    Ok(max_abs_z(&pooled))
+                    let mut c = 0.0;
+                    for (observations, pushes) in &data {
+                        c += ctx
+                            .measure
+                            .inconsistency(p, ctx.tau, observations, pushes)?;
+                    }
+                    c /= data.len() as f64;
+                    // Consistent (< 1) when neither test would detect.
+                    Ok((c / opts.threshold).max(max_abs_z(&pooled) / z))
                 };
                 let ro = RepairOptions {
-                    threshold: z,
+                    threshold: 1.0,
                     ..ctx.repair_opts.clone()
                 };
                 repair_by(&model, &score, ctx.mmos, &ro)?

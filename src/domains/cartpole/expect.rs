@@ -169,8 +169,8 @@ impl Measure {
 /// the true one plus white noise of variance σ_c², the one-step prediction otherwise
 /// right) is `var = Σ_c Σ_u (g_{u−1,c} − g_{u,c})² / σ_c²` (with `g_{−1} = g_n = 0`): a
 /// residual is `n_{t+1} − n_t`, so the sum telescopes over each observation's noise.
-/// σ_c² is estimated from the episode itself, as half the variance of its residuals
-/// (a model error inflates it, which only makes the test conservative).
+/// σ_c² is estimated from the episode itself, from the residuals' autocovariance at lags
+/// 0 and 1, so that a wrong model's larger residuals do not pass for noise.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Shift {
     /// `Σ g·r / σ²`.
@@ -262,18 +262,25 @@ pub fn shifts(
             [o[1] - predicted[t][0], o[3] - predicted[t][1]]
         })
         .collect();
+    // The sensor noise: a residual is n_{t+1} − n_t + δ_t with δ the model's error, slowly
+    // varying, so lag 0 of the residuals' autocovariance is 2σ² + var δ and lag 1 is
+    // −σ² + var δ; (lag 0 − lag 1) / 3 = σ² whatever the model's error.
     let mut noise = [0.0; 2];
-    let used = || {
-        residuals
-            .iter()
-            .zip(&inside)
-            .filter(|(_, &i)| i)
-            .map(|(r, _)| r)
-    };
     for (c, sigma2) in noise.iter_mut().enumerate() {
-        let mean = used().map(|r| r[c]).sum::<f64>() / counted as f64;
-        let var = used().map(|r| (r[c] - mean).powi(2)).sum::<f64>() / counted as f64;
-        *sigma2 = var / 2.0;
+        let used = || residuals.iter().zip(&inside).filter(|(_, &i)| i);
+        let m = used().map(|(r, _)| r[c]).sum::<f64>() / counted as f64;
+        let (mut lag0, mut lag1, mut pairs) = (0.0, 0.0, 0usize);
+        for t in 0..n {
+            if inside[t] {
+                lag0 += (residuals[t][c] - m).powi(2);
+                if t + 1 < n && inside[t + 1] {
+                    lag1 += (residuals[t][c] - m) * (residuals[t + 1][c] - m);
+                    pairs += 1;
+                }
+            }
+        }
+        let lag1 = if pairs > 0 { lag1 / pairs as f64 } else { 0.0 };
+        *sigma2 = (lag0 / counted as f64 - lag1) / 3.0;
     }
     if !noise.iter().all(|s| s.is_finite() && *s > 0.0) {
         return Ok(out);
@@ -382,6 +389,54 @@ mod tests {
             applied_forces(&gym, &[Action::Left, Action::Right], 1),
             vec![0.0, -10.0]
         );
+    }
+
+    #[test]
+    fn the_shift_test_sees_inside_the_noise_floor_what_c_does_not() {
+        use crate::domains::cartpole::repair::CartMmo;
+        let gym = Physics::GYMNASIUM;
+        let dirs: Vec<(Constant, f64)> = CartMmo::shipped_set()
+            .iter()
+            .map(|m| (m.constant, m.delta))
+            .collect();
+        let region = Region {
+            x: 2.0,
+            theta: 6f64.to_radians(),
+        };
+        let z = |ep: &(Vec<Observation>, Vec<Action>)| {
+            let s = shifts(&gym, 0.02, 1, &ep.0, &ep.1, &dirs, &region).unwrap();
+            s.iter().map(|s| s.z().abs()).fold(0.0, f64::max)
+        };
+        let c = |ep: &(Vec<Observation>, Vec<Action>)| {
+            inconsistency(&gym, 0.02, &ep.0, &ep.1, 1, 5, 0.9).unwrap()
+        };
+        let heavy = Novelty::none().with(Constant::Masspole, Change::Scale(1.5));
+        for seed in 1..4 {
+            let none = episode(Fidelity::High, &Novelty::none(), seed);
+            let novel = episode(Fidelity::High, &heavy, seed);
+            // C moves by less than its episode-to-episode spread (±0.004); z by far more.
+            assert!((c(&novel) - c(&none)).abs() < 0.02, "{seed}");
+            assert!(
+                z(&none) < 5.0 && z(&novel) > 10.0,
+                "{seed}: {} {}",
+                z(&none),
+                z(&novel)
+            );
+            // The true constants make the novel episode consistent again.
+            let truth = heavy.apply(&gym).unwrap();
+            let s = shifts(&truth, 0.02, 1, &novel.0, &novel.1, &dirs, &region).unwrap();
+            assert!(s.iter().all(|s| s.z().abs() < 5.0), "{s:?}");
+        }
+        // Evidence adds over episodes; no steps, no evidence.
+        let a = Shift { sum: 3.0, var: 4.0 };
+        assert_eq!(a.add(a), Shift { sum: 6.0, var: 8.0 });
+        assert_eq!(Shift::default().z(), 0.0);
+        let o = [Observation([0.0; 4])];
+        assert_eq!(
+            shifts(&gym, 0.02, 0, &o, &[], &dirs, &Region::ALL).unwrap(),
+            vec![Shift::default(); 6]
+        );
+        assert!(shifts(&gym, 0.02, 0, &o, &[Action::Left], &dirs, &Region::ALL).is_err());
     }
 
     #[test]
