@@ -27,7 +27,7 @@ inconsistency:
   gamma: 0.9
   thresholds:               # the score's floor differs by orders of magnitude per preset
     medium: 0.001           # exact sensors: no-novelty C ~ 1e-6 (the model's sin/cos polynomials)
-    high: 0.12              # sensor noise and RK4: no-novelty C ~ 0.08 (docs/domains.md, "Agents")
+    high: 0.12              # sensor noise and RK4: no-novelty C 0.079, max 0.091; weak novelties go to the shift test (docs/domains.md, "Agents")
 repair:
   budget: 3000              # candidate models per repair
 output:

@@ -6,19 +6,33 @@
 //! `SplitMix64::new(plan.seed, Stream::Trial)`) and the novelty once `episode ≥ onset`;
 //! the [`Controller`] acts until the environment says done (or `max_steps` steps); the
 //! score is steps balanced / `max_steps`; the inconsistency C is the [`Measure`] of the
-//! observations against the model the episode was planned with, under the pushes
-//! commanded; detected = C > T. Then, by [`Agent`]:
+//! observations against the model the episode started with, under the pushes commanded.
+//! Detection, three tests, each against the model held when it runs:
 //!
-//! - **Hydra** repairs after a detected episode ([`repair`], from
-//!   its current model, on that episode) and plans with the repaired model from the next
-//!   episode on if it is strictly more consistent (repair memory).
+//! - **within the episode** (`check_every` > 0): every `check_every` steps from
+//!   `check_from`, C of the steps so far above `check_threshold`;
+//! - **after the episode**: C above T;
+//! - **the shift test** (`shift_z` set; [`shifts`]): the largest |z| over the MMOs'
+//!   constants of the one-step velocity residuals, on the episode alone or pooled over the
+//!   regime (the episodes since the last detection, at most `shift_episodes`), above
+//!   `shift_z`.
+//!
+//! Then, by [`Agent`]:
+//!
+//! - **Hydra** repairs at a within-episode detection (on the steps so far; the rest of the
+//!   episode is played with the result; once per episode) and after a detected episode
+//!   (from its current model, on that episode, or on the regime's episodes after an
+//!   earlier detection; objective C, or max(C/T, max|z|/`shift_z`) with the shift test
+//!   on) and plans with the repaired model if it is strictly more consistent on the data
+//!   it was repaired on (repair memory).
 //! - **Baseline** records C and detected but keeps its prior.
 //! - **Oracle** plans with the true post-onset constants (given by the caller) from the
 //!   onset on, its prior before; never repairs.
 //!
 //! Invariants: a pure function of (environment, prior, τ, MMOs, agent, options, plan,
 //! oracle model); limits are node and candidate counts; the agent never reads the
-//! simulator's truth (the oracle's model comes from the caller).
+//! simulator's truth (the oracle's model comes from the caller) nor which episodes are
+//! novel: every test sees only observations and the agent's own commands.
 
 use super::control::{ControlError, ControlOptions, Controller};
 use super::dynamics::Physics;
@@ -114,7 +128,8 @@ impl AgentOptions {
     /// "Agents"): the controller's defaults, window 5 (the replanning period), γ 0.9,
     /// unscaled errors, T = 1e-3 (no-novelty C ≈ 1e-6 from the model's sin/cos
     /// polynomials; the weakest novelties measured, masspole ×0.7 and friction 0.2, give
-    /// 0.025–0.035), repair budget 3 000 candidates, multipliers 1, 2, 4, 8, 16, 32.
+    /// 0.025–0.035), repair budget 3 000 candidates, multipliers 1, 2, 4, 8, 16, 32;
+    /// within-episode checks every 5 steps from step 10 at T; no shift test.
     pub fn medium() -> AgentOptions {
         AgentOptions {
             control: ControlOptions::default(),
@@ -134,11 +149,12 @@ impl AgentOptions {
     }
 
     /// Recommended for the high preset (docs/domains.md "Agents"): the medium options with
-    /// the one-step actuation delay assumed (by the controller and by the measure) and
-    /// T = 0.09: the no-novelty C under the prior is 0.079 ± 0.003 (20 episodes, max
-    /// 0.087), from the sensor noise, the unmodelled friction and RK4. Longer windows,
-    /// γ = 1 and scaling the errors by the noise's sd were measured and separate worse
-    /// (the unstable pole amplifies the anchor's noise within a window).
+    /// the one-step actuation delay assumed (by the controller and by the measure);
+    /// T = 0.12 (the no-novelty C under the prior is 0.079 ± 0.004, max 0.091 over 200
+    /// episodes, from the sensor noise, the unmodelled friction and RK4: C only catches
+    /// the strong novelties here); no within-episode checks; the shift test at z 8 over up
+    /// to 4 pooled episodes (no-novelty max |z| 6.4 over 1 200 episodes; pole mass ×1.25
+    /// gives 5.9–11 per episode, more pooled).
     pub fn high() -> AgentOptions {
         AgentOptions {
             control: ControlOptions {

@@ -9,9 +9,16 @@
 //! it; the inconsistency is the mean over windows of `Σ_{j=1..w} γʲ·‖o_{s+j} − ŝ_{s+j}‖₂`
 //! over (x, ẋ, θ, θ̇).
 //!
+//! Under noisy sensors that mean of norms has a floor set by the noise, and a small model
+//! error barely moves it; [`shifts`] is the second measure, for that case: the signed
+//! one-step velocity residuals projected on the direction each constant would move the
+//! prediction, standardised by their variance under a white-sensor-noise model (a score
+//! test per MMO, which pools over episodes by adding).
+//!
 //! Invariants: a pure function of (model, τ, observations, pushes, delay, window, γ); the
 //! forces are the agent's commands as it believes them applied (after the delay it
-//! assumes, 0 N before the first arrives); an episode without steps gives 0.
+//! assumes, 0 N before the first arrives); an episode without steps gives 0; [`shifts`]
+//! is a pure function of (model, τ, delay, observations, pushes, directions, region).
 
 use super::control::model_step;
 use super::dynamics::{Physics, State};

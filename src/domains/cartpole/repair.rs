@@ -28,11 +28,15 @@
 //! greedy descent over all MMOs at once drifts into them (measured: force_mag ×0.5
 //! repaired as `masscart +8; masspole +8; force_mag -1`).
 //!
+//! The inconsistency searched on is [`Measure::inconsistency`] on one episode
+//! ([`repair`]), its mean over several ([`repair_on`]), or any score the caller gives
+//! ([`repair_by`]; the agent's high-fidelity objective combines C with the shift test).
+//!
 //! It returns the best model found, whether or not it is below the threshold; the caller
 //! decides acceptance ([`Repair::improves`]: strictly lower inconsistency than the
 //! current model's on the same episode).
 //!
-//! Invariants: a pure function of (current model, τ, measure, observations, pushes, MMOs,
+//! Invariants: a pure function of (current model, τ, score or measure and data, MMOs,
 //! threshold, budget, multipliers); no clock, no hash order; it sees only the agent's
 //! observations and commands, never the simulator's constants.
 
