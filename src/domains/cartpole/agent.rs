@@ -476,7 +476,7 @@ fn shift_evidence(
             &ctx.region,
         )?;
         for (a, b) in pooled.iter_mut().zip(one) {
-            *a = a.add(b);
+            *a = a.pooled_with(b);
         }
     }
     Ok(max_abs_z(&pooled))
@@ -592,7 +592,7 @@ fn episode(
                             &ctx.region,
                         )?;
                         for (a, b) in pooled.iter_mut().zip(one) {
-                            *a = a.add(b);
+                            *a = a.pooled_with(b);
                         }
                     }
                     let mut c = 0.0;

@@ -188,7 +188,7 @@ pub struct Shift {
 
 impl Shift {
     /// The evidence of two independent data sets together.
-    pub fn add(self, other: Shift) -> Shift {
+    pub fn pooled_with(self, other: Shift) -> Shift {
         Shift {
             sum: self.sum + other.sum,
             var: self.var + other.var,
@@ -436,7 +436,7 @@ mod tests {
         }
         // Evidence adds over episodes; no steps, no evidence.
         let a = Shift { sum: 3.0, var: 4.0 };
-        assert_eq!(a.add(a), Shift { sum: 6.0, var: 8.0 });
+        assert_eq!(a.pooled_with(a), Shift { sum: 6.0, var: 8.0 });
         assert_eq!(Shift::default().z(), 0.0);
         let o = [Observation([0.0; 4])];
         assert_eq!(
