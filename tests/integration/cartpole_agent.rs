@@ -223,14 +223,15 @@ fn medium_control_trial_never_detects() {
 }
 
 /// The three agents on a novelty that makes the prior's controller lose the pole
-/// (force_mag ×2): HYDRA repairs after the onset episode, then scores ≥ 0.95 of the
-/// oracle and above the baseline; the repair is reported as net MMO applications; trials
-/// are bit-identical when repeated.
+/// (force_mag ×2): HYDRA detects it within the onset episode, repairs on the steps so far
+/// and plays the rest of that episode with the repaired model, so its post-novelty score,
+/// the onset episode included, is ≥ 0.95 of the oracle's and above the baseline's; the
+/// repair is reported as net MMO applications; trials are bit-identical when repeated.
 #[test]
 fn medium_hydra_scores_like_the_oracle_where_the_baseline_falls() {
     let n = Novelty::none().with(Constant::ForceMag, Change::Scale(2.0));
     let p = TrialPlan {
-        episodes: 6,
+        episodes: 10,
         onset: Some(2),
         novelty: n,
         seed: 4,
@@ -240,14 +241,15 @@ fn medium_hydra_scores_like_the_oracle_where_the_baseline_falls() {
     let base = trial(Fidelity::Medium, Agent::Baseline, &p);
     let oracle = trial(Fidelity::Medium, Agent::Oracle, &p);
     let mean = |o: &[EpisodeOutcome]| o.iter().map(|e| e.score).sum::<f64>() / o.len() as f64;
-    let (h, b, or) = (mean(&hydra[3..]), mean(&base[3..]), mean(&oracle[3..]));
+    let (h, b, or) = (mean(&hydra[2..]), mean(&base[2..]), mean(&oracle[2..]));
     assert!(
         h >= 0.95 * or && h > b + 0.3,
         "hydra {h} baseline {b} oracle {or}"
     );
-    assert!(mean(&hydra[2..]) > mean(&base[2..]));
     let first = &hydra[2];
     assert!(first.detected && first.repaired, "{first:?}");
+    // Repaired at the first check (step 10), it keeps the pole up longer than the prior.
+    assert!(first.steps > base[2].steps, "{first:?} {:?}", base[2]);
     assert_eq!(first.repair_mmos.as_deref(), Some("force_mag +10"));
     assert!(
         first.inconsistency_after_repair.unwrap() < 1e-4,
@@ -261,15 +263,88 @@ fn medium_hydra_scores_like_the_oracle_where_the_baseline_falls() {
     assert_eq!(trial(Fidelity::Medium, Agent::Hydra, &p), hydra);
 }
 
-/// High, short trials on two clearly visible novelties: detected at or after the onset in
-/// every trial, no detection before it (threshold of `AgentOptions::high`).
+/// Medium, issue #19's score criterion on every fixed-strength novelty (×0.5, ×0.7, ×1.5,
+/// ×2 of each constant, friction 0.2 and 0.5): over short trials (5 episodes, onset 1,
+/// two seeds), HYDRA's post-novelty mean score, the onset episode included, is ≥ 0.95 of
+/// the oracle's.
+#[test]
+fn medium_hydra_is_within_five_percent_of_the_oracle_from_the_onset_episode_on() {
+    let mut below = Vec::new();
+    for (name, constant, n) in novelties() {
+        let t = tally(
+            Fidelity::Medium,
+            constant,
+            &n,
+            0..2,
+            5,
+            (1, 1),
+            &[Agent::Hydra, Agent::Oracle],
+        );
+        let (h, o) = (
+            t.score[Agent::Hydra as usize],
+            t.score[Agent::Oracle as usize],
+        );
+        if h < 0.95 * o {
+            below.push(format!("{name}: hydra {h:.3} oracle {o:.3}"));
+        }
+    }
+    assert!(below.is_empty(), "{below:?}");
+}
+
+/// High, short trials: two clearly visible novelties (C above its floor) and three that
+/// lie inside C's noise floor (pole mass ×1.5 and ×0.7, friction 0.5; found by the shift
+/// test) are detected at or after the onset in every trial, with no detection before it
+/// (`AgentOptions::high`); control trials of 12 episodes never detect.
 #[test]
 fn high_hydra_detects_without_false_positives() {
-    for (c, k) in [(Constant::Length, 2.0), (Constant::ForceMag, 0.7)] {
+    for (c, k, episodes) in [
+        (Constant::Length, 2.0, 6),
+        (Constant::ForceMag, 0.7, 6),
+        (Constant::Masspole, 1.5, 8),
+        (Constant::Masspole, 0.7, 8),
+    ] {
         let n = Novelty::none().with(c, Change::Scale(k));
-        let t = tally(Fidelity::High, c, &n, 0..3, 6, (2, 3), &[Agent::Hydra]);
+        let t = tally(
+            Fidelity::High,
+            c,
+            &n,
+            0..3,
+            episodes,
+            (2, 3),
+            &[Agent::Hydra],
+        );
         assert_eq!((t.detected, t.false_positive), (3, 0), "{c:?} x{k}: {t:?}");
         assert!(t.repairs >= 3, "{t:?}");
+    }
+    let n = Novelty::none().with(Constant::Friction, Change::Set(0.5));
+    let t = tally(
+        Fidelity::High,
+        Constant::Friction,
+        &n,
+        0..3,
+        8,
+        (2, 3),
+        &[Agent::Hydra],
+    );
+    assert_eq!(
+        (t.detected, t.false_positive),
+        (3, 0),
+        "friction 0.5: {t:?}"
+    );
+    for seed in 0..3 {
+        let p = TrialPlan {
+            episodes: 12,
+            onset: None,
+            novelty: Novelty::none(),
+            seed: 100 + seed,
+            max_steps: 200,
+        };
+        let o = trial(Fidelity::High, Agent::Hydra, &p);
+        for e in &o {
+            assert!(!e.detected && !e.repaired, "{e:?}");
+            assert!(e.shift_z < 6.0, "{e:?}");
+        }
+        assert_eq!(o[11].model_after, Physics::GYMNASIUM);
     }
 }
 
