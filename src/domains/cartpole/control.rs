@@ -19,9 +19,7 @@ use super::planning::StepPlanning;
 use super::problem::{Horizon, PlanLimits, Snapshot, DOMAIN_PDDL};
 use crate::domains::planning::PlanningModel;
 use crate::pddl::{parse_domain, parse_problem, Diagnostic, Domain};
-use crate::planner::{
-    HeuristicKind, Outcome, PlanError, PlanOptions, Planner, SearchKind,
-};
+use crate::planner::{HeuristicKind, Outcome, PlanError, PlanOptions, Planner, SearchKind};
 use std::collections::VecDeque;
 
 /// How the controller plans.
@@ -366,8 +364,8 @@ mod tests {
     use crate::domains::cartpole::dynamics::euler_step;
     use crate::domains::cartpole::env::{CartPole, Environment, Novelty};
     use crate::domains::cartpole::numeric::sin_cos;
-    use crate::domains::cartpole::problem::problem_text;
     use crate::domains::cartpole::preset::Preset;
+    use crate::domains::cartpole::problem::problem_text;
     use crate::world::preset::Fidelity;
 
     #[test]
