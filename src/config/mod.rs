@@ -1041,11 +1041,8 @@ fn check_planning<M: crate::domains::planning::PlanningModel>(
     let file = path.display().to_string();
     let expected = "a PDDL+ domain the plug-in can plan and act with";
     let fail = |why: String| Some(doc.diag(&at, why).expected(expected));
-    let text = match std::fs::metadata(path) {
-        Ok(meta) if meta.len() <= load::MAX_FILE_BYTES => std::fs::read_to_string(path).ok(),
-        _ => None,
-    };
-    let Some(text) = text else {
+    // The configuration reader's bound and UTF-8 check, as for every file config reads.
+    let Ok(load::Source { text, .. }) = load::read_source(path) else {
         return fail(format!("cannot read `{file}`"));
     };
     let domain = match crate::pddl::parse_domain(&text, &file) {
