@@ -22,7 +22,7 @@ use crate::config::domain::Mmo;
 use crate::config::experiment::AgentKind;
 use crate::config::CartPoleExperiment;
 use crate::domains::cartpole::agent::{
-    run_trial, Agent, AgentOptions, DomainText, EpisodeOutcome, TrialPlan,
+    run_trial, AgentOptions, DomainText, EpisodeOutcome, TrialPlan,
 };
 use crate::domains::cartpole::control::ControlOptions;
 use crate::domains::cartpole::dynamics::Physics;
@@ -360,11 +360,7 @@ fn run_campaign(
             Box::new(RemoteCartPole::new(sim, preset.physics))
         }
     };
-    let agent = match run.agent {
-        AgentKind::Baseline => Agent::Baseline,
-        AgentKind::Hydra => Agent::Hydra,
-        AgentKind::Oracle => Agent::Oracle,
-    };
+    let agent = run.agent;
     let plan = TrialPlan {
         episodes: exp.file.battles,
         onset,

@@ -6,7 +6,7 @@
 //! `cargo test --release --test integration cartpole_agent::measure -- --ignored --nocapture`.
 
 use hydra_exp::domains::cartpole::agent::{
-    run_trial, Agent, AgentOptions, EpisodeOutcome, TrialFailure, TrialPlan,
+    run_trial, AgentOptions, EpisodeOutcome, TrialFailure, TrialPlan,
 };
 use hydra_exp::domains::cartpole::dynamics::Physics;
 use hydra_exp::domains::cartpole::env::{CartPole, Change, Constant, Novelty};
@@ -14,6 +14,7 @@ use hydra_exp::domains::cartpole::numeric::{SplitMix64, Stream};
 use hydra_exp::domains::cartpole::preset::Preset;
 use hydra_exp::domains::cartpole::repair::CartMmo;
 use hydra_exp::world::preset::Fidelity;
+use hydra_exp::world::settings::AgentKind;
 use std::time::Instant;
 
 fn options(f: Fidelity) -> AgentOptions {
@@ -66,7 +67,7 @@ fn plan(seed: u64, episodes: u32, onsets: (u32, u32), novelty: &Novelty) -> Tria
     }
 }
 
-fn trial(f: Fidelity, agent: Agent, plan: &TrialPlan) -> Vec<EpisodeOutcome> {
+fn trial(f: Fidelity, agent: AgentKind, plan: &TrialPlan) -> Vec<EpisodeOutcome> {
     let preset = Preset::shipped(f).unwrap();
     let truth = plan.novelty.apply(&preset.physics).unwrap();
     let mut env = CartPole::new(preset);
@@ -114,7 +115,7 @@ fn tally(
     seeds: std::ops::Range<u64>,
     episodes: u32,
     onsets: (u32, u32),
-    agents: &[Agent],
+    agents: &[AgentKind],
 ) -> Tally {
     let preset = Preset::shipped(f).unwrap();
     let truth = constant.get(&novelty.apply(&preset.physics).unwrap());
@@ -130,7 +131,7 @@ fn tally(
             episodes_run += o.len() as u32;
             let (sum, n) = post_mean(&o);
             t.score[agent as usize] += sum;
-            if agent == Agent::Hydra {
+            if agent == AgentKind::Hydra {
                 t.post_episodes += n;
                 t.repairs += o.iter().filter(|e| e.repaired).count() as u32;
                 t.hydra_after_onset += o
@@ -173,9 +174,7 @@ fn tally(
 
 /// Medium, every novelty, short trials (6 episodes, onset 1–3, two seeds): HYDRA detects
 /// every novelty at its onset episode and never before, and its final model has the
-/// changed constant within one MMO step of the truth — except for the novelties whose
-/// effect on a balancing controller's trajectory is too small to pin down (reported by
-/// the measurement, not hidden: at most 3 of the 22 may miss the one-step bound).
+/// changed constant within one MMO step of the truth, for all 22.
 #[test]
 fn medium_hydra_detects_every_novelty_and_repairs_the_constant() {
     let mut far = Vec::new();
@@ -187,7 +186,7 @@ fn medium_hydra_detects_every_novelty_and_repairs_the_constant() {
             0..2,
             6,
             (1, 3),
-            &[Agent::Hydra],
+            &[AgentKind::Hydra],
         );
         assert_eq!(t.false_positive, 0, "{name}: {t:?}");
         assert_eq!(t.detected, t.trials, "{name}: {t:?}");
@@ -197,9 +196,45 @@ fn medium_hydra_detects_every_novelty_and_repairs_the_constant() {
         }
     }
     assert!(
-        far.len() <= 3,
+        far.is_empty(),
         "repaired constant off by more than one step: {far:?}"
     );
+}
+
+/// Medium, strengths between the MMOs' grid points (as the experiment's distributions draw
+/// them), two seeds each: HYDRA's final model has the changed constant within one MMO step
+/// of the truth, every time. Off the grid no model is below T, and the constants that nearly
+/// mimic each other (cart mass, pole mass and push force enter the dynamics almost only
+/// through their ratios) fit such an episode about as well as the changed one; the repair's
+/// comparison of the single-aspect lines off the grid keeps it on the changed constant.
+#[test]
+fn medium_hydra_repairs_the_changed_constant_at_strengths_off_the_grid() {
+    let mut far = Vec::new();
+    for c in [
+        Constant::Gravity,
+        Constant::Masscart,
+        Constant::Masspole,
+        Constant::Length,
+        Constant::ForceMag,
+    ] {
+        for k in [0.63, 0.77, 1.37, 1.63] {
+            let n = Novelty::none().with(c, Change::Scale(k));
+            let t = tally(
+                Fidelity::Medium,
+                c,
+                &n,
+                0..2,
+                6,
+                (1, 3),
+                &[AgentKind::Hydra],
+            );
+            assert_eq!((t.detected, t.false_positive), (2, 0), "{c:?} x{k}: {t:?}");
+            if t.repaired_close < t.detected {
+                far.push(format!("{} x{k}: {t:?}", c.name()));
+            }
+        }
+    }
+    assert!(far.is_empty(), "off by more than one step: {far:#?}");
 }
 
 /// Medium, a control trial: no novelty, no detection, no repair, the prior kept.
@@ -212,7 +247,7 @@ fn medium_control_trial_never_detects() {
         seed: 9,
         max_steps: 200,
     };
-    let o = trial(Fidelity::Medium, Agent::Hydra, &p);
+    let o = trial(Fidelity::Medium, AgentKind::Hydra, &p);
     assert_eq!(o.len(), 5);
     for e in &o {
         assert!(!e.detected && !e.repaired, "{e:?}");
@@ -237,9 +272,9 @@ fn medium_hydra_scores_like_the_oracle_where_the_baseline_falls() {
         seed: 4,
         max_steps: 200,
     };
-    let hydra = trial(Fidelity::Medium, Agent::Hydra, &p);
-    let base = trial(Fidelity::Medium, Agent::Baseline, &p);
-    let oracle = trial(Fidelity::Medium, Agent::Oracle, &p);
+    let hydra = trial(Fidelity::Medium, AgentKind::Hydra, &p);
+    let base = trial(Fidelity::Medium, AgentKind::Baseline, &p);
+    let oracle = trial(Fidelity::Medium, AgentKind::Oracle, &p);
     let mean = |o: &[EpisodeOutcome]| o.iter().map(|e| e.score).sum::<f64>() / o.len() as f64;
     let (h, b, or) = (mean(&hydra[2..]), mean(&base[2..]), mean(&oracle[2..]));
     assert!(
@@ -260,7 +295,7 @@ fn medium_hydra_scores_like_the_oracle_where_the_baseline_falls() {
     assert!(hydra[..2].iter().all(|e| !e.detected && !e.novelty_active));
     assert!(base[2..].iter().all(|e| e.detected && !e.repaired));
     assert!(oracle.iter().all(|e| !e.detected), "{oracle:?}");
-    assert_eq!(trial(Fidelity::Medium, Agent::Hydra, &p), hydra);
+    assert_eq!(trial(Fidelity::Medium, AgentKind::Hydra, &p), hydra);
 }
 
 /// Medium, issue #19's score criterion on every fixed-strength novelty (×0.5, ×0.7, ×1.5,
@@ -278,11 +313,11 @@ fn medium_hydra_is_within_five_percent_of_the_oracle_from_the_onset_episode_on()
             0..2,
             5,
             (1, 1),
-            &[Agent::Hydra, Agent::Oracle],
+            &[AgentKind::Hydra, AgentKind::Oracle],
         );
         let (h, o) = (
-            t.score[Agent::Hydra as usize],
-            t.score[Agent::Oracle as usize],
+            t.score[AgentKind::Hydra as usize],
+            t.score[AgentKind::Oracle as usize],
         );
         if h < 0.95 * o {
             below.push(format!("{name}: hydra {h:.3} oracle {o:.3}"));
@@ -311,7 +346,7 @@ fn high_hydra_detects_without_false_positives() {
             0..3,
             episodes,
             (2, 3),
-            &[Agent::Hydra],
+            &[AgentKind::Hydra],
         );
         assert_eq!((t.detected, t.false_positive), (3, 0), "{c:?} x{k}: {t:?}");
         assert!(t.repairs >= 3, "{t:?}");
@@ -324,7 +359,7 @@ fn high_hydra_detects_without_false_positives() {
         0..3,
         8,
         (2, 3),
-        &[Agent::Hydra],
+        &[AgentKind::Hydra],
     );
     assert_eq!(
         (t.detected, t.false_positive),
@@ -339,7 +374,7 @@ fn high_hydra_detects_without_false_positives() {
             seed: 100 + seed,
             max_steps: 200,
         };
-        let o = trial(Fidelity::High, Agent::Hydra, &p);
+        let o = trial(Fidelity::High, AgentKind::Hydra, &p);
         for e in &o {
             assert!(!e.detected && !e.repaired, "{e:?}");
             assert!(e.shift_z < 6.0, "{e:?}");
@@ -419,7 +454,7 @@ fn bench_repair() {
         let n = Novelty::none().with(Constant::Length, Change::Scale(2.0));
         let p = plan(3, 20, (3, 12), &n);
         let t = Instant::now();
-        let o = trial(f, Agent::Hydra, &p);
+        let o = trial(f, AgentKind::Hydra, &p);
         let ms = t.elapsed().as_secs_f64() * 1e3;
         let steps: u32 = o.iter().map(|e| e.steps).sum();
         eprintln!(
@@ -449,7 +484,7 @@ fn a_failure_keeps_the_completed_episodes() {
         &Physics::GYMNASIUM,
         0.02,
         &CartMmo::shipped_set(),
-        Agent::Hydra,
+        AgentKind::Hydra,
         &AgentOptions::medium(),
         &p,
         None,
@@ -481,7 +516,7 @@ fn measure() {
         eprintln!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
         let (mut det, mut fp, mut close, mut tr) = (0, 0, 0, 0);
         for (name, constant, n) in novelties() {
-            let t = tally(f, constant, &n, 0..trials, 20, (3, 12), &Agent::ALL);
+            let t = tally(f, constant, &n, 0..trials, 20, (3, 12), &AgentKind::ALL);
             eprintln!(
                 "| {name} | {}/{} | {} | {}/{} | {:.1} | {:.3} | {:.3} | {:.3} | {:.3} | {:.1} |",
                 t.detected,
@@ -490,10 +525,10 @@ fn measure() {
                 t.repaired_close,
                 t.detected,
                 f64::from(t.repairs) / f64::from(t.trials),
-                t.score[Agent::Hydra as usize],
+                t.score[AgentKind::Hydra as usize],
                 t.hydra_after_onset,
-                t.score[Agent::Baseline as usize],
-                t.score[Agent::Oracle as usize],
+                t.score[AgentKind::Baseline as usize],
+                t.score[AgentKind::Oracle as usize],
                 t.ms_per_episode
             );
             det += t.detected;

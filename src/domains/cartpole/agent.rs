@@ -17,7 +17,7 @@
 //!   regime (the episodes since the last detection, at most `shift_episodes`), above
 //!   `shift_z`.
 //!
-//! Then, by [`Agent`]:
+//! Then, by [`AgentKind`]:
 //!
 //! - **Hydra** repairs at a within-episode detection (on the steps so far; the rest of the
 //!   episode is played with the result; once per episode) and after a detected episode
@@ -41,31 +41,7 @@ use super::env::{Action, EnvError, Environment, Novelty, Observation};
 use super::expect::{shifts, ExpectError, Measure, Region, Shift};
 use super::numeric::{SplitMix64, Stream};
 use super::repair::{repair, repair_by, repair_on, CartMmo, RepairError, RepairOptions};
-
-/// Which agent runs the trial.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Agent {
-    /// Plans with its prior throughout; measures and detects, never repairs.
-    Baseline,
-    /// Detects, repairs and keeps the repaired model.
-    Hydra,
-    /// Plans with the true constants from the onset on.
-    Oracle,
-}
-
-impl Agent {
-    /// Every agent.
-    pub const ALL: [Agent; 3] = [Agent::Baseline, Agent::Hydra, Agent::Oracle];
-
-    /// The name in YAML, Parquet and reports.
-    pub fn name(self) -> &'static str {
-        match self {
-            Agent::Baseline => "baseline",
-            Agent::Hydra => "hydra",
-            Agent::Oracle => "oracle",
-        }
-    }
-}
+use crate::world::settings::AgentKind;
 
 /// How an agent plans, measures and repairs.
 #[derive(Debug, Clone, PartialEq)]
@@ -319,7 +295,7 @@ struct Within {
 struct Ctx<'a> {
     tau: f64,
     mmos: &'a [CartMmo],
-    agent: Agent,
+    agent: AgentKind,
     opts: &'a AgentOptions,
     measure: Measure,
     repair_opts: RepairOptions,
@@ -356,7 +332,7 @@ fn play(
                 .inconsistency(&model, ctx.tau, &observations, &pushes)?;
             if c > opts.check_threshold {
                 within.detected = true;
-                if ctx.agent == Agent::Hydra {
+                if ctx.agent == AgentKind::Hydra {
                     let r = repair(
                         &model,
                         ctx.tau,
@@ -393,14 +369,14 @@ fn play(
 
 /// Run one trial of `agent` (see the module's documentation); `prior` is the agent's
 /// model before any novelty, `tau` the step, `oracle_model` the true post-onset constants
-/// (needed by [`Agent::Oracle`] only).
+/// (needed by [`AgentKind::Oracle`] only).
 #[allow(clippy::too_many_arguments)]
 pub fn run_trial(
     env: &mut dyn Environment,
     prior: &Physics,
     tau: f64,
     mmos: &[CartMmo],
-    agent: Agent,
+    agent: AgentKind,
     opts: &AgentOptions,
     plan: &TrialPlan,
     oracle_model: Option<&Physics>,
@@ -412,7 +388,7 @@ pub fn run_trial(
         reason: Box::new(reason),
     };
     let oracle = match (agent, oracle_model) {
-        (Agent::Oracle, None) => return Err(fail(out, 0, TrialFailure::NoOracleModel)),
+        (AgentKind::Oracle, None) => return Err(fail(out, 0, TrialFailure::NoOracleModel)),
         (_, m) => m.copied(),
     };
     let text = opts
@@ -437,7 +413,7 @@ pub fn run_trial(
     let mut regime = Regime::default();
     for (e, seed) in (0u32..).zip(plan.episode_seeds()) {
         let active = plan.novelty_active(e);
-        if agent == Agent::Oracle && active {
+        if agent == AgentKind::Oracle && active {
             if let Some(m) = oracle {
                 controller.set_model(m);
             }
@@ -557,7 +533,7 @@ fn episode(
         nodes_expanded: after.expanded - before.expanded,
         unplanned_steps: after.unplanned_steps - before.unplanned_steps,
     };
-    if ctx.agent != Agent::Hydra {
+    if ctx.agent != AgentKind::Hydra {
         return Ok(outcome);
     }
     if let Some(w) = &within.repair {
@@ -688,17 +664,17 @@ mod tests {
         let run = |env: &mut CartPole, agent, opts: &AgentOptions| {
             run_trial(env, &gym, 0.02, &[], agent, opts, &p, None)
         };
-        let e = run(&mut env, Agent::Oracle, &AgentOptions::medium()).unwrap_err();
+        let e = run(&mut env, AgentKind::Oracle, &AgentOptions::medium()).unwrap_err();
         assert_eq!((e.episode, *e.reason), (0, TrialFailure::NoOracleModel));
         let bad = AgentOptions {
             window: 0,
             ..AgentOptions::medium()
         };
-        let e = run(&mut env, Agent::Baseline, &bad).unwrap_err();
+        let e = run(&mut env, AgentKind::Baseline, &bad).unwrap_err();
         assert!(matches!(*e.reason, TrialFailure::Expect(_)), "{e}");
         assert!(e.completed.is_empty());
         assert_eq!(
-            run(&mut env, Agent::Baseline, &AgentOptions::medium())
+            run(&mut env, AgentKind::Baseline, &AgentOptions::medium())
                 .unwrap()
                 .len(),
             1

@@ -14,8 +14,17 @@
 //! applications (the paper's repair heuristic; see `Key`). Two phases share the budget:
 //!
 //! 1. **One aspect**: for each MMO in turn, best-first along that MMO alone from the
-//!    current model until its best node is expanded without finding a better one. If any
-//!    model so far is below the threshold, the search ends here.
+//!    current model until its best node is expanded without finding a better one. Then
+//!    each line's *floor*: the least score within one step of its best grid point, off
+//!    the grid (a golden-section search over a real-valued count, counted in the budget,
+//!    never a repair itself). If some line's floor is below the threshold, the repair is
+//!    the best grid point of the line with the lowest floor (the current model if that
+//!    is the point: then there is nothing to repair) and the search ends here. A change
+//!    drawn between grid points leaves every grid model above a tight threshold, and
+//!    without this step the combinations of phase 2 would fit it on a finer grid through
+//!    the constants' near-equivalences instead (measured in the recorded campaign: a push
+//!    ×0.53 repaired as `masscart +9; masspole +9`; other trials re-repaired in most
+//!    later episodes).
 //! 2. **Combinations**: best-first from every node evaluated, moving every MMO, until the
 //!    best node is below the threshold and expanding it finds nothing better (a
 //!    consistent model no single move improves: stopping at the first node below a loose
@@ -37,7 +46,8 @@
 //! current model's on the same episode).
 //!
 //! Invariants: a pure function of (current model, τ, score or measure and data, MMOs,
-//! threshold, budget, multipliers); no clock, no hash order; it sees only the agent's
+//! threshold, budget, multipliers); the model returned is on the MMOs' grid (integer
+//! applications); no clock, no hash order; it sees only the agent's
 //! observations and commands, never the simulator's constants.
 
 use super::dynamics::Physics;
@@ -288,6 +298,72 @@ impl Search<'_> {
     }
 }
 
+/// The golden ratio's conjugate, (√5 − 1) / 2: the interior points of a golden-section
+/// search sit at this fraction of the interval from either end.
+const GOLDEN: f64 = 0.618_033_988_749_894_9;
+
+/// The golden-section search of a line stops when its interval is narrower than this
+/// many steps (each iteration narrows it by [`GOLDEN`]: 17 evaluations over two steps).
+const LINE_TOLERANCE: f64 = 1e-3;
+
+impl Search<'_> {
+    /// The score of a model off the MMOs' grid (`counts` real-valued), counted against the
+    /// budget but not kept as a node; out of bounds is +∞.
+    fn evaluate_off_grid(&mut self, counts: &[f64]) -> Result<f64, Result<Exhausted, ExpectError>> {
+        let Some(model) = model_at(self.current, self.mmos, counts) else {
+            return Ok(f64::INFINITY);
+        };
+        if self.candidates >= self.opts.budget {
+            return Err(Ok(Exhausted));
+        }
+        self.candidates += 1;
+        (self.score)(&model).map_err(Err)
+    }
+
+    /// The least score along MMO `i`'s line within one smallest step of its grid point
+    /// `at` (which must be evaluated), off the grid: a golden-section search over the
+    /// real-valued count of MMO `i` in `[at − s, at + s]`, `s` the smallest multiplier,
+    /// to [`LINE_TOLERANCE`] steps. The score grows like |value − best value| along a
+    /// constant the episode's change is in (a V, unimodal), so this is what that constant
+    /// would reach between grid points; along a constant that only nearly mimics the
+    /// change, it stays above the threshold.
+    fn line_floor(&mut self, at: &[i64], i: usize) -> Result<f64, Result<Exhausted, ExpectError>> {
+        let s = f64::from(self.opts.multipliers.iter().copied().min().unwrap_or(1));
+        let mut best = self.seen[at].score;
+        let base: Vec<f64> = at.iter().map(|&k| k as f64).collect();
+        let (mut lo, mut hi) = (base[i] - s, base[i] + s);
+        let eval = |search: &mut Self, x: f64| {
+            let mut c = base.clone();
+            c[i] = x;
+            search.evaluate_off_grid(&c)
+        };
+        let (mut a, mut b) = (hi - GOLDEN * (hi - lo), lo + GOLDEN * (hi - lo));
+        let (mut fa, mut fb) = (eval(self, a)?, eval(self, b)?);
+        while hi - lo > LINE_TOLERANCE * s {
+            if fa <= fb {
+                (hi, b, fb) = (b, a, fa);
+                a = hi - GOLDEN * (hi - lo);
+                fa = eval(self, a)?;
+            } else {
+                (lo, a, fa) = (a, b, fb);
+                b = lo + GOLDEN * (hi - lo);
+                fb = eval(self, b)?;
+            }
+            best = best.min(fa).min(fb);
+        }
+        Ok(best.min(fa).min(fb))
+    }
+
+    /// The best grid node on MMO `i`'s line (the current model changed by MMO `i` alone,
+    /// the current model included).
+    fn best_on_line(&self, i: usize) -> Option<(&Vec<i64>, &Evaluated)> {
+        self.seen
+            .iter()
+            .filter(|(c, _)| c.iter().enumerate().all(|(j, &k)| j == i || k == 0))
+            .min_by_key(|(_, e)| e.key)
+    }
+}
+
 fn check(mmos: &[CartMmo], opts: &RepairOptions) -> Result<(), RepairError> {
     for m in mmos {
         let why = if !(m.delta.is_finite() && m.delta > 0.0) {
@@ -321,13 +397,19 @@ fn check(mmos: &[CartMmo], opts: &RepairOptions) -> Result<(), RepairError> {
 /// The model of `counts` applications over `current`, or `None` if a value leaves an
 /// MMO's bounds.
 fn model_of(current: &Physics, mmos: &[CartMmo], counts: &[i64]) -> Option<Physics> {
+    let real: Vec<f64> = counts.iter().map(|&k| k as f64).collect();
+    model_at(current, mmos, &real)
+}
+
+/// [`model_of`] with real-valued applications (a model between the MMOs' grid points).
+fn model_at(current: &Physics, mmos: &[CartMmo], counts: &[f64]) -> Option<Physics> {
     let mut p = *current;
     for c in Constant::ALL {
         let mut v = c.get(current);
         let mut touched = false;
         for (m, &k) in mmos.iter().zip(counts) {
-            if m.constant == c && k != 0 {
-                v += k as f64 * m.delta;
+            if m.constant == c && k != 0.0 {
+                v += k * m.delta;
                 touched = true;
             }
         }
@@ -422,6 +504,7 @@ pub fn repair_by(
             model: *current,
         },
     );
+    let mut chosen: Option<Vec<i64>> = None;
     let outcome = (|| {
         // Phase 1, one aspect at a time: each MMO's line to its local minimum.
         for i in 0..mmos.len() {
@@ -431,7 +514,26 @@ pub fn repair_by(
             }]);
             search.best_first(open, &[i], false)?;
         }
-        if search.seen.values().any(|e| e.score < opts.threshold) {
+        // Which single aspect explains the episode: the line whose score, off the grid,
+        // gets lowest; its best grid point is the repair if that floor is below the
+        // threshold (a grid point itself below the threshold is such a case). Comparing
+        // the lines off the grid keeps a constant that only nearly mimics the change (a
+        // cart mass for a push force) from winning by the luck of where its grid points
+        // fall; the current model (no aspect) wins ties.
+        let mut explained: Option<(Key, Vec<i64>)> = None;
+        for i in 0..mmos.len() {
+            let Some((at, _)) = search.best_on_line(i) else {
+                continue;
+            };
+            let at = at.clone();
+            let floor = search.line_floor(&at, i)?;
+            let key = Key::new(floor, &at, i as u32);
+            if floor < opts.threshold && explained.as_ref().is_none_or(|(k, _)| key < *k) {
+                explained = Some((key, at));
+            }
+        }
+        if let Some((_, at)) = explained {
+            chosen = Some(at);
             return Ok(());
         }
         // Phase 2, combinations: from everything evaluated, every MMO.
@@ -449,12 +551,18 @@ pub fn repair_by(
     if let Err(Err(e)) = outcome {
         return Err(e.into());
     }
-    let (applications, best) = search
-        .seen
-        .iter()
-        .min_by_key(|(_, e)| e.key)
-        .map(|(c, e)| (c.clone(), *e))
-        .unwrap_or((root, search.seen[&vec![0i64; mmos.len()]]));
+    let (applications, best) = match chosen {
+        Some(c) => {
+            let e = search.seen[&c];
+            (c, e)
+        }
+        None => search
+            .seen
+            .iter()
+            .min_by_key(|(_, e)| e.key)
+            .map(|(c, e)| (c.clone(), *e))
+            .unwrap_or((root, search.seen[&vec![0i64; mmos.len()]])),
+    };
     let (inconsistency, model, candidates) = (best.score, best.model, search.candidates);
     Ok(Repair {
         model,
@@ -543,6 +651,49 @@ mod tests {
         assert_eq!(r.mmos, "force_mag -5");
         assert_eq!(r.applications, vec![0, 0, 0, 0, -5, 0]);
         assert!(r.inconsistency < 1e-4 && r.before > 0.5, "{r:?}");
+    }
+
+    #[test]
+    fn a_change_between_grid_points_is_repaired_in_its_own_constant() {
+        // ×0.63 lies between grid points of every constant, so no grid model is below T;
+        // the masses and the push nearly stand in for each other (the old search repaired
+        // a drawn push ×0.53 as `masscart +9; masspole +9`, the ratio on a finer grid).
+        for (c, mmos) in [
+            (Constant::ForceMag, "force_mag -4"),
+            (Constant::Masscart, "masscart -4"),
+            (Constant::Masspole, "masspole -4"),
+        ] {
+            let n = Novelty::none().with(c, Change::Scale(0.63));
+            let r = run(&n, &RepairOptions::default());
+            assert_eq!(r.mmos, mmos, "{c:?}: {r:?}");
+            assert!(!r.consistent(1e-3) && r.improves(), "{c:?}: {r:?}");
+            assert!(r.inconsistency < r.before / 4.0, "{c:?}: {r:?}");
+        }
+    }
+
+    #[test]
+    fn a_model_as_close_as_the_grid_allows_is_not_repaired_again() {
+        // Push ×0.63 = 6.3 N against a model at the nearest grid point, 6 N: the push's
+        // line has its vertex between 6 and 7 N, below T, so there is nothing to repair.
+        let n = Novelty::none().with(Constant::ForceMag, Change::Scale(0.63));
+        let (obs, pushes) = episode(&n, 3);
+        let model = Physics {
+            force_mag: 6.0,
+            ..Physics::GYMNASIUM
+        };
+        let opts = RepairOptions::default();
+        let r = repair(
+            &model,
+            0.02,
+            &MEASURE,
+            &obs,
+            &pushes,
+            &CartMmo::shipped_set(),
+            &opts,
+        )
+        .unwrap();
+        assert_eq!((r.mmos.as_str(), r.model), ("", model), "{r:?}");
+        assert!(r.before > opts.threshold && !r.improves(), "{r:?}");
     }
 
     #[test]
