@@ -24,17 +24,20 @@ fn options(f: Fidelity) -> AgentOptions {
     }
 }
 
+/// The constants whose novelties scale them (friction's sets it: the prior has none).
+const SCALED: [Constant; 5] = [
+    Constant::Gravity,
+    Constant::Masscart,
+    Constant::Masspole,
+    Constant::Length,
+    Constant::ForceMag,
+];
+
 /// The single-constant novelties of the issue: four factors per scaled constant, two
 /// friction values.
 fn novelties() -> Vec<(String, Constant, Novelty)> {
     let mut v = Vec::new();
-    for c in [
-        Constant::Gravity,
-        Constant::Masscart,
-        Constant::Masspole,
-        Constant::Length,
-        Constant::ForceMag,
-    ] {
+    for c in SCALED {
         for k in [0.5, 0.7, 1.5, 2.0] {
             v.push((
                 format!("{} x{k}", c.name()),
@@ -210,13 +213,7 @@ fn medium_hydra_detects_every_novelty_and_repairs_the_constant() {
 #[test]
 fn medium_hydra_repairs_the_changed_constant_at_strengths_off_the_grid() {
     let mut far = Vec::new();
-    for c in [
-        Constant::Gravity,
-        Constant::Masscart,
-        Constant::Masspole,
-        Constant::Length,
-        Constant::ForceMag,
-    ] {
+    for c in SCALED {
         for k in [0.63, 0.77, 1.37, 1.63] {
             let n = Novelty::none().with(c, Change::Scale(k));
             let t = tally(
@@ -395,6 +392,8 @@ fn bench_repair() {
     let opts = AgentOptions::medium();
     for (c, k) in [
         (Constant::ForceMag, 0.5),
+        (Constant::ForceMag, 0.63),
+        (Constant::Masscart, 0.63),
         (Constant::Gravity, 2.0),
         (Constant::Length, 4.0),
         (Constant::Length, 14.0),
@@ -496,8 +495,9 @@ fn a_failure_keeps_the_completed_episodes() {
     assert!(e.to_string().contains("masspole"), "{e}");
 }
 
-/// The measurement of docs/domains.md "Agents": every novelty, `TRIALS` trials of 20
-/// episodes (onset uniform on 3–12), the three agents, both presets.
+/// The measurement of docs/domains.md "Agents": every novelty (or those whose name
+/// contains `NOVELTY`), `TRIALS` trials of 20 episodes (onset uniform on 3–12), the three
+/// agents, both presets (or `FIDELITY`).
 #[test]
 #[ignore]
 fn measure() {
@@ -515,7 +515,11 @@ fn measure() {
         eprintln!("| novelty | detected | FP trials | repaired ±1 step | repairs/trial | hydra | hydra after the onset episode | baseline | oracle | ms/episode |");
         eprintln!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
         let (mut det, mut fp, mut close, mut tr) = (0, 0, 0, 0);
+        let only = std::env::var("NOVELTY").unwrap_or_default();
         for (name, constant, n) in novelties() {
+            if !name.contains(&only) {
+                continue;
+            }
             let t = tally(f, constant, &n, 0..trials, 20, (3, 12), &AgentKind::ALL);
             eprintln!(
                 "| {name} | {}/{} | {} | {}/{} | {:.1} | {:.3} | {:.3} | {:.3} | {:.3} | {:.1} |",

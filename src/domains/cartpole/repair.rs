@@ -14,12 +14,13 @@
 //! applications (the paper's repair heuristic; see `Key`). Two phases share the budget:
 //!
 //! 1. **One aspect**: for each MMO in turn, best-first along that MMO alone from the
-//!    current model until its best node is expanded without finding a better one. Then
-//!    each line's *floor*: the least score within one step of its best grid point, off
-//!    the grid (a golden-section search over a real-valued count, counted in the budget,
-//!    never a repair itself). If some line's floor is below the threshold, the repair is
-//!    the best grid point of the line with the lowest floor (the current model if that
-//!    is the point: then there is nothing to repair) and the search ends here. A change
+//!    current model until its best node is expanded without finding a better one. If any
+//!    model so far is below the threshold, the search ends here. Else each line's
+//!    *floor*: the least score within one step of its best grid point, off the grid (a
+//!    golden-section search over a real-valued count, counted in the budget, never a
+//!    repair itself). If some line's floor is below the threshold, the repair is the
+//!    best grid point of the line with the lowest floor (the current model if that is
+//!    the point: then there is nothing to repair) and the search ends here. A change
 //!    drawn between grid points leaves every grid model above a tight threshold, and
 //!    without this step the combinations of phase 2 would fit it on a finer grid through
 //!    the constants' near-equivalences instead (measured in the recorded campaign: a push
@@ -514,12 +515,15 @@ pub fn repair_by(
             }]);
             search.best_first(open, &[i], false)?;
         }
-        // Which single aspect explains the episode: the line whose score, off the grid,
-        // gets lowest; its best grid point is the repair if that floor is below the
-        // threshold (a grid point itself below the threshold is such a case). Comparing
-        // the lines off the grid keeps a constant that only nearly mimics the change (a
-        // cart mass for a push force) from winning by the luck of where its grid points
-        // fall; the current model (no aspect) wins ties.
+        if search.seen.values().any(|e| e.score < opts.threshold) {
+            return Ok(());
+        }
+        // No grid model is consistent. Which single aspect explains the episode: the line
+        // whose score, off the grid, gets lowest; its best grid point is the repair if
+        // that floor is below the threshold. Comparing the lines off the grid keeps a
+        // constant that only nearly mimics the change (a cart mass for a push force) from
+        // winning by the luck of where its grid points fall; the current model (no
+        // aspect) wins ties.
         let mut explained: Option<(Key, Vec<i64>)> = None;
         for i in 0..mmos.len() {
             let Some((at, _)) = search.best_on_line(i) else {
