@@ -438,16 +438,16 @@ struct Regime {
 fn shift_evidence(
     model: &Physics,
     ctx: &Ctx<'_>,
-    episodes: &[Played],
-) -> Result<f64, TrialFailure> {
+    episodes: &[(&[Observation], &[Action])],
+) -> Result<f64, ExpectError> {
     let mut pooled = vec![Shift::default(); ctx.directions.len()];
-    for p in episodes {
+    for (observations, pushes) in episodes {
         let one = shifts(
             model,
             ctx.tau,
             ctx.measure.delay,
-            &p.observations,
-            &p.pushes,
+            observations,
+            pushes,
             &ctx.directions,
             &ctx.region,
         )?;
@@ -502,9 +502,10 @@ fn episode(
     let evidence = match opts.shift_z {
         None => 0.0,
         Some(_) => {
-            let single = shift_evidence(&model, ctx, &episodes[episodes.len() - 1..])?;
+            let data: Vec<_> = episodes.iter().map(Played::data).collect();
+            let single = shift_evidence(&model, ctx, &data[data.len() - 1..])?;
             let pooled = if episodes.len() > 1 {
-                shift_evidence(&model, ctx, episodes)?
+                shift_evidence(&model, ctx, &data)?
             } else {
                 0.0
             };
@@ -556,30 +557,9 @@ fn episode(
             // Noisy sensors: the model the shift test finds consistent with the data.
             Some(z) => {
                 let score = |p: &Physics| -> Result<f64, ExpectError> {
-                    let mut pooled = vec![Shift::default(); ctx.directions.len()];
-                    for (observations, pushes) in &data {
-                        let one = shifts(
-                            p,
-                            ctx.tau,
-                            ctx.measure.delay,
-                            observations,
-                            pushes,
-                            &ctx.directions,
-                            &ctx.region,
-                        )?;
-                        for (a, b) in pooled.iter_mut().zip(one) {
-                            *a = a.pooled_with(b);
-                        }
-                    }
-                    let mut c = 0.0;
-                    for (observations, pushes) in &data {
-                        c += ctx
-                            .measure
-                            .inconsistency(p, ctx.tau, observations, pushes)?;
-                    }
-                    c /= data.len() as f64;
+                    let c = ctx.measure.mean_inconsistency(p, ctx.tau, &data)?;
                     // Consistent (< 1) when neither test would detect.
-                    Ok((c / opts.threshold).max(max_abs_z(&pooled) / z))
+                    Ok((c / opts.threshold).max(shift_evidence(p, ctx, &data)? / z))
                 };
                 let ro = RepairOptions {
                     threshold: 1.0,

@@ -163,6 +163,24 @@ impl Measure {
     }
 }
 
+impl Measure {
+    /// The mean of [`Measure::inconsistency`] over `episodes` (each its observations and
+    /// pushes; 0 for none): noise independent per episode averages down, a persistent
+    /// model error does not.
+    pub fn mean_inconsistency(
+        &self,
+        model: &Physics,
+        tau: f64,
+        episodes: &[(&[Observation], &[Action])],
+    ) -> Result<f64, ExpectError> {
+        let mut total = 0.0;
+        for (observations, pushes) in episodes {
+            total += self.inconsistency(model, tau, observations, pushes)?;
+        }
+        Ok(total / episodes.len().max(1) as f64)
+    }
+}
+
 /// The evidence of one episode (or several, added) that one constant of the model is
 /// off: the score statistic of the one-step velocity residuals along the direction in
 /// which changing that constant moves the model's prediction.

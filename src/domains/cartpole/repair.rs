@@ -304,14 +304,15 @@ impl Search<'_> {
 const GOLDEN: f64 = 0.618_033_988_749_894_9;
 
 /// The golden-section search of a line stops when its interval is narrower than this
-/// many steps (each iteration narrows it by [`GOLDEN`]: 17 evaluations over two steps).
+/// many steps (each iteration narrows it by [`GOLDEN`]: 16 iterations over two steps, 18
+/// evaluations with the first two).
 const LINE_TOLERANCE: f64 = 1e-3;
 
 impl Search<'_> {
     /// The score of a model off the MMOs' grid (`counts` real-valued), counted against the
     /// budget but not kept as a node; out of bounds is +∞.
     fn evaluate_off_grid(&mut self, counts: &[f64]) -> Result<f64, Result<Exhausted, ExpectError>> {
-        let Some(model) = model_at(self.current, self.mmos, counts) else {
+        let Some(model) = model_at(self.current, self.mmos, |i| counts[i]) else {
             return Ok(f64::INFINITY);
         };
         if self.candidates >= self.opts.budget {
@@ -398,17 +399,18 @@ fn check(mmos: &[CartMmo], opts: &RepairOptions) -> Result<(), RepairError> {
 /// The model of `counts` applications over `current`, or `None` if a value leaves an
 /// MMO's bounds.
 fn model_of(current: &Physics, mmos: &[CartMmo], counts: &[i64]) -> Option<Physics> {
-    let real: Vec<f64> = counts.iter().map(|&k| k as f64).collect();
-    model_at(current, mmos, &real)
+    model_at(current, mmos, |i| counts[i] as f64)
 }
 
-/// [`model_of`] with real-valued applications (a model between the MMOs' grid points).
-fn model_at(current: &Physics, mmos: &[CartMmo], counts: &[f64]) -> Option<Physics> {
+/// [`model_of`] with real-valued applications (a model between the MMOs' grid points):
+/// `count(i)` is MMO `i`'s.
+fn model_at(current: &Physics, mmos: &[CartMmo], count: impl Fn(usize) -> f64) -> Option<Physics> {
     let mut p = *current;
     for c in Constant::ALL {
         let mut v = c.get(current);
         let mut touched = false;
-        for (m, &k) in mmos.iter().zip(counts) {
+        for (i, m) in mmos.iter().enumerate() {
+            let k = count(i);
             if m.constant == c && k != 0.0 {
                 v += k * m.delta;
                 touched = true;
@@ -462,13 +464,7 @@ pub fn repair_on(
     mmos: &[CartMmo],
     opts: &RepairOptions,
 ) -> Result<Repair, RepairError> {
-    let score = |p: &Physics| -> Result<f64, ExpectError> {
-        let mut total = 0.0;
-        for (observations, pushes) in episodes {
-            total += measure.inconsistency(p, tau, observations, pushes)?;
-        }
-        Ok(total / episodes.len().max(1) as f64)
-    };
+    let score = |p: &Physics| measure.mean_inconsistency(p, tau, episodes);
     repair_by(current, &score, mmos, opts)
 }
 
