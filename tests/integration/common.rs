@@ -44,3 +44,57 @@ pub fn have_python(what: &str) -> bool {
     }
     ok
 }
+
+/// The environment variable that says where the public benchmark corpora are: a folder
+/// holding `pddlplus/` and `pddlplus-dino/`. Unset, it is `../shared/benchmarks` beside the
+/// clone. It is the one place any test reads from outside the clone (.ci/run checks it).
+pub const BENCHMARKS_VAR: &str = "HYDRA_BENCHMARKS";
+
+/// Set to `1` (as .ci/run does), an absent corpus fails the test that needs it instead of
+/// skipping it.
+pub const REQUIRE_BENCHMARKS_VAR: &str = "HYDRA_REQUIRE_BENCHMARKS";
+
+/// The repository root: the first of `CARGO_MANIFEST_DIR` and `CARGO_MANIFEST_DIR/../../main`
+/// that holds `tests/data` (the second case serves a scratch crate that includes these
+/// tests by path).
+pub fn repo_root() -> std::path::PathBuf {
+    let here = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for cand in [here.to_path_buf(), here.join("../../main")] {
+        if cand.join("tests/data").is_dir() {
+            return cand;
+        }
+    }
+    here.to_path_buf()
+}
+
+/// The folder of the benchmark corpora: `$HYDRA_BENCHMARKS`, else `../shared/benchmarks`
+/// beside the repository.
+pub fn benchmarks_root() -> std::path::PathBuf {
+    match std::env::var_os(BENCHMARKS_VAR) {
+        Some(v) if !v.is_empty() => std::path::PathBuf::from(v),
+        _ => repo_root().join("../shared/benchmarks"),
+    }
+}
+
+/// The benchmark corpus `name` (`pddlplus` or `pddlplus-dino`) for the test `test`, or
+/// `None` after printing `SKIPPED: test: …` with the reason when it is absent. Panics
+/// instead when `HYDRA_REQUIRE_BENCHMARKS=1`, so CI never passes without the corpora.
+pub fn corpus(name: &str, test: &str) -> Option<std::path::PathBuf> {
+    let dir = benchmarks_root().join(name);
+    if dir.is_dir() {
+        return Some(dir);
+    }
+    let why = format!(
+        "the benchmark corpus {name} is not at {} (set {BENCHMARKS_VAR} to the folder holding \
+         pddlplus/ and pddlplus-dino/)",
+        dir.display()
+    );
+    if std::env::var(REQUIRE_BENCHMARKS_VAR).is_ok_and(|v| v == "1") {
+        panic!("{test}: {why}; {REQUIRE_BENCHMARKS_VAR}=1 makes this a failure");
+    }
+    // Straight to the process's stderr, past the test harness's capture, so the skip is
+    // seen in a plain `cargo test` run and not only with --nocapture.
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "SKIPPED: {test}: {why}");
+    None
+}

@@ -18,19 +18,12 @@ use hydra_exp::planner::{
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-/// The repository root (this crate, or `../../main` when included by a scratch crate).
-fn repo_root() -> PathBuf {
-    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for cand in [here.to_path_buf(), here.join("../../main")] {
-        if cand.join("tests/data/planner").is_dir() {
-            return cand;
-        }
-    }
-    here.to_path_buf()
-}
+use crate::common::repo_root;
 
-fn benchmarks_dir() -> PathBuf {
-    repo_root().join("../shared/benchmarks/pddlplus")
+/// The shared PDDL+ benchmark folder, or `None` with SKIPPED printed for `test`
+/// (`crate::common::corpus`).
+fn benchmarks_dir(test: &str) -> Option<PathBuf> {
+    crate::common::corpus("pddlplus", test)
 }
 
 fn load(domain: &Path, problem: &Path) -> (Domain, Problem) {
@@ -108,6 +101,8 @@ fn assert_valid(d: &Domain, p: &Problem, r: &SearchResult, delta: f64, what: &st
 pub struct NyxRow {
     /// `domain/pNN`.
     pub problem: String,
+    /// The benchmark folder the row's domain folder is in.
+    pub root: PathBuf,
     /// Δt.
     pub delta: f64,
     /// Nyx's search (`bfs`, `dfs`, `gbfs`).
@@ -120,9 +115,11 @@ pub struct NyxRow {
     pub nyx_states: u64,
 }
 
-/// Parse the table of `NYX_TIMES.md`.
-pub fn nyx_rows() -> Vec<NyxRow> {
-    let text = std::fs::read_to_string(benchmarks_dir().join("NYX_TIMES.md")).unwrap_or_default();
+/// Parse the table of `NYX_TIMES.md`, or `None` with SKIPPED printed for `test` when the
+/// benchmark folder is absent.
+pub fn nyx_rows(test: &str) -> Option<Vec<NyxRow>> {
+    let root = benchmarks_dir(test)?;
+    let text = std::fs::read_to_string(root.join("NYX_TIMES.md")).unwrap_or_default();
     let mut rows = Vec::new();
     for line in text.lines() {
         let cells: Vec<&str> = line.split('|').map(str::trim).collect();
@@ -140,6 +137,7 @@ pub fn nyx_rows() -> Vec<NyxRow> {
         };
         rows.push(NyxRow {
             problem: cells[1].to_string(),
+            root: root.clone(),
             delta,
             search: cells[3].split_whitespace().next().unwrap_or("").to_string(),
             solved: cells[5].starts_with("yes"),
@@ -147,7 +145,7 @@ pub fn nyx_rows() -> Vec<NyxRow> {
             nyx_states: num(cells[7]).map_or(0, |v| v as u64),
         });
     }
-    rows
+    Some(rows)
 }
 
 /// Our configuration for a row, as a portfolio run in order: BFS where Nyx used BFS (same
@@ -196,7 +194,7 @@ fn solve_with(
     portfolio: &[(SearchKind, HeuristicKind, Option<u64>)],
 ) -> (Domain, Problem, SearchResult) {
     let (dom, prob) = row.problem.split_once('/').unwrap_or((&row.problem, ""));
-    let dir = benchmarks_dir().join(dom);
+    let dir = row.root.join(dom);
     let (d, p) = load(&dir.join("domain.pddl"), &dir.join(format!("{prob}.pddl")));
     let planner = match Planner::from_model(&d, &p, &Default::default()) {
         Ok(pl) => pl,
@@ -231,7 +229,9 @@ fn solve_with(
 
 #[test]
 fn nyx_table_is_read() {
-    let rows = nyx_rows();
+    let Some(rows) = nyx_rows("planner::nyx_table_is_read") else {
+        return;
+    };
     assert!(rows.len() >= 50, "only {} rows", rows.len());
     assert!(rows.iter().filter(|r| r.solved).count() >= 40);
     assert!(rows
@@ -242,7 +242,10 @@ fn nyx_table_is_read() {
 #[test]
 fn solves_every_benchmark_nyx_solves() {
     let mut solved = 0;
-    for row in nyx_rows().iter().filter(|r| r.solved) {
+    let Some(rows) = nyx_rows("planner::solves_every_benchmark_nyx_solves") else {
+        return;
+    };
+    for row in rows.iter().filter(|r| r.solved) {
         let (d, p, r) = solve_row(row);
         let what = format!("{} Δt={} ({})", row.problem, row.delta, row.search);
         assert_valid(&d, &p, &r, row.delta, &what);
@@ -261,12 +264,13 @@ fn solves_every_benchmark_nyx_solves() {
 #[test]
 fn compiled_engine_matches_the_library() {
     let mut seen = std::collections::BTreeSet::new();
-    for row in nyx_rows() {
+    let rows = nyx_rows("planner::compiled_engine_matches_the_library (benchmark rows)");
+    for row in rows.unwrap_or_default() {
         if !seen.insert((row.problem.clone(), row.delta.to_bits())) {
             continue;
         }
         let (dom, prob) = row.problem.split_once('/').unwrap_or_default();
-        let dir = benchmarks_dir().join(dom);
+        let dir = row.root.join(dom);
         let (d, p) = load(&dir.join("domain.pddl"), &dir.join(format!("{prob}.pddl")));
         let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
         match cross_check(pl.grounded(), row.delta, 400) {
@@ -297,7 +301,10 @@ fn compiled_engine_matches_the_library() {
 #[test]
 fn robust_config_solves_the_benchmarks() {
     let mut solved = 0;
-    for row in nyx_rows() {
+    let Some(rows) = nyx_rows("planner::robust_config_solves_the_benchmarks") else {
+        return;
+    };
+    for row in rows {
         if row.problem == "car/p01" && row.delta < 1.0 {
             continue;
         }
@@ -486,31 +493,44 @@ fn replanning_after_changing_an_initial_value() {
 
 #[test]
 fn same_input_same_plan() {
-    let rows = nyx_rows();
-    let pick = ["car/p03", "convoys/p02", "vending-machine/p02"];
-    for row in rows
-        .iter()
-        .filter(|r| r.solved && pick.contains(&r.problem.as_str()))
-    {
+    let twice = |pl: &Planner, delta: f64, what: &str| {
         for cfg in [
             (SearchKind::Bfs, HeuristicKind::Blind),
             (SearchKind::Gbfs, HeuristicKind::Hadd),
             (SearchKind::Astar, HeuristicKind::Hmax),
         ] {
-            let (dom, prob) = row.problem.split_once('/').unwrap_or_default();
-            let dir = benchmarks_dir().join(dom);
-            let (d, p) = load(&dir.join("domain.pddl"), &dir.join(format!("{prob}.pddl")));
-            let pl =
-                Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
             let a = pl
-                .plan(&opts(row.delta, cfg.0, cfg.1))
+                .plan(&opts(delta, cfg.0, cfg.1))
                 .unwrap_or_else(|e| panic!("{e}"));
             let b = pl
-                .plan(&opts(row.delta, cfg.0, cfg.1))
+                .plan(&opts(delta, cfg.0, cfg.1))
                 .unwrap_or_else(|e| panic!("{e}"));
-            assert_eq!(a.outcome, b.outcome, "{} {cfg:?}", row.problem);
+            assert_eq!(a.outcome, b.outcome, "{what} {cfg:?}");
+            assert!(matches!(a.outcome, Outcome::Solved(_)), "{what} {cfg:?}");
             assert_eq!(a.stats.expanded, b.stats.expanded);
         }
+    };
+    for (d, p) in [
+        ("tank-domain", "tank-problem"),
+        ("orchard-domain", "orchard-problem"),
+        ("cascade-domain", "cascade-problem"),
+    ] {
+        let (_, _, pl) = tiny(d, p);
+        twice(&pl, 1.0, d);
+    }
+    let Some(rows) = nyx_rows("planner::same_input_same_plan (benchmark rows)") else {
+        return;
+    };
+    let pick = ["car/p03", "convoys/p02", "vending-machine/p02"];
+    for row in rows
+        .iter()
+        .filter(|r| r.solved && pick.contains(&r.problem.as_str()))
+    {
+        let (dom, prob) = row.problem.split_once('/').unwrap_or_default();
+        let dir = row.root.join(dom);
+        let (d, p) = load(&dir.join("domain.pddl"), &dir.join(format!("{prob}.pddl")));
+        let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+        twice(&pl, row.delta, &row.problem);
     }
 }
 
@@ -544,7 +564,7 @@ fn parallel_bfs_is_sequential_bfs() {
         }
         one
     };
-    let rows = nyx_rows();
+    let rows = nyx_rows("planner::parallel_bfs_is_sequential_bfs (benchmark rows)");
     let pick = [
         "car/p03",
         "convoys/p02",
@@ -554,10 +574,11 @@ fn parallel_bfs_is_sequential_bfs() {
     ];
     for row in rows
         .iter()
+        .flatten()
         .filter(|r| r.search == "bfs" && pick.contains(&r.problem.as_str()))
     {
         let (dom, prob) = row.problem.split_once('/').unwrap_or_default();
-        let dir = benchmarks_dir().join(dom);
+        let dir = row.root.join(dom);
         let (d, p) = load(&dir.join("domain.pddl"), &dir.join(format!("{prob}.pddl")));
         let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
         let o = opts(row.delta, SearchKind::Bfs, HeuristicKind::Blind);
@@ -630,6 +651,7 @@ fn commuting_actions_are_pruned_without_changing_bfs() {
     g.prune_commuting = true;
     let r = pl.plan(&g).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(r.stats.pruned, 0);
+    let rows = nyx_rows("planner::commuting_actions_are_pruned_without_changing_bfs (benchmarks)");
     for problem in [
         "car/p03",
         "convoys/p02",
@@ -638,14 +660,17 @@ fn commuting_actions_are_pruned_without_changing_bfs() {
         "linear-generator-processes/p01",
         "solar-rover/p01",
     ] {
-        let (dom, prob) = problem.split_once('/').unwrap_or_default();
-        let dir = benchmarks_dir().join(dom);
-        let (d, p) = load(&dir.join("domain.pddl"), &dir.join(format!("{prob}.pddl")));
-        let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
-        let row = nyx_rows()
-            .into_iter()
+        let Some(rows) = &rows else {
+            break;
+        };
+        let row = rows
+            .iter()
             .find(|r| r.problem == problem)
             .unwrap_or_else(|| panic!("{problem} is not in NYX_TIMES.md"));
+        let (dom, prob) = problem.split_once('/').unwrap_or_default();
+        let dir = row.root.join(dom);
+        let (d, p) = load(&dir.join("domain.pddl"), &dir.join(format!("{prob}.pddl")));
+        let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
         let mut o = opts(row.delta, SearchKind::Bfs, HeuristicKind::Blind);
         o.node_limit = Some(200_000);
         same(&pl, &o, problem);
@@ -661,8 +686,8 @@ fn commuting_actions_are_pruned_without_changing_bfs() {
 /// the same plan and statistics as 1, times aside.
 #[test]
 fn plan_cli_threads() {
-    let dir = benchmarks_dir().join("car");
-    let (d, p) = (dir.join("domain.pddl"), dir.join("p03.pddl"));
+    let dir = repo_root().join("tests/data/planner");
+    let (d, p) = (dir.join("orchard-domain.pddl"), dir.join("orchard-problem.pddl"));
     let (d, p) = (d.to_string_lossy(), p.to_string_lossy());
     let args = |t: &'static str| -> Vec<String> {
         [
@@ -720,7 +745,10 @@ fn bench_table(config: impl Fn(&NyxRow) -> Vec<(SearchKind, HeuristicKind, Optio
     );
     println!("|---|---|---|---|---|---:|---:|---:|---|---:|---:|---:|");
     let mut ratios = Vec::new();
-    for row in nyx_rows() {
+    let Some(rows) = nyx_rows("planner::bench_against_nyx") else {
+        return;
+    };
+    for row in rows {
         let portfolio = config(&row);
         // Sub-second runs are repeated (best of 3): on a shared machine a single
         // millisecond-scale timing is mostly scheduler noise.
@@ -781,8 +809,8 @@ fn bench_table(config: impl Fn(&NyxRow) -> Vec<(SearchKind, HeuristicKind, Optio
 /// the documented maximum is refused with exit 2 (it tried to spawn them).
 #[test]
 fn plan_cli_limits_from_user_input_do_not_panic() {
-    let dir = benchmarks_dir().join("car");
-    let (d, p) = (dir.join("domain.pddl"), dir.join("p01.pddl"));
+    let dir = repo_root().join("tests/data/planner");
+    let (d, p) = (dir.join("tank-domain.pddl"), dir.join("tank-problem.pddl"));
     let (d, p) = (d.to_string_lossy(), p.to_string_lossy());
     let (code, out, err) = crate::pipeline::hydra(&["plan", &d, &p, "--timeout", "1e20"]);
     assert_eq!(code, 0, "{out}\n{err}");
@@ -800,7 +828,10 @@ fn plan_cli_limits_from_user_input_do_not_panic() {
 #[test]
 fn portfolio_hands_over_deterministically() {
     use hydra_exp::planner::portfolio::DEFAULT;
-    let dir = benchmarks_dir().join("car");
+    let Some(root) = benchmarks_dir("planner::portfolio_hands_over_deterministically") else {
+        return;
+    };
+    let dir = root.join("car");
     let (d, p) = load(&dir.join("domain.pddl"), &dir.join("p06.pddl"));
     let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
     // (The search and heuristic of the options are the stages'.)
@@ -836,12 +867,119 @@ fn portfolio_hands_over_deterministically() {
     assert!(err.contains("; search gbfs/hadd\n"), "{err}");
 }
 
+/// The portfolio's hand-over on the project's own files: a first stage whose expansion
+/// budget cannot reach the goal hands over to the next, which solves; the statistics sum
+/// both stages; twice the same plan and counts; a node limit bounds all stages together.
+#[test]
+fn portfolio_hands_over_on_own_files() {
+    use hydra_exp::planner::portfolio::Stage;
+    let (d, p, pl) = tiny("tank-domain", "tank-problem");
+    let stages = [
+        Stage {
+            search: SearchKind::Gbfs,
+            heuristic: HeuristicKind::Hadd,
+            expansions: Some(2),
+            work: None,
+        },
+        Stage {
+            search: SearchKind::WeightedAstar(2.0),
+            heuristic: HeuristicKind::Hadd,
+            expansions: None,
+            work: None,
+        },
+    ];
+    let mut o = opts(1.0, SearchKind::Bfs, HeuristicKind::Blind);
+    let run = |o: &PlanOptions| {
+        let mut r = pl
+            .plan_portfolio(o, &stages)
+            .unwrap_or_else(|e| panic!("{e}"));
+        r.result.stats.search_time = Duration::ZERO;
+        r
+    };
+    let a = run(&o);
+    assert_eq!(a.stage, 1, "{:?}", a.result.stats);
+    assert!(a.result.stats.expanded > 2, "{:?}", a.result.stats);
+    assert_valid(&d, &p, &a.result, 1.0, "tank portfolio");
+    assert_eq!(a, run(&o));
+    o.node_limit = Some(3);
+    let limited = run(&o);
+    assert_eq!(limited.result.outcome, Outcome::LimitReached(Limit::Nodes));
+    assert_eq!(limited.result.stats.expanded, 3);
+}
+
 /// The relaxation's jump over steady layers (docs/planner.md, "Heuristics") gives the
 /// values of building every layer, on every state a short GBFS evaluates in domains with
 /// long waits (DiNo linear-generator, whose `generate` runs 1000 steps, and solar-rover)
 /// and with several processes (descent, linear-car).
 #[test]
 fn steady_layer_jumps_change_no_heuristic_value() {
+    let own = repo_root().join("tests/data");
+    let mut cases = vec![
+        (
+            own.join("planner/tank-domain.pddl"),
+            own.join("planner/tank-problem.pddl"),
+            100,
+            3,
+        ),
+        (
+            own.join("pddl/own/rover/domain.pddl"),
+            own.join("pddl/own/rover/p01.pddl"),
+            300,
+            10,
+        ),
+        (
+            own.join("pddl/own/heater/domain.pddl"),
+            own.join("pddl/own/heater/p01.pddl"),
+            100,
+            3,
+        ),
+    ];
+    let test = "planner::steady_layer_jumps_change_no_heuristic_value (benchmarks)";
+    let (Some(dino), Some(nyx)) = (
+        crate::common::corpus("pddlplus-dino", test),
+        benchmarks_dir(test),
+    ) else {
+        return check_steady_layers(&cases);
+    };
+    cases.extend([
+        (
+            dino.join("linear-generator/generator.pddl"),
+            dino.join("linear-generator/prob03.pddl"),
+            30,
+            10,
+        ),
+        (
+            dino.join("linear-generator/generator.pddl"),
+            dino.join("linear-generator/prob01.pddl"),
+            30,
+            10,
+        ),
+        (
+            dino.join("solar-rover/solarrover.pddl"),
+            dino.join("solar-rover/prob02.pddl"),
+            200,
+            10,
+        ),
+        (
+            nyx.join("descent/domain.pddl"),
+            nyx.join("descent/p02.pddl"),
+            300,
+            10,
+        ),
+        (
+            nyx.join("linear-car/domain.pddl"),
+            nyx.join("linear-car/p02.pddl"),
+            300,
+            10,
+        ),
+    ]);
+    check_steady_layers(&cases);
+}
+
+/// For each (domain, problem, nodes, least): a GBFS of at most `nodes` expansions whose
+/// every heuristic value is computed both with and without the steady-layer jump and must
+/// agree, on at least `least` states.
+fn check_steady_layers(cases: &[(PathBuf, PathBuf, u64, u64)]) {
     use hydra_exp::planner::heuristic::Relaxation;
     struct Both {
         fast: Relaxation,
@@ -857,40 +995,12 @@ fn steady_layer_jumps_change_no_heuristic_value() {
             a
         }
     }
-    let dino = repo_root().join("../shared/benchmarks/pddlplus-dino");
-    let cases = [
-        (
-            dino.join("linear-generator/generator.pddl"),
-            dino.join("linear-generator/prob03.pddl"),
-            30,
-        ),
-        (
-            dino.join("linear-generator/generator.pddl"),
-            dino.join("linear-generator/prob01.pddl"),
-            30,
-        ),
-        (
-            dino.join("solar-rover/solarrover.pddl"),
-            dino.join("solar-rover/prob02.pddl"),
-            200,
-        ),
-        (
-            benchmarks_dir().join("descent/domain.pddl"),
-            benchmarks_dir().join("descent/p02.pddl"),
-            300,
-        ),
-        (
-            benchmarks_dir().join("linear-car/domain.pddl"),
-            benchmarks_dir().join("linear-car/p02.pddl"),
-            300,
-        ),
-    ];
-    for (dom, prob, nodes) in cases {
-        let (d, p) = load(&dom, &prob);
+    for (dom, prob, nodes, least) in cases {
+        let (d, p) = load(dom, prob);
         let pl = Planner::from_model(&d, &p, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
         for additive in [true, false] {
             let mut o = opts(1.0, SearchKind::Gbfs, HeuristicKind::Hadd);
-            o.node_limit = Some(nodes);
+            o.node_limit = Some(*nodes);
             let g = pl.grounded();
             let mut h = Both {
                 fast: Relaxation::new(g, &o, additive),
@@ -899,7 +1009,7 @@ fn steady_layer_jumps_change_no_heuristic_value() {
                 what: prob.display().to_string(),
             };
             pl.plan_with(&o, &mut h).unwrap_or_else(|e| panic!("{e}"));
-            assert!(h.compared > 10, "{}: {}", h.what, h.compared);
+            assert!(h.compared >= *least, "{}: {}", h.what, h.compared);
             assert!(
                 h.fast.work() < h.slow.work() || !h.what.contains("linear-generator"),
                 "{}: no layer jumped ({} vs {})",

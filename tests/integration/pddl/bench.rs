@@ -10,8 +10,11 @@ fn pipeline_timings_table() {
     println!(
         "| problem | parse µs | check µs | ground µs | atoms | fluents | operators |\n|---|---:|---:|---:|---:|---:|---:|"
     );
-    for domain in benchmark_domains() {
-        let dir = benchmarks_dir().join(&domain);
+    let Some(root) = benchmarks_dir("pddl::bench::pipeline_timings_table") else {
+        return;
+    };
+    for domain in benchmark_domains(&root) {
+        let dir = root.join(&domain);
         let dtext = std::fs::read_to_string(dir.join("domain.pddl")).unwrap_or_default();
         let mut problems: Vec<_> = std::fs::read_dir(&dir)
             .map(|rd| rd.flatten().map(|e| e.path()).collect())
@@ -48,12 +51,15 @@ fn pipeline_timings_table() {
 fn successor_throughput() {
     use hydra_exp::pddl::grounder::{ground, GroundOptions};
     use hydra_exp::pddl::{parse_domain, parse_problem};
+    let Some(root) = benchmarks_dir("pddl::bench::successor_throughput") else {
+        return;
+    };
     for (domain, problem, dt) in [
         ("cartpole", "p01", 0.02),
         ("convoys", "p04", 1.0),
         ("baxter", "p04", 1.0),
     ] {
-        let dir = benchmarks_dir().join(domain);
+        let dir = root.join(domain);
         let dtext = std::fs::read_to_string(dir.join("domain.pddl")).unwrap_or_default();
         let ptext =
             std::fs::read_to_string(dir.join(format!("{problem}.pddl"))).unwrap_or_default();

@@ -67,26 +67,38 @@ fn is_domain_text(t: &str) -> bool {
     squashed.contains("(define (domain")
 }
 
-fn all_files() -> Vec<PathBuf> {
-    let mut files = pddl_files(&benchmarks_dir());
-    files.extend(pddl_files(&dino_dir()));
+/// Every PDDL file of the benchmark corpora (those present: absent ones are reported as
+/// SKIPPED for `test`), of domains/ and of the PDDL corpora under tests/data, and whether
+/// both benchmark corpora were there.
+fn all_files(test: &str) -> (Vec<PathBuf>, bool) {
+    let mut files = Vec::new();
+    let corpora = [benchmarks_dir(test), dino_dir(test)];
+    let both = corpora.iter().all(Option::is_some);
+    for dir in corpora.into_iter().flatten() {
+        files.extend(pddl_files(&dir));
+    }
     files.extend(pddl_files(&repo_root().join("domains")));
-    files.extend(pddl_files(&repo_root().join("tests/data/pddl/durative")));
-    files
+    for own in ["tests/data/pddl/durative", "tests/data/planner"] {
+        files.extend(pddl_files(&repo_root().join(own)));
+    }
+    (files, both)
 }
 
 #[test]
 fn benchmark_folder_is_found() {
+    let Some(dir) = benchmarks_dir("pddl::corpus::benchmark_folder_is_found") else {
+        return;
+    };
     assert!(
-        pddl_files(&benchmarks_dir()).len() >= 60,
+        pddl_files(&dir).len() >= 60,
         "benchmarks not found at {}",
-        benchmarks_dir().display()
+        dir.display()
     );
 }
 
 #[test]
 fn every_file_parses_checks_and_round_trips() {
-    let files = all_files();
+    let (files, corpora) = all_files("pddl::corpus::every_file_parses_checks_and_round_trips");
     let mut domains = 0;
     let mut problems = 0;
     for path in &files {
@@ -120,26 +132,29 @@ fn every_file_parses_checks_and_round_trips() {
             }
         }
     }
+    // The project's own files alone hold a dozen domains and as many problems.
+    let (min_domains, min_problems) = if corpora { (20, 60) } else { (8, 8) };
     assert!(
-        domains >= 10 && problems >= 50,
+        domains >= min_domains && problems >= min_problems,
         "{domains} domains, {problems} problems"
     );
 }
 
 #[test]
 fn domain_name_mismatch_is_a_warning_and_optionally_an_error() {
-    let dir = benchmarks_dir().join("descent");
-    let PddlFile::Domain(d) = load(&dir.join("domain.pddl")) else {
-        panic!("descent domain")
+    let dir = repo_root().join("tests/data/planner");
+    let PddlFile::Domain(d) = load(&dir.join("tank-domain.pddl")) else {
+        panic!("tank domain")
     };
-    let PddlFile::Problem(p) = load(&dir.join("p01.pddl")) else {
-        panic!("descent problem")
+    let other = "(define (problem t) (:domain reservoir) (:init (= (level) 0)) (:goal (closed)))";
+    let Ok(PddlFile::Problem(p)) = parse_file(other.as_bytes(), "other.pddl") else {
+        panic!("the problem naming another domain reads")
     };
     let lenient = check_problem(&d, &p, CheckOptions::default());
     assert!(!has_errors(&lenient));
     assert!(lenient
         .iter()
-        .any(|x| x.message.contains("names domain `descent`")));
+        .any(|x| x.message.contains("names domain `reservoir`")));
     let strict = check_problem(
         &d,
         &p,

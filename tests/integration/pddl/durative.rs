@@ -222,8 +222,11 @@ fn dino_suite_plans_validate() {
         ("solar-rover", "solarrover.pddl", "prob01"),
         ("non-linear-solar-rover", "solarrover.pddl", "prob01"),
     ];
+    let Some(dino) = dino_dir("pddl::durative::dino_suite_plans_validate") else {
+        return;
+    };
     for (folder, dom, prob) in cases {
-        let dir = dino_dir().join(folder);
+        let dir = dino.join(folder);
         let d = domain_at(&dir.join(dom));
         let p = problem_at(&dir.join(format!("{prob}.pddl")));
         let planner = Planner::from_model(&d, &p, &Default::default()).expect("grounds");

@@ -6,7 +6,7 @@
 //! so that a missing tool is visible in the log rather than silent. Problems where the two
 //! validators are known to disagree (BENCHMARKS.md, "Independent validation") are not here.
 
-use super::{benchmarks_dir, dino_dir};
+use super::{benchmarks_dir, dino_dir, repo_root};
 use hydra_exp::pddl::plan::print_plan;
 use hydra_exp::pddl::{parse_domain, parse_problem};
 use hydra_exp::planner::{Outcome, PlanOptions, Planner};
@@ -76,23 +76,23 @@ fn kairos_validate_accepts_our_plans() {
             return;
         }
     };
-    let cases = [
-        (
-            dino_dir().join("car/car.pddl"),
-            dino_dir().join("car/prob01.pddl"),
-            1.0,
-        ),
-        (
-            dino_dir().join("linear-generator/generator.pddl"),
-            dino_dir().join("linear-generator/prob02.pddl"),
-            1.0,
-        ),
-        (
-            benchmarks_dir().join("car/domain.pddl"),
-            benchmarks_dir().join("car/p01.pddl"),
-            1.0,
-        ),
+    let test = "pddl::independent::kairos_validate_accepts_our_plans";
+    let own = repo_root().join("tests/data/planner");
+    let mut cases = vec![
+        (own.join("tank-domain.pddl"), own.join("tank-problem.pddl"), 1.0),
+        (own.join("cascade-domain.pddl"), own.join("cascade-problem.pddl"), 1.0),
     ];
+    if let Some(dino) = dino_dir(test) {
+        cases.push((dino.join("car/car.pddl"), dino.join("car/prob01.pddl"), 1.0));
+        cases.push((
+            dino.join("linear-generator/generator.pddl"),
+            dino.join("linear-generator/prob02.pddl"),
+            1.0,
+        ));
+    }
+    if let Some(nyx) = benchmarks_dir(test) {
+        cases.push((nyx.join("car/domain.pddl"), nyx.join("car/p01.pddl"), 1.0));
+    }
     let dir = std::env::temp_dir().join(format!("hydra-independent-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     for (i, (domain, problem, delta)) in cases.iter().enumerate() {

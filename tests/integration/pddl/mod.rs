@@ -13,27 +13,18 @@ mod stress;
 
 use std::path::{Path, PathBuf};
 
-/// The repository root: the first of `CARGO_MANIFEST_DIR` and `CARGO_MANIFEST_DIR/../../main`
-/// that holds `tests/data/pddl` (the second case serves a scratch crate that includes these
-/// tests by path).
-pub fn repo_root() -> PathBuf {
-    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for cand in [here.to_path_buf(), here.join("../../main")] {
-        if cand.join("tests/data/pddl").is_dir() {
-            return cand;
-        }
-    }
-    here.to_path_buf()
+pub use crate::common::repo_root;
+
+/// The shared PDDL+ benchmark folder (`$HYDRA_BENCHMARKS/pddlplus`), or `None` with
+/// SKIPPED printed for `test` when it is absent (`crate::common::corpus`).
+pub fn benchmarks_dir(test: &str) -> Option<PathBuf> {
+    crate::common::corpus("pddlplus", test)
 }
 
-/// The shared PDDL+ benchmark folder.
-pub fn benchmarks_dir() -> PathBuf {
-    repo_root().join("../shared/benchmarks/pddlplus")
-}
-
-/// DiNo's durative PDDL+ suite (../shared/benchmarks/pddlplus-dino/PROVENANCE.md).
-pub fn dino_dir() -> PathBuf {
-    repo_root().join("../shared/benchmarks/pddlplus-dino")
+/// DiNo's durative PDDL+ suite (`$HYDRA_BENCHMARKS/pddlplus-dino`; its PROVENANCE.md), or
+/// `None` with SKIPPED printed for `test`.
+pub fn dino_dir(test: &str) -> Option<PathBuf> {
+    crate::common::corpus("pddlplus-dino", test)
 }
 
 /// All `.pddl` files under `dir` (recursively), sorted.
@@ -57,9 +48,9 @@ pub fn pddl_files(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
-/// Benchmark domain folder names, sorted.
-pub fn benchmark_domains() -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(benchmarks_dir())
+/// The names of the domain folders (those holding a domain.pddl) under `dir`, sorted.
+pub fn benchmark_domains(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
         .map(|rd| {
             rd.flatten()
                 .filter(|e| e.path().join("domain.pddl").is_file())

@@ -22,8 +22,8 @@ fn header(text: &str, key: &str) -> Option<String> {
         .next()
 }
 
-fn load(domain: &str, problem: &str) -> (Domain, Problem) {
-    let dir = benchmarks_dir().join(domain);
+fn load(root: &Path, domain: &str, problem: &str) -> (Domain, Problem) {
+    let dir = root.join(domain);
     let dt = std::fs::read_to_string(dir.join("domain.pddl")).unwrap_or_default();
     let pt = std::fs::read_to_string(dir.join(format!("{problem}.pddl"))).unwrap_or_default();
     let d = parse_domain(&dt, "domain.pddl").unwrap_or_else(|e| panic!("{}", e.render(&dt)));
@@ -44,11 +44,31 @@ fn plan_files(dir: &Path) -> Vec<std::path::PathBuf> {
 
 #[test]
 fn every_benchmark_domain_has_a_valid_plan_and_a_failing_corruption() {
-    let domains = benchmark_domains();
+    let test = "pddl::plans::every_benchmark_domain_has_a_valid_plan_and_a_failing_corruption";
+    let Some(root) = benchmarks_dir(test) else {
+        return;
+    };
+    let domains = benchmark_domains(&root);
     assert_eq!(domains.len(), 10, "{domains:?}");
+    check_plans(&root, &domains, "tests/data/pddl/plans", "corrupted-plan-failures");
+}
+
+/// The same check on the project's own domains (tests/data/pddl/own/<domain>/, each with
+/// its domain.pddl, problems and plans side by side), which run on any clone.
+#[test]
+fn every_own_domain_has_a_valid_plan_and_a_failing_corruption() {
+    let root = repo_root().join("tests/data/pddl/own");
+    let domains = benchmark_domains(&root);
+    assert!(domains.len() >= 2, "{domains:?}");
+    check_plans(&root, &domains, "tests/data/pddl/own", "own-corrupted-plan-failures");
+}
+
+/// Every `<problem>.plan` under `plans/<domain>/` is valid on `root/<domain>`'s problem, and
+/// its `.bad.plan` copy fails where its header says.
+fn check_plans(root: &Path, domains: &[String], plans: &str, snapshot: &str) {
     let mut messages = String::new();
-    for domain in &domains {
-        let dir = repo_root().join("tests/data/pddl/plans").join(domain);
+    for domain in domains {
+        let dir = repo_root().join(plans).join(domain);
         let files = plan_files(&dir);
         assert!(!files.is_empty(), "no plan for {domain}");
         for good in files {
@@ -56,7 +76,7 @@ fn every_benchmark_domain_has_a_valid_plan_and_a_failing_corruption() {
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            let (d, p) = load(domain, &problem);
+            let (d, p) = load(root, domain, &problem);
             let text = std::fs::read_to_string(&good).unwrap_or_default();
             let delta: f64 = header(&text, "delta")
                 .and_then(|v| v.parse().ok())
@@ -108,13 +128,13 @@ fn every_benchmark_domain_has_a_valid_plan_and_a_failing_corruption() {
             }
         }
     }
-    insta::assert_snapshot!("corrupted-plan-failures", messages);
+    insta::assert_snapshot!(snapshot, messages);
 }
 
 #[test]
 fn bad_delta_is_rejected() {
-    let (d, p) = load("car", "p01");
-    let plan = parse_plan("0: (accelerate)\n", "p").unwrap_or_default();
+    let (d, p) = load(&own(), "rover", "p01");
+    let plan = parse_plan("0: (depart)\n", "p").unwrap_or_default();
     for delta in [0.0, -1.0, f64::NAN, f64::INFINITY] {
         let r = validate_plan(&d, &p, &plan, delta);
         assert!(
@@ -127,29 +147,34 @@ fn bad_delta_is_rejected() {
 
 #[test]
 fn initial_fluent_can_be_changed_after_grounding() {
-    // linear-car: `max_acceleration` is static; keep it as a fluent so it can be changed.
-    let (d, p) = load("linear-car", "p01");
+    // rover: `max_acc` is static; keep it as a fluent so it can be changed.
+    let (d, p) = load(&own(), "rover", "p01");
     let opts = GroundOptions {
-        keep_fluents: vec!["max_acceleration".to_string()],
+        keep_fluents: vec!["max_acc".to_string()],
         ..GroundOptions::default()
     };
     let mut g = ground(&d, &p, &opts).unwrap_or_else(|e| panic!("{e}"));
-    let id = g.fluent_id("max_acceleration", &[]).unwrap_or(u32::MAX);
+    let id = g.fluent_id("max_acc", &[]).unwrap_or(u32::MAX);
     assert_eq!(g.init.fluent(id), 1.0);
-    let acc = g.action_index("accelerate", &[]).unwrap_or(usize::MAX);
+    let thr = g.action_index("throttle", &[]).unwrap_or(usize::MAX);
     let mut s = g.init.clone();
-    let a = g.fluent_id("a", &[]).unwrap_or(u32::MAX);
-    s.fluents[a as usize] = 1.0;
-    let running = g.atom_id("engine_running", &[]).unwrap_or(u32::MAX);
-    s.set_atom(running, true);
-    assert!(!g.holds(&g.actions[acc].precondition, &s));
+    let acc = g.fluent_id("acc", &[]).unwrap_or(u32::MAX);
+    s.fluents[acc as usize] = 1.0;
+    let moving = g.atom_id("moving", &[]).unwrap_or(u32::MAX);
+    s.set_atom(moving, true);
+    assert!(!g.holds(&g.actions[thr].precondition, &s));
     assert!(g.set_initial_fluent(id, 5.0));
     s.fluents[id as usize] = g.init.fluent(id);
-    assert!(g.holds(&g.actions[acc].precondition, &s));
+    assert!(g.holds(&g.actions[thr].precondition, &s));
     // Without the option, the static function is folded away.
     let g2 = ground(&d, &p, &GroundOptions::default()).unwrap_or_else(|e| panic!("{e}"));
-    assert!(g2.fluent_id("max_acceleration", &[]).is_none());
-    assert_eq!(g2.value_of(&g2.init, "max_acceleration", &[]), Some(1.0));
+    assert!(g2.fluent_id("max_acc", &[]).is_none());
+    assert_eq!(g2.value_of(&g2.init, "max_acc", &[]), Some(1.0));
+}
+
+/// The project's own PDDL+ domains with hand-checked plans (tests/data/pddl/own).
+fn own() -> std::path::PathBuf {
+    repo_root().join("tests/data/pddl/own")
 }
 
 /// Prints plans found by a small BFS (used to derive the committed plans).
@@ -168,8 +193,11 @@ fn find_benchmark_plans() {
         ("solar-rover", "p02", 1.0, 200_000, 120),
         ("linear-generator-processes", "p02", 10.0, 200_000, 120),
     ];
+    let Some(root) = benchmarks_dir("pddl::plans::find_benchmark_plans") else {
+        return;
+    };
     for &(domain, problem, delta, max_nodes, max_steps) in cases {
-        let (d, p) = load(domain, problem);
+        let (d, p) = load(&root, domain, problem);
         let g = ground(&d, &p, &GroundOptions::default()).unwrap_or_else(|e| panic!("{e}"));
         match super::search::bfs(&g, delta, max_nodes, max_steps) {
             Some(plan) => println!("== {domain}/{problem} delta {delta}\n{}", print_plan(&plan)),
