@@ -98,6 +98,9 @@ pub struct StackExecutor {
     /// The PDDL+ domain text of every domain file the sweep's points name.
     domains: std::collections::BTreeMap<std::path::PathBuf, String>,
     keep_pddl: Option<std::path::PathBuf>,
+    /// The agents' memo, shared by every campaign this executor runs (a pure speed-up:
+    /// `domains::military::agent::memo`).
+    memo: std::sync::Arc<crate::domains::military::agent::memo::Memo>,
 }
 
 impl StackExecutor {
@@ -129,6 +132,7 @@ impl StackExecutor {
         Ok(StackExecutor {
             domains,
             keep_pddl: None,
+            memo: crate::domains::military::agent::memo::Memo::shared(),
         })
     }
 
@@ -285,7 +289,8 @@ impl CampaignExecutor for StackExecutor {
             f.planner.clone(),
             f.repair.clone(),
         )
-        .map_err(|e| fail(&out, e.to_string()))?;
+        .map_err(|e| fail(&out, e.to_string()))?
+        .with_memo(self.memo.clone());
         let mut sim = match run.fidelity {
             Fidelity::Medium => Sims::Medium(Box::new(MediumSim::new(preset.clone()))),
             Fidelity::High => Sims::High(
@@ -314,10 +319,15 @@ impl CampaignExecutor for StackExecutor {
                     _ => prior.clone(),
                 });
             }
+            let mut simulation_s = 0.0;
+            let clock = Instant::now();
             let survey = sim.reset(key, scenario, instance.as_ref());
+            simulation_s += clock.elapsed().as_secs_f64();
+            let clock = Instant::now();
             let (plan, revisited) = agent
                 .plan_battle(&survey)
                 .map_err(|e| fail(&out, format!("battle {battle}: {e}")))?;
+            let planning_s = clock.elapsed().as_secs_f64();
             let m = plan.model.clone();
             if let Some(dir) = &self.keep_pddl {
                 // The problem the flown plan was found on.
@@ -328,12 +338,18 @@ impl CampaignExecutor for StackExecutor {
             }
             let script = scripted(&plan.mission, &survey, &m);
             let mut watch = Watch::default();
+            let clock = Instant::now();
             let terminal = sim.fly(&survey, &script, preset.fire.retry_ticks, &mut watch);
+            simulation_s += clock.elapsed().as_secs_f64();
+            let clock = Instant::now();
             let observed = agent.observed(&m, &survey, &terminal, &watch);
             let verdict = agent
                 .judge(&plan, &observed, &watch)
                 .map_err(|e| fail(&out, format!("battle {battle}: {e}")))?;
+            let judging_s = (clock.elapsed().as_secs_f64() - verdict.repair_s).max(0.0);
+            let clock = Instant::now();
             let truth = sim.outcome();
+            simulation_s += clock.elapsed().as_secs_f64();
             let repair = verdict.repair.as_ref();
             let accepted = repair.is_some_and(|r| r.accepted);
             let aircraft_abort = truth.aircraft.iter().find_map(|a| a.abort);
@@ -363,8 +379,10 @@ impl CampaignExecutor for StackExecutor {
             out.timings.push(TimingRow {
                 run_id: run.id.0.clone(),
                 battle,
-                planning_s: plan.planning_s,
+                planning_s,
                 repair_s: verdict.repair_s,
+                simulation_s,
+                judging_s,
                 battle_s: started.elapsed().as_secs_f64(),
             });
         }

@@ -315,6 +315,8 @@ pub fn timings_frame(rows: &[TimingRow]) -> PolarsResult<DataFrame> {
         ),
         col("planning_s", f(|r| r.planning_s)),
         col("repair_s", f(|r| r.repair_s)),
+        col("simulation_s", f(|r| r.simulation_s)),
+        col("judging_s", f(|r| r.judging_s)),
         col("battle_s", f(|r| r.battle_s)),
     ];
     DataFrame::new(rows.len(), columns)

@@ -211,10 +211,19 @@ pub struct TimingRow {
     pub run_id: String,
     /// Battle index within the campaign (0-based).
     pub battle: u32,
-    /// Planning time, seconds.
+    /// Planning time, seconds: every plan of the battle (a plan HYDRA drops a repair for
+    /// included).
     pub planning_s: f64,
     /// Repair time, seconds (0 without a repair).
     pub repair_s: f64,
+    /// Simulator time, seconds: reset, the flight through the route executor and the
+    /// ground truth (0 in records written before the column existed).
+    #[serde(default)]
+    pub simulation_s: f64,
+    /// Judging time, seconds: the observed and the expected outcome and the inconsistency,
+    /// the repair aside (0 in records written before the column existed).
+    #[serde(default)]
+    pub judging_s: f64,
     /// Whole battle time, seconds.
     pub battle_s: f64,
 }

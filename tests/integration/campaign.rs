@@ -51,6 +51,8 @@ impl CampaignExecutor for Stand {
                 battle: b,
                 planning_s: 0.0,
                 repair_s: 0.0,
+                simulation_s: 0.0,
+                judging_s: 0.0,
                 battle_s: 0.0,
             });
         }

@@ -7,6 +7,7 @@
 pub mod expect;
 pub mod heuristic;
 pub mod inconsistency;
+pub mod memo;
 pub mod mission;
 pub mod model;
 pub mod planning;

@@ -8,6 +8,7 @@
 //! it sees the survey and observations only — the caller runs the simulator.
 
 use std::collections::{BTreeMap, BTreeSet};
+use std::sync::Arc;
 use std::time::Instant;
 
 use crate::domains::military::sim::observation::{
@@ -27,6 +28,7 @@ use super::heuristic::{plan_with_domain_heuristic, NOT_BOUND};
 use super::inconsistency::{
     observed_hp, terminal_score, Breakdown, LocationThreshold, TerminalSummary,
 };
+use super::memo::{self, Memo, Planned, Use};
 use super::mission::Mission;
 use super::model::Model;
 use super::planning::BattlePlanning;
@@ -208,6 +210,11 @@ pub struct Agent {
     /// The standing model and repair memory before each accepted repair, oldest first: a
     /// repair under which no plan exists is revisited ([`Agent::plan_battle`]).
     history: Vec<(Model, Vec<Cell>)>,
+    /// Planning and expected outcomes already computed in this run ([`memo`]).
+    memo: Arc<Memo>,
+    /// The digest of the domain text and the planner settings, the part of every memo key
+    /// that is the agent's and not the model's.
+    memo_key: memo::Key,
 }
 
 impl Agent {
@@ -241,12 +248,22 @@ impl Agent {
             model: prior,
             mmos,
             inconsistency,
-            planner,
             repair,
             tau: LocationThreshold::new(movement),
             obstructions: Vec::new(),
             history: Vec::new(),
+            memo: Memo::shared(),
+            memo_key: memo::key(&[domain_text.as_bytes(), format!("{planner:?}").as_bytes()]),
+            planner,
         })
+    }
+
+    /// The agent with the memo `memo` in place of its own: agents of one run share one, so
+    /// a problem planned or a mission expected in one campaign is not computed again in
+    /// another (results are the same either way: [`memo`]'s invariants).
+    pub fn with_memo(mut self, memo: Arc<Memo>) -> Self {
+        self.memo = memo;
+        self
     }
 
     /// The agent's current model (prior plus accepted repairs).
@@ -310,9 +327,24 @@ impl Agent {
     }
 
     /// Plans a battle on `m`; a failure or limit of the planner becomes a stay-home mission
-    /// with abort reason `no_plan`, never an error.
+    /// with abort reason `no_plan`, never an error. A model planned before in this run (by
+    /// any agent sharing the memo) is not planned again.
     pub fn plan(&self, m: &Model) -> Result<BattlePlan, StackError> {
         let start = Instant::now();
+        let k = memo::key(&[&self.memo_key, format!("{m:?}").as_bytes()]);
+        let p = self.memo.planned(k, || self.plan_afresh(m))?;
+        Ok(BattlePlan {
+            model: m.clone(),
+            mission: p.mission.clone(),
+            abort_reason: p.abort_reason,
+            plan_length: p.plan_length,
+            nodes_expanded: p.nodes_expanded,
+            planning_s: start.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// [`plan`](Self::plan) without the memo.
+    fn plan_afresh(&self, m: &Model) -> Result<Planned, StackError> {
         let p = planning::problem(&BattlePlanning, m).map_err(problem_error)?;
         let planner = Planner::from_model(&self.domain, &p, &GroundOptions::default())
             .map_err(|e| StackError::Problem(e.to_string()))?;
@@ -362,20 +394,32 @@ impl Agent {
             (!mission.strikes() && m.enemies.iter().any(|e| e.objective && !e.destroyed))
                 .then_some(AbortReason::Commanded)
         });
-        Ok(BattlePlan {
-            model: m.clone(),
+        Ok(Planned {
             mission,
             abort_reason,
             plan_length,
             nodes_expanded: result.stats.expanded,
-            planning_s: start.elapsed().as_secs_f64(),
         })
     }
 
-    /// What the model `m` expects after flying `mission`.
+    /// What the model `m` expects after flying `mission` (memoised: [`memo`]).
     pub fn expected(&self, m: &Model, mission: &Mission) -> Result<TerminalSummary, StackError> {
-        let g = self.ground(m)?;
-        self.expected_on(&g, m, mission)
+        let k = self.expected_key(m, mission);
+        let e = self.memo.expected(Use::Judging, k, || {
+            let g = self.ground(m)?;
+            self.expected_on(&g, m, mission)
+        })?;
+        Ok(TerminalSummary::clone(&e))
+    }
+
+    /// The memo key of `m`'s expected outcome of `mission`: the agent's part (domain,
+    /// planner settings, so Δt), the model and the mission.
+    fn expected_key(&self, m: &Model, mission: &Mission) -> memo::Key {
+        memo::key(&[
+            &self.memo_key,
+            format!("{m:?}").as_bytes(),
+            format!("{mission:?}").as_bytes(),
+        ])
     }
 
     /// As [`expected`](Self::expected), reusing `cache` when `m` differs from the model it
@@ -535,7 +579,13 @@ impl Agent {
             if !keeps {
                 return None;
             }
-            let exp = self.expected_cached(&mut grounding, c, &mission).ok()?;
+            let k = self.expected_key(c, &mission);
+            let exp = self
+                .memo
+                .expected(Use::Scoring, k, || {
+                    self.expected_cached(&mut grounding, c, &mission)
+                })
+                .ok()?;
             Some(terminal_score(&observed.read_with(c), &exp, &w, tau).score)
         };
         let r = repair::search(base, &aspects, breakdown.score, limits, &mut evaluate);
