@@ -951,7 +951,59 @@ fn timings(df: &polars::prelude::DataFrame, rows: &[BattleRow]) -> String {
             }
         );
     }
+    stage_table(&mut o, rows, &col);
     o
+}
+
+/// timings.md's time by stage: per fidelity and agent, the battles' seconds summed per
+/// stage (timings.parquet's columns), and the rest of the battle (the mission's script,
+/// the rows). Older results without a stage column show it as 0.
+fn stage_table(o: &mut String, rows: &[BattleRow], col: &dyn Fn(&str) -> Vec<f64>) {
+    let stages = ["planning_s", "simulation_s", "judging_s", "repair_s"];
+    let columns: Vec<Vec<f64>> = stages.iter().map(|s| col(s)).collect();
+    let battle = col("battle_s");
+    if battle.len() != rows.len() {
+        // No timings of these rows (a plug-in that records none): no table.
+        return;
+    }
+    let mut by: BTreeMap<(String, String), ([f64; 4], f64, u32)> = BTreeMap::new();
+    for (i, r) in rows.iter().enumerate() {
+        let e = by
+            .entry((r.fidelity.name().to_string(), r.agent.name().to_string()))
+            .or_default();
+        for (k, c) in columns.iter().enumerate() {
+            e.0[k] += c.get(i).copied().unwrap_or(0.0);
+        }
+        e.1 += battle.get(i).copied().unwrap_or(0.0);
+        e.2 += 1;
+    }
+    let _ = writeln!(o, "\n## Time by stage\n\nSeconds summed over the battles (one thread each; timings.parquet): planning (every plan of a battle, the memo's hits included), the simulator (reset, flight, ground truth), judging (the observed and expected outcome and the inconsistency), repair, and the rest of the battle. Time outside the battles (records, Parquet, the report) is not here.\n");
+    let _ = writeln!(
+        o,
+        "| fidelity | agent | battles | planning s | simulation s | judging s | repair s | other s | battle s |"
+    );
+    let _ = writeln!(o, "|---|---|---:|---:|---:|---:|---:|---:|---:|");
+    let mut total = ([0.0; 4], 0.0, 0u32);
+    for ((f, a), (st, b, n)) in by {
+        let other = (b - st.iter().sum::<f64>()).max(0.0);
+        let _ = writeln!(
+            o,
+            "| {f} | {a} | {n} | {:.2} | {:.2} | {:.2} | {:.2} | {other:.2} | {b:.2} |",
+            st[0], st[1], st[2], st[3]
+        );
+        for k in 0..4 {
+            total.0[k] += st[k];
+        }
+        total.1 += b;
+        total.2 += n;
+    }
+    let (st, b, n) = total;
+    let other = (b - st.iter().sum::<f64>()).max(0.0);
+    let _ = writeln!(
+        o,
+        "| all | all | {n} | {:.2} | {:.2} | {:.2} | {:.2} | {other:.2} | {b:.2} |",
+        st[0], st[1], st[2], st[3]
+    );
 }
 
 #[cfg(test)]

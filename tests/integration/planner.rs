@@ -687,7 +687,10 @@ fn commuting_actions_are_pruned_without_changing_bfs() {
 #[test]
 fn plan_cli_threads() {
     let dir = repo_root().join("tests/data/planner");
-    let (d, p) = (dir.join("orchard-domain.pddl"), dir.join("orchard-problem.pddl"));
+    let (d, p) = (
+        dir.join("orchard-domain.pddl"),
+        dir.join("orchard-problem.pddl"),
+    );
     let (d, p) = (d.to_string_lossy(), p.to_string_lossy());
     let args = |t: &'static str| -> Vec<String> {
         [

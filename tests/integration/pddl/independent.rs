@@ -79,8 +79,16 @@ fn kairos_validate_accepts_our_plans() {
     let test = "pddl::independent::kairos_validate_accepts_our_plans";
     let own = repo_root().join("tests/data/planner");
     let mut cases = vec![
-        (own.join("tank-domain.pddl"), own.join("tank-problem.pddl"), 1.0),
-        (own.join("cascade-domain.pddl"), own.join("cascade-problem.pddl"), 1.0),
+        (
+            own.join("tank-domain.pddl"),
+            own.join("tank-problem.pddl"),
+            1.0,
+        ),
+        (
+            own.join("cascade-domain.pddl"),
+            own.join("cascade-problem.pddl"),
+            1.0,
+        ),
     ];
     if let Some(dino) = dino_dir(test) {
         cases.push((dino.join("car/car.pddl"), dino.join("car/prob01.pddl"), 1.0));

@@ -50,7 +50,12 @@ fn every_benchmark_domain_has_a_valid_plan_and_a_failing_corruption() {
     };
     let domains = benchmark_domains(&root);
     assert_eq!(domains.len(), 10, "{domains:?}");
-    check_plans(&root, &domains, "tests/data/pddl/plans", "corrupted-plan-failures");
+    check_plans(
+        &root,
+        &domains,
+        "tests/data/pddl/plans",
+        "corrupted-plan-failures",
+    );
 }
 
 /// The same check on the project's own domains (tests/data/pddl/own/<domain>/, each with
@@ -60,7 +65,12 @@ fn every_own_domain_has_a_valid_plan_and_a_failing_corruption() {
     let root = repo_root().join("tests/data/pddl/own");
     let domains = benchmark_domains(&root);
     assert!(domains.len() >= 2, "{domains:?}");
-    check_plans(&root, &domains, "tests/data/pddl/own", "own-corrupted-plan-failures");
+    check_plans(
+        &root,
+        &domains,
+        "tests/data/pddl/own",
+        "own-corrupted-plan-failures",
+    );
 }
 
 /// Every `<problem>.plan` under `plans/<domain>/` is valid on `root/<domain>`'s problem, and

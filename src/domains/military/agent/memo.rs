@@ -178,7 +178,10 @@ mod tests {
         let b = m.planned(k, &mut plan).map(|v| v.nodes_expanded);
         assert_eq!((a, b, calls), (Ok(7), Ok(7), 1));
         let other = key(&[b"q"]);
-        assert_eq!(m.planned(other, || Err::<Planned, _>("wall clock")), Err("wall clock"));
+        assert_eq!(
+            m.planned(other, || Err::<Planned, _>("wall clock")),
+            Err("wall clock")
+        );
         assert_eq!(m.sizes().0, 1);
         let summary = || TerminalSummary {
             aircraft: vec![],
