@@ -178,6 +178,10 @@ enum Command {
         /// the same order, fewer duplicates; see docs/planner.md, "Commuting actions").
         #[arg(long)]
         keep_commuting: bool,
+        /// Standard PDDL+ only: every dialect construct (docs/pddl.md, "Dialects"), missing
+        /// requirement and domain-name mismatch is an error (exit 2) instead of a warning.
+        #[arg(long)]
+        strict: bool,
     },
     /// Fly one battle along a scripted route; write its trajectory (JSON lines) and an SVG map.
     #[command(
@@ -334,6 +338,7 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             horizon,
             threads,
             keep_commuting,
+            strict,
         } => plan::plan(
             &plan::PlanArgs {
                 domain: &domain,
@@ -349,6 +354,7 @@ pub fn run(args: &[String], out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 horizon,
                 threads,
                 keep_commuting,
+                strict,
             },
             out,
             err,

@@ -2,7 +2,8 @@
 //!
 //! Exit codes: 0 plan found (or plan valid), 1 no plan found within limits (or plan
 //! invalid), 2 bad input (unreadable or erroneous PDDL, bad options), reported with
-//! file:line:column and a caret excerpt.
+//! file:line:column and a caret excerpt. Warnings (dialect constructs, missing
+//! requirements) go to stderr the same way; `--strict` makes each an error.
 
 use super::exit;
 use std::io::Write;
@@ -35,6 +36,8 @@ pub(super) struct PlanArgs<'a> {
     pub horizon: Option<f64>,
     pub threads: usize,
     pub keep_commuting: bool,
+    /// Standard PDDL+ only ([`CheckOptions::strict`]).
+    pub strict: bool,
 }
 
 fn source(path: &Path) -> String {
@@ -76,16 +79,22 @@ fn load_pair(a: &PlanArgs<'_>, err: &mut dyn Write) -> Result<(Domain, Problem),
             return Err(exit::BAD_INPUT);
         }
     };
-    let dd = check_domain(&domain, CheckOptions::default());
+    let opts = if a.strict {
+        CheckOptions::strict()
+    } else {
+        CheckOptions::default()
+    };
+    let dd = check_domain(&domain, opts);
+    // Warnings too: a dialect construct or a missing flag is worth knowing about.
+    report(err, &dd, a.domain);
     if has_errors(&dd) {
         // The problem is not checked against a broken domain: its errors would only echo
         // the domain's.
-        report(err, &dd, a.domain);
         return Err(exit::BAD_INPUT);
     }
-    let pd = check_problem(&domain, &problem, CheckOptions::default());
+    let pd = check_problem(&domain, &problem, opts);
+    report(err, &pd, a.problem);
     if has_errors(&pd) {
-        report(err, &pd, a.problem);
         return Err(exit::BAD_INPUT);
     }
     Ok((domain, problem))

@@ -7,6 +7,7 @@
 //! formulas, effects and expressions is bounded by `parse::MAX_DEPTH`, which keeps every
 //! recursive walk over this model shallow.
 
+use super::dialect::DialectNotes;
 use super::error::Span;
 
 /// A lower-cased name with the place it was written.
@@ -237,7 +238,8 @@ impl CmpOp {
 }
 
 /// Arithmetic operators. `Sub` with one operand is unary minus; `Add`/`Mul` are n-ary;
-/// `Sub`/`Div` with several operands fold to the left.
+/// `(- a b c)` is `a - (b + c)` and `(/ a b c)` is `a / (b * c)`; `Pow` (ENHSP's `^`)
+/// takes exactly a base and an exponent.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[allow(missing_docs)]
 pub enum ArithOp {
@@ -245,6 +247,7 @@ pub enum ArithOp {
     Sub,
     Mul,
     Div,
+    Pow,
 }
 
 impl ArithOp {
@@ -255,6 +258,7 @@ impl ArithOp {
             ArithOp::Sub => "-",
             ArithOp::Mul => "*",
             ArithOp::Div => "/",
+            ArithOp::Pow => "^",
         }
     }
 }
@@ -512,6 +516,21 @@ pub struct DurativeAction {
     pub span: Span,
 }
 
+/// ENHSP's global state constraint `(:constraint NAME :parameters (...) :condition F)`:
+/// every grounding of `condition` must hold in every state of a plan (the initial state,
+/// after each happening and its events, after each time step).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GlobalConstraint {
+    /// The constraint's name.
+    pub name: Name,
+    /// Parameters it is grounded over.
+    pub params: Vec<Typed>,
+    /// What must hold.
+    pub condition: Formula,
+    /// Whole definition.
+    pub span: Span,
+}
+
 /// A PDDL+ domain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Domain {
@@ -531,6 +550,10 @@ pub struct Domain {
     pub operators: Vec<Operator>,
     /// Durative actions in file order (they share the operators' namespace).
     pub durative_actions: Vec<DurativeAction>,
+    /// ENHSP global state constraints, in file order.
+    pub constraints: Vec<GlobalConstraint>,
+    /// Dialect constructs met while reading (never affect equality).
+    pub dialect: DialectNotes,
     /// Whole file.
     pub span: Span,
 }
@@ -557,9 +580,6 @@ pub enum InitItem {
     Fact(Application),
     /// `(= (f o...) v)`.
     Value(Application, f64, Span),
-    /// `(not (p o...))`: a DiNo convenience, redundant under the closed-world assumption
-    /// (`check` warns; grounding ignores it).
-    NegatedFact(Application, Span),
     /// A timed initial literal `(at t (p o...))` or `(at t (not (p o...)))`: `true` adds.
     Timed(f64, Application, bool, Span),
 }
@@ -600,6 +620,8 @@ pub struct Problem {
     pub goal: Formula,
     /// Metric, if any.
     pub metric: Option<Metric>,
+    /// Dialect constructs met while reading (never affect equality).
+    pub dialect: DialectNotes,
     /// Whole file.
     pub span: Span,
 }

@@ -4,23 +4,38 @@
 //! problem it finds as a [`Diagnostic`] at the span of the offending name, sorted by
 //! position, and never stops at the first. Conventions (documented in docs/pddl.md): a
 //! domain without a `:requirements` block may use every feature; with a block, using a
-//! feature without its flag is an error, except negation and disjunction in conditions,
-//! which many published domains use without declaring them (vending-machine, cartpole) and
-//! which are warnings unless [`CheckOptions::strict_requirements`] is set. A problem whose
-//! `(:domain X)` differs from the domain's name is a warning unless
-//! [`CheckOptions::strict_domain_name`] is set.
+//! feature without its flag is a warning (published domains leave flags out: vending-machine
+//! and cartpole use `not` undeclared) unless [`CheckOptions::strict_requirements`] is set.
+//! A problem whose `(:domain X)` differs from the domain's name is a warning unless
+//! [`CheckOptions::strict_domain_name`] is set. Each dialect construct
+//! ([`super::dialect`]) met in a file is one warning at its first occurrence, an error
+//! under [`CheckOptions::strict_dialect`].
 
 use super::ast::*;
+use super::dialect::{self, Dialect, DialectNotes};
 use super::error::{Diagnostic, ErrorKind, Severity, Span};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 /// Options for the checks.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct CheckOptions {
-    /// Make undeclared `:negative-preconditions`/`:disjunctive-preconditions` an error.
+    /// Make a feature used without its `:requirements` flag an error.
     pub strict_requirements: bool,
     /// Make a problem naming another domain an error instead of a warning.
     pub strict_domain_name: bool,
+    /// Make every dialect construct ([`Dialect`]) an error instead of a warning.
+    pub strict_dialect: bool,
+}
+
+impl CheckOptions {
+    /// Everything strict: standard PDDL+ only (`hydra-exp plan --strict`).
+    pub fn strict() -> CheckOptions {
+        CheckOptions {
+            strict_requirements: true,
+            strict_domain_name: true,
+            strict_dialect: true,
+        }
+    }
 }
 
 /// True if any diagnostic is an error.
@@ -116,6 +131,8 @@ struct Checker<'a> {
     out: Vec<Diagnostic>,
     /// Whether `?duration` may appear here (inside a durative action, where it is known).
     duration_allowed: bool,
+    /// Dialect constructs met: first place, text as written, count.
+    dialect: BTreeMap<Dialect, (Span, String, usize)>,
 }
 
 fn type_name(t: &TypeRef) -> String {
@@ -140,6 +157,7 @@ impl<'a> Checker<'a> {
             opts,
             out: Vec::new(),
             duration_allowed: false,
+            dialect: BTreeMap::new(),
         };
         for p in &domain.predicates {
             c.predicates.entry(p.name.text.as_str()).or_insert(p);
@@ -155,6 +173,31 @@ impl<'a> Checker<'a> {
 
     fn error(&mut self, kind: ErrorKind, span: &Span, msg: impl Into<String>) {
         self.out.push(Diagnostic::error(kind, span, msg));
+    }
+
+    /// Count one occurrence of a dialect construct (reported by [`Checker::report_dialect`]).
+    fn note(&mut self, construct: Dialect, written: &str, span: &Span) {
+        self.dialect
+            .entry(construct)
+            .or_insert_with(|| (span.clone(), written.to_string(), 0))
+            .2 += 1;
+    }
+
+    /// One diagnostic per construct met, at its first occurrence (the reader's notes in
+    /// `notes` and those counted while checking): a warning, or an error under
+    /// [`CheckOptions::strict_dialect`].
+    fn report_dialect(&mut self, notes: &DialectNotes) {
+        for n in &notes.0 {
+            self.note(n.construct, &n.written, &n.span);
+        }
+        for (construct, (span, written, count)) in std::mem::take(&mut self.dialect) {
+            let msg = dialect::message(construct, &written, count);
+            self.out.push(if self.opts.strict_dialect {
+                Diagnostic::error(ErrorKind::Dialect, &span, msg)
+            } else {
+                Diagnostic::warning(ErrorKind::Dialect, &span, msg)
+            });
+        }
     }
 
     /// Records `name` in `seen`; a name seen before is a `Duplicate` error at its span:
@@ -175,8 +218,10 @@ impl<'a> Checker<'a> {
         }
     }
 
-    /// Require one of `any_of` when a `:requirements` block exists.
-    fn need(&mut self, span: &Span, what: &str, any_of: &[Requirement], lenient: bool) {
+    /// Require one of `any_of` when a `:requirements` block exists: a warning, or an error
+    /// under [`CheckOptions::strict_requirements`] (published domains often leave flags
+    /// out, and the field's planners do not insist).
+    fn need(&mut self, span: &Span, what: &str, any_of: &[Requirement]) {
         let Some(flags) = &self.domain.requirements else {
             return;
         };
@@ -191,7 +236,7 @@ impl<'a> Checker<'a> {
             "{what} needs requirement {} (not declared in `:requirements`)",
             names.join(" or ")
         );
-        if lenient && !self.opts.strict_requirements {
+        if !self.opts.strict_requirements {
             self.out
                 .push(Diagnostic::warning(ErrorKind::Requirement, span, msg));
         } else {
@@ -203,7 +248,7 @@ impl<'a> Checker<'a> {
         match t {
             TypeRef::Object => {}
             TypeRef::Named(n) => {
-                self.need(&n.span, "a `- type`", &[Requirement::Typing], false);
+                self.need(&n.span, "a `- type`", &[Requirement::Typing]);
                 if !self.types.is_type(&n.text) {
                     self.error(
                         ErrorKind::Undefined,
@@ -213,7 +258,7 @@ impl<'a> Checker<'a> {
                 }
             }
             TypeRef::Either(ns, span) => {
-                self.need(span, "`either`", &[Requirement::Typing], false);
+                self.need(span, "`either`", &[Requirement::Typing]);
                 for n in ns {
                     if !self.types.is_type(&n.text) {
                         self.error(
@@ -274,7 +319,7 @@ impl<'a> Checker<'a> {
                     format!("duplicate type `{}`", t.name.text),
                 );
             }
-            self.need(&t.name.span, "`:types`", &[Requirement::Typing], false);
+            self.need(&t.name.span, "`:types`", &[Requirement::Typing]);
             self.check_type_ref(&t.ty);
         }
         for t in &d.types {
@@ -314,7 +359,6 @@ impl<'a> Checker<'a> {
                 &f.name.span,
                 "a numeric function",
                 &[Requirement::NumericFluents, Requirement::Fluents],
-                false,
             );
             self.check_params(&f.params);
             if let Some(r) = &f.returns {
@@ -349,13 +393,11 @@ impl<'a> Checker<'a> {
                     &op.name.span,
                     "a process",
                     &[Requirement::Processes, Requirement::Time],
-                    false,
                 ),
                 OperatorKind::Event => self.need(
                     &op.name.span,
                     "an event",
                     &[Requirement::Events, Requirement::Time],
-                    false,
                 ),
             }
             self.check_params(&op.params);
@@ -363,28 +405,31 @@ impl<'a> Checker<'a> {
             self.formula(&op.precondition, &scope, Ctx::Condition);
             self.effect(&op.effect, &scope, op.kind == OperatorKind::Process);
         }
+        let mut seen = BTreeSet::new();
+        for c in &d.constraints {
+            self.first_use(&mut seen, &c.name, "constraint", "");
+            self.note(
+                Dialect::GlobalConstraint,
+                &format!("(:constraint {} …)", c.name.text),
+                &c.span,
+            );
+            self.check_params(&c.params);
+            let scope: Vec<&Typed> = c.params.iter().collect();
+            self.formula(&c.condition, &scope, Ctx::Condition);
+        }
+        self.report_dialect(&d.dialect);
     }
 
     /// A durative action: requirements, `?duration` placement, continuous effects.
     fn check_durative(&mut self, da: &DurativeAction) {
         use Requirement as Q;
-        self.need(
-            &da.name.span,
-            "a durative action",
-            &[Q::DurativeActions],
-            false,
-        );
+        self.need(&da.name.span, "a durative action", &[Q::DurativeActions]);
         self.check_params(&da.params);
         let scope: Vec<&Typed> = da.params.iter().collect();
         let fixed = da.duration.iter().any(|c| c.op == CmpOp::Eq);
         for c in &da.duration {
             if c.op != CmpOp::Eq {
-                self.need(
-                    &c.span,
-                    "a duration inequality",
-                    &[Q::DurationInequalities],
-                    true,
-                );
+                self.need(&c.span, "a duration inequality", &[Q::DurationInequalities]);
             }
             self.expr(&c.value, &scope, Ctx::Condition);
         }
@@ -400,7 +445,6 @@ impl<'a> Checker<'a> {
                         s,
                         "a continuous effect",
                         &[Q::ContinuousEffects, Q::Time, Q::DurativeActions],
-                        true,
                     );
                     if !matches!(op, AssignOp::Increase | AssignOp::Decrease) {
                         self.error(
@@ -510,6 +554,10 @@ impl<'a> Checker<'a> {
     }
 
     fn fluent(&mut self, a: &Application, scope: &[&Typed]) {
+        // Written `f` rather than `(f)`: the application starts where its name does.
+        if a.args.is_empty() && a.span.line > 0 && a.span.start == a.name.span.start {
+            self.note(Dialect::BareFunction, &a.name.text, &a.span);
+        }
         match self.functions.get(a.name.text.as_str()).copied() {
             Some(decl) => self.check_args("function", &decl.params, a, scope),
             None => self.error(
@@ -525,7 +573,7 @@ impl<'a> Checker<'a> {
         match f {
             Formula::And(fs, _) => fs.iter().for_each(|g| self.formula(g, scope, ctx)),
             Formula::Or(fs, s) => {
-                self.need(s, "`or`", &[Q::DisjunctivePreconditions], true);
+                self.need(s, "`or`", &[Q::DisjunctivePreconditions]);
                 fs.iter().for_each(|g| self.formula(g, scope, ctx));
             }
             Formula::Not(g, s) => {
@@ -533,12 +581,11 @@ impl<'a> Checker<'a> {
                     s,
                     "`not` in a condition",
                     &[Q::NegativePreconditions, Q::DisjunctivePreconditions],
-                    true,
                 );
                 self.formula(g, scope, ctx);
             }
             Formula::Imply(a, b, s) => {
-                self.need(s, "`imply`", &[Q::DisjunctivePreconditions], true);
+                self.need(s, "`imply`", &[Q::DisjunctivePreconditions]);
                 self.formula(a, scope, ctx);
                 self.formula(b, scope, ctx);
             }
@@ -548,14 +595,12 @@ impl<'a> Checker<'a> {
                         s,
                         "`exists`",
                         &[Q::ExistentialPreconditions, Q::QuantifiedPreconditions],
-                        false,
                     );
                 } else {
                     self.need(
                         s,
                         "`forall` in a condition",
                         &[Q::UniversalPreconditions, Q::QuantifiedPreconditions],
-                        false,
                     );
                 }
                 self.check_params(vars);
@@ -565,17 +610,12 @@ impl<'a> Checker<'a> {
             }
             Formula::Atom(a) => self.atom(a, scope),
             Formula::Equal(a, b, s) => {
-                self.need(s, "object equality `=`", &[Q::Equality], false);
+                self.need(s, "object equality `=`", &[Q::Equality]);
                 self.term_type(a, scope);
                 self.term_type(b, scope);
             }
             Formula::Compare(_, a, b, s) => {
-                self.need(
-                    s,
-                    "a numeric comparison",
-                    &[Q::NumericFluents, Q::Fluents],
-                    false,
-                );
+                self.need(s, "a numeric comparison", &[Q::NumericFluents, Q::Fluents]);
                 self.expr(a, scope, ctx);
                 self.expr(b, scope, ctx);
             }
@@ -588,24 +628,19 @@ impl<'a> Checker<'a> {
             Effect::And(es, _) => es.iter().for_each(|x| self.effect(x, scope, process)),
             Effect::Add(a) | Effect::Delete(a, _) => self.atom(a, scope),
             Effect::Forall(vars, body, s) => {
-                self.need(s, "`forall` in an effect", &[Q::ConditionalEffects], false);
+                self.need(s, "`forall` in an effect", &[Q::ConditionalEffects]);
                 self.check_params(vars);
                 let mut inner: Vec<&Typed> = scope.to_vec();
                 inner.extend(vars.iter());
                 self.effect(body, &inner, process);
             }
             Effect::When(c, body, s) => {
-                self.need(s, "`when`", &[Q::ConditionalEffects], false);
+                self.need(s, "`when`", &[Q::ConditionalEffects]);
                 self.formula(c, scope, Ctx::Condition);
                 self.effect(body, scope, process);
             }
             Effect::Numeric(_, target, value, s) => {
-                self.need(
-                    s,
-                    "a numeric effect",
-                    &[Q::NumericFluents, Q::Fluents],
-                    false,
-                );
+                self.need(s, "a numeric effect", &[Q::NumericFluents, Q::Fluents]);
                 self.fluent(target, scope);
                 self.expr(value, scope, Ctx::Effect { process });
             }
@@ -616,7 +651,12 @@ impl<'a> Checker<'a> {
         match e {
             Expr::Number(..) => {}
             Expr::Fluent(a) => self.fluent(a, scope),
-            Expr::Op(_, args, _) => args.iter().for_each(|x| self.expr(x, scope, ctx)),
+            Expr::Op(op, args, s) => {
+                if *op == ArithOp::Pow {
+                    self.note(Dialect::Power, &super::print::expr(e), s);
+                }
+                args.iter().for_each(|x| self.expr(x, scope, ctx));
+            }
             Expr::TimeDelta(s) => match ctx {
                 Ctx::Continuous => {}
                 Ctx::Effect { process: true } => self.need(
@@ -626,9 +666,7 @@ impl<'a> Checker<'a> {
                         Requirement::Time,
                         Requirement::ContinuousEffects,
                         Requirement::Processes,
-                    ],
-                    false,
-                ),
+                    ]),
                 _ => self.error(
                     ErrorKind::Misplaced,
                     s,
@@ -702,28 +740,13 @@ impl<'a> Checker<'a> {
         for it in &p.init {
             match it {
                 InitItem::Fact(a) => self.atom(a, &[]),
-                InitItem::NegatedFact(a, s) => {
-                    self.atom(a, &[]);
-                    self.out.push(Diagnostic::warning(
-                        ErrorKind::Unsupported,
-                        s,
-                        "a negated literal in `:init` is redundant (closed world: what is not listed is false) and is ignored",
-                    ));
-                }
                 InitItem::Timed(_, a, _, s) => {
                     self.atom(a, &[]);
-                    if let Some(flags) = &self.domain.requirements {
-                        if !flags
-                            .iter()
-                            .any(|f| f.requirement == Requirement::TimedInitialLiterals)
-                        {
-                            self.out.push(Diagnostic::warning(
-                                ErrorKind::Requirement,
-                                s,
-                                "a timed initial literal needs requirement :timed-initial-literals (not declared in `:requirements`)",
-                            ));
-                        }
-                    }
+                    self.need(
+                        s,
+                        "a timed initial literal",
+                        &[Requirement::TimedInitialLiterals],
+                    );
                 }
                 InitItem::Value(a, _, _) => {
                     self.fluent(a, &[]);
@@ -742,6 +765,7 @@ impl<'a> Checker<'a> {
         if let Some(m) = &p.metric {
             self.expr(&m.expr, &[], Ctx::Metric);
         }
+        self.report_dialect(&p.dialect);
     }
 }
 

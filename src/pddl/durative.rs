@@ -23,7 +23,7 @@
 //! are dropped (closed world). `?duration` becomes the fixed bound (outside `at end`, where
 //! `check` guarantees an `(= ?duration E)`) or the clock (in `at end` parts).
 //!
-//! Invariants: models without durative actions, timed or negated initial literals are
+//! Invariants: models without durative actions or timed initial literals are
 //! never compiled ([`needs_compilation`]), so their grounding is unchanged; every name the
 //! compilation adds contains `@`, which the reader never produces inside a name that a
 //! domain declares through `:predicates`, `:functions` or an operator (it is unusual
@@ -76,7 +76,7 @@ pub fn needs_compilation(domain: &Domain, problem: &Problem) -> bool {
         || problem
             .init
             .iter()
-            .any(|i| matches!(i, InitItem::NegatedFact(..) | InitItem::Timed(..)))
+            .any(|i| matches!(i, InitItem::Timed(..)))
 }
 
 /// Whether `#t` occurs in `e`.
@@ -425,7 +425,7 @@ fn compile_action(
     goal
 }
 
-/// Compile durative actions, timed and negated initial literals away for planning (see the
+/// Compile durative actions and timed initial literals away for planning (see the
 /// module documentation): at most one durative action ends per time point.
 pub fn compile(domain: &Domain, problem: &Problem) -> (Domain, Problem) {
     compile_with(domain, problem, true)
@@ -488,7 +488,6 @@ pub fn compile_with(domain: &Domain, problem: &Problem, exclusive_ends: bool) ->
     let mut timed = Vec::new();
     for it in &problem.init {
         match it {
-            InitItem::NegatedFact(..) => {}
             InitItem::Timed(t, a, positive, _) => timed.push((*t, a.clone(), *positive)),
             other => init.push(other.clone()),
         }

@@ -123,6 +123,9 @@ pub enum ErrorKind {
     /// Plan file or plan validation error.
     #[error("plan")]
     Plan,
+    /// A published dialect's construct in place of standard PDDL+ (see `dialect`).
+    #[error("dialect")]
+    Dialect,
 }
 
 /// One message about the input, with the place it refers to.

@@ -148,6 +148,8 @@ pub enum ExprNode {
     Div(ExprId, ExprId),
     /// `-a`.
     Neg(ExprId),
+    /// `a ^ b` ([`pow`]).
+    Pow(ExprId, ExprId),
 }
 
 /// A numeric comparison `lhs op rhs`.
@@ -278,6 +280,29 @@ pub enum ApplyError {
     },
 }
 
+/// One grounding of a global state constraint (ENHSP's `:constraint`), which every state
+/// of a plan must satisfy.
+#[derive(Debug, Clone)]
+pub struct GroundConstraint {
+    /// The constraint's name.
+    pub name: String,
+    /// Objects bound to its parameters.
+    pub args: Vec<String>,
+    /// What must hold.
+    pub condition: Condition,
+}
+
+impl GroundConstraint {
+    /// `name` or `(name o1 o2)` for messages.
+    pub fn display_name(&self) -> String {
+        if self.args.is_empty() {
+            self.name.clone()
+        } else {
+            format!("({} {})", self.name, self.args.join(" "))
+        }
+    }
+}
+
 /// Reusable buffers for [`Grounded::fire_events`] and [`Grounded::step_processes`].
 #[derive(Debug, Clone)]
 pub struct Scratch {
@@ -302,6 +327,9 @@ pub struct Grounded {
     pub init: State,
     /// Goal.
     pub goal: Condition,
+    /// Global state constraints, one per grounding that grounding could not decide true
+    /// (a grounding that is false everywhere stays, so no state satisfies it).
+    pub constraints: Vec<GroundConstraint>,
     /// Expression arena.
     pub exprs: Vec<ExprNode>,
     /// Condition arena.
@@ -336,6 +364,7 @@ impl Grounded {
             Some(ExprNode::Mul(a, b)) => self.eval(*a, s, dt) * self.eval(*b, s, dt),
             Some(ExprNode::Div(a, b)) => self.eval(*a, s, dt) / self.eval(*b, s, dt),
             Some(ExprNode::Neg(a)) => -self.eval(*a, s, dt),
+            Some(ExprNode::Pow(a, b)) => pow(self.eval(*a, s, dt), self.eval(*b, s, dt)),
             None => f64::NAN,
         }
     }
@@ -383,6 +412,19 @@ impl Grounded {
     /// Whether the goal holds in `s`.
     pub fn goal_holds(&self, s: &State) -> bool {
         self.holds(&self.goal, s)
+    }
+
+    /// The first global state constraint that `s` violates, if any.
+    pub fn violated_constraint(&self, s: &State) -> Option<&GroundConstraint> {
+        self.constraints
+            .iter()
+            .find(|c| !self.holds(&c.condition, s))
+    }
+
+    /// Whether `s` satisfies every global state constraint.
+    #[inline]
+    pub fn constraints_hold(&self, s: &State) -> bool {
+        self.constraints.iter().all(|c| self.holds(&c.condition, s))
     }
 
     fn apply_simple(&self, e: &SimpleEffect, pre: &State, out: &mut State, dt: f64) {
@@ -610,6 +652,21 @@ fn ground_name(symbol: &str, args: &[&str]) -> GroundName {
     GroundName {
         symbol: symbol.to_lowercase(),
         args: args.iter().map(|a| a.to_lowercase()).collect(),
+    }
+}
+
+/// `base ^ exponent`, the one definition every evaluator uses (grounding's folding, the
+/// interpreter, the planner's compiled programs and its interval arithmetic at points), so
+/// that they agree bit for bit. Integer exponents up to 64 in magnitude multiply
+/// (`powi`); others use `powf`. As with `/` by zero, no error: IEEE results, so a negative
+/// base with a fractional exponent is `NaN` (undefined, and every comparison with it is
+/// false) and `0 ^ -1` is `inf`.
+#[inline]
+pub fn pow(base: f64, exponent: f64) -> f64 {
+    if exponent.fract() == 0.0 && exponent.abs() <= 64.0 {
+        base.powi(exponent as i32)
+    } else {
+        base.powf(exponent)
     }
 }
 

@@ -11,7 +11,8 @@ use super::check::TypeTable;
 use super::error::{Diagnostic, ErrorKind, Span};
 use super::ground::{
     cmp_values, AtomId, Comparison, CondNode, Condition, ConditionalEffect, ExprId, ExprNode,
-    FluentId, GroundName, GroundOperator, Grounded, NodeId, NumericEffect, SimpleEffect, State,
+    FluentId, GroundConstraint, GroundName, GroundOperator, Grounded, NodeId, NumericEffect,
+    SimpleEffect, State,
 };
 use std::collections::{BTreeMap, BTreeSet, HashMap, HashSet};
 
@@ -126,6 +127,7 @@ fn g_bin(op: ArithOp, a: GE, b: GE) -> GE {
             ArithOp::Sub => x - y,
             ArithOp::Mul => x * y,
             ArithOp::Div => x / y,
+            ArithOp::Pow => super::ground::pow(*x, *y),
         });
     }
     GE::Bin(op, Box::new(a), Box::new(b))
@@ -420,6 +422,10 @@ impl<'a> Grounder<'a> {
                         all.extend(rest);
                         balanced(*op, all)
                     }
+                    ArithOp::Pow => match rest.pop() {
+                        Some(e) if rest.is_empty() => g_bin(ArithOp::Pow, first, e),
+                        _ => return gerr(s, "`^` takes exactly a base and an exponent"),
+                    },
                     ArithOp::Sub | ArithOp::Div => {
                         let combine = if *op == ArithOp::Sub {
                             ArithOp::Add
@@ -664,6 +670,7 @@ impl Compiler<'_> {
                     ArithOp::Sub => ExprNode::Sub(a, b),
                     ArithOp::Mul => ExprNode::Mul(a, b),
                     ArithOp::Div => ExprNode::Div(a, b),
+                    ArithOp::Pow => ExprNode::Pow(a, b),
                 }
             }
         };
@@ -792,6 +799,16 @@ pub fn ground(
         g.ground_operator(op, &mut pre_ops)?;
     }
     let goal = g.formula(&problem.goal, &mut Vec::new())?;
+    let mut constraints: Vec<(String, Vec<u32>, GF)> = Vec::new();
+    let domain = g.domain;
+    for c in &domain.constraints {
+        let name = &c.name.text;
+        g.quantify(&c.params, 0, &mut Vec::new(), &mut |g, b| {
+            let f = g.formula(&c.condition, b)?;
+            constraints.push((name.clone(), b.iter().map(|(_, o)| *o).collect(), f));
+            Ok(())
+        })?;
+    }
     let reach = Reach::of(&pre_ops, &init.atoms, g.cand_atoms.len());
     let (mut grounded, atom_ids, fluent_ids) = g.index(&reach, &init, opts.eq_tolerance);
     let objects = g.objects.clone();
@@ -801,7 +818,26 @@ pub fn ground(
         fluent_ids,
     };
     let compiled = c.operators(&pre_ops, &reach, &objects);
-    grounded.goal = c.condition(&prune(&goal, &reach.atoms));
+    let goal = c.condition(&prune(&goal, &reach.atoms));
+    let mut ground_constraints = Vec::new();
+    for (name, args, f) in &constraints {
+        let f = prune(f, &reach.atoms);
+        if matches!(f, GF::True) {
+            continue;
+        }
+        let condition = c.condition(&f);
+        let args = args
+            .iter()
+            .filter_map(|&o| objects.get(o as usize).map(|(n, _)| n.clone()))
+            .collect();
+        ground_constraints.push(GroundConstraint {
+            name: name.clone(),
+            args,
+            condition,
+        });
+    }
+    grounded.goal = goal;
+    grounded.constraints = ground_constraints;
     for op in compiled {
         match op.kind {
             OperatorKind::Action => {
@@ -946,7 +982,6 @@ impl<'a> Grounder<'a> {
                     self.init_facts.insert(key);
                 }
                 // Compiled away before grounding (`durative::compile`).
-                InitItem::NegatedFact(..) => {}
                 InitItem::Timed(_, a, _, _) => {
                     return gerr(&a.span, "timed initial literal not compiled")
                 }
@@ -997,6 +1032,7 @@ impl<'a> Grounder<'a> {
                 fluents: Vec::new(),
             },
             goal: Condition::default(),
+            constraints: Vec::new(),
             exprs: Vec::new(),
             nodes: Vec::new(),
             kids: Vec::new(),

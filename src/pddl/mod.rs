@@ -13,6 +13,7 @@
 pub mod ast;
 pub mod bench;
 pub mod check;
+pub mod dialect;
 pub mod durative;
 pub mod error;
 pub mod ground;

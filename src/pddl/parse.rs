@@ -8,6 +8,7 @@
 //! stage.
 
 use super::ast::*;
+use super::dialect::{Dialect, DialectNotes};
 use super::error::{Diagnostic, ErrorKind, Span};
 use super::sexpr::{self, SExpr, SExprKind};
 
@@ -49,7 +50,8 @@ pub fn parse_problem(text: &str, file: &str) -> R<Problem> {
 
 /// Read bytes (UTF-8 checked, size-limited) and parse the one `define` they contain.
 pub fn parse_file(bytes: &[u8], file: &str) -> R<PddlFile> {
-    let top = sexpr::read_bytes(bytes, file)?;
+    let mut notes = DialectNotes::default();
+    let top = sexpr::read_bytes_noting(bytes, file, &mut notes)?;
     let Some(first) = top.first() else {
         let span = Span {
             file: std::sync::Arc::from(file),
@@ -64,10 +66,17 @@ pub fn parse_file(bytes: &[u8], file: &str) -> R<PddlFile> {
             "empty file: expected `(define (domain ...))` or `(define (problem ...))`",
         ));
     };
-    let parsed = parse_define(first)?;
+    let mut parsed = parse_define(first)?;
     if let Some(extra) = top.get(1) {
         return err(&extra.span, "unexpected text after the `define` form");
     }
+    // The reader's notes come first: they are in text order, and so are the parser's.
+    let dialect = match &mut parsed {
+        PddlFile::Domain(d) => &mut d.dialect,
+        PddlFile::Problem(p) => &mut p.dialect,
+    };
+    notes.0.append(&mut dialect.0);
+    *dialect = notes;
     Ok(parsed)
 }
 
@@ -128,18 +137,17 @@ fn section(e: &SExpr) -> R<(&str, &[SExpr])> {
     }
 }
 
-fn parse_requirements(items: &[SExpr]) -> R<Vec<RequirementFlag>> {
+/// The flags of a `:requirements` block; a flag no PDDL version defines is left out and
+/// noted ([`Dialect::UnknownRequirement`]).
+fn parse_requirements(items: &[SExpr], notes: &mut DialectNotes) -> R<Vec<RequirementFlag>> {
     let mut out = Vec::new();
     for it in items {
         let Some(s) = it.symbol().and_then(|s| s.strip_prefix(':')) else {
             return err(&it.span, "expected a requirement flag such as `:typing`");
         };
         let Some(r) = Requirement::from_name(s) else {
-            return Err(Diagnostic::error(
-                ErrorKind::Requirement,
-                &it.span,
-                format!("unknown requirement `:{s}`"),
-            ));
+            notes.push(Dialect::UnknownRequirement, format!(":{s}"), &it.span);
+            continue;
         };
         out.push(RequirementFlag {
             requirement: r,
@@ -425,6 +433,32 @@ fn parse_timed_effect(e: &SExpr) -> R<TimedEffect> {
     )
 }
 
+/// ENHSP's `(:constraint NAME :parameters (...) :condition F)`.
+fn parse_constraint(items: &[SExpr], span: &Span) -> R<GlobalConstraint> {
+    let Some(name) = items.first() else {
+        return err(span, "`:constraint` needs a name");
+    };
+    let name = symbol_name(name)?;
+    let mut params = Vec::new();
+    let mut condition = None;
+    for (key, value) in keyword_values(&items[1..])? {
+        match key.symbol() {
+            Some(":parameters") => params = parse_parameters(value)?,
+            Some(":condition") => condition = Some(parse_formula(value, 0)?),
+            _ => return err(&key.span, "expected `:parameters` or `:condition`"),
+        }
+    }
+    let Some(condition) = condition else {
+        return err(span, "`:constraint` needs a `:condition`");
+    };
+    Ok(GlobalConstraint {
+        name,
+        params,
+        condition,
+        span: span.clone(),
+    })
+}
+
 fn parse_domain_body(name: Name, sections: &[SExpr], span: &Span) -> R<Domain> {
     let mut d = Domain {
         name,
@@ -435,15 +469,17 @@ fn parse_domain_body(name: Name, sections: &[SExpr], span: &Span) -> R<Domain> {
         functions: Vec::new(),
         operators: Vec::new(),
         durative_actions: Vec::new(),
+        constraints: Vec::new(),
+        dialect: DialectNotes::default(),
         span: span.clone(),
     };
     for s in sections {
         let (head, items) = section(s)?;
         match head {
-            ":requirements" => d
-                .requirements
-                .get_or_insert_with(Vec::new)
-                .extend(parse_requirements(items)?),
+            ":requirements" => {
+                let flags = parse_requirements(items, &mut d.dialect)?;
+                d.requirements.get_or_insert_with(Vec::new).extend(flags);
+            }
             ":types" => d.types.extend(parse_typed_list(items, false)?),
             ":constants" => d.constants.extend(parse_typed_list(items, false)?),
             ":predicates" => {
@@ -464,6 +500,7 @@ fn parse_domain_body(name: Name, sections: &[SExpr], span: &Span) -> R<Domain> {
             ":durative-action" => d
                 .durative_actions
                 .push(parse_durative_action(items, &s.span)?),
+            ":constraint" => d.constraints.push(parse_constraint(items, &s.span)?),
             ":derived" | ":constraints" => {
                 return Err(Diagnostic::error(
                     ErrorKind::Unsupported,
@@ -486,6 +523,7 @@ fn parse_problem_body(name: Name, sections: &[SExpr], span: &Span) -> R<Problem>
     let mut init = Vec::new();
     let mut goal = None;
     let mut metric = None;
+    let mut dialect = DialectNotes::default();
     for s in sections {
         let (head, items) = section(s)?;
         match head {
@@ -495,11 +533,11 @@ fn parse_problem_body(name: Name, sections: &[SExpr], span: &Span) -> R<Problem>
             },
             ":requirements" => requirements
                 .get_or_insert_with(Vec::new)
-                .extend(parse_requirements(items)?),
+                .extend(parse_requirements(items, &mut dialect)?),
             ":objects" => objects.extend(parse_typed_list(items, false)?),
             ":init" => {
                 for it in items {
-                    init.push(parse_init_item(it)?);
+                    init.extend(parse_init_item(it, &mut dialect)?);
                 }
             }
             ":goal" => match items {
@@ -538,6 +576,7 @@ fn parse_problem_body(name: Name, sections: &[SExpr], span: &Span) -> R<Problem>
         init,
         goal,
         metric,
+        dialect,
         span: span.clone(),
     })
 }
@@ -569,26 +608,30 @@ fn parse_ground_fluent(e: &SExpr) -> R<Application> {
     parse_ground_application(e)
 }
 
-fn parse_init_item(e: &SExpr) -> R<InitItem> {
+/// One `:init` item; `None` for DiNo's redundant `(not (p o...))`, which is left out of the
+/// model (the closed world makes it true anyway) and noted ([`Dialect::NegatedInit`]).
+fn parse_init_item(e: &SExpr, notes: &mut DialectNotes) -> R<Option<InitItem>> {
     match e.head() {
         Some("=") => match e.list() {
             Some([_, f, v]) => {
                 let Some(value) = v.number() else {
                     return err(&v.span, "expected a number as initial value");
                 };
-                Ok(InitItem::Value(
+                Ok(Some(InitItem::Value(
                     parse_ground_fluent(f)?,
                     value,
                     e.span.clone(),
-                ))
+                )))
             }
             _ => err(&e.span, "expected `(= (function object ...) NUMBER)`"),
         },
         Some("not") => match e.list() {
-            Some([_, a]) => Ok(InitItem::NegatedFact(
-                parse_ground_application(a)?,
-                e.span.clone(),
-            )),
+            Some([_, a]) => {
+                let atom = parse_ground_application(a)?;
+                let written = format!("(not {})", super::print::application(&atom));
+                notes.push(Dialect::NegatedInit, written, &e.span);
+                Ok(None)
+            }
             _ => err(&e.span, "expected `(not (predicate object ...))`"),
         },
         // `(at TIME LITERAL)`; a predicate named `at` (`(at truck depot)`) stays a fact.
@@ -606,9 +649,9 @@ fn parse_init_item(e: &SExpr) -> R<InitItem> {
                 (Some("not"), Some([_, a])) => (parse_ground_application(a)?, false),
                 _ => (parse_ground_application(lit)?, true),
             };
-            Ok(InitItem::Timed(time, atom, positive, e.span.clone()))
+            Ok(Some(InitItem::Timed(time, atom, positive, e.span.clone())))
         }
-        _ => Ok(InitItem::Fact(parse_ground_application(e)?)),
+        _ => Ok(Some(InitItem::Fact(parse_ground_application(e)?))),
     }
 }
 
@@ -789,12 +832,19 @@ fn parse_effect(e: &SExpr, depth: usize) -> R<Effect> {
                 let [_, target, value] = items else {
                     return err(span, format!("`{head}` takes a function and an expression"));
                 };
-                let Some(t) = target.list() else {
-                    return err(&target.span, "expected a function application `(f ...)`");
+                // A bare name is the 0-ary `(f)` (`(decrease soc ...)`); `check` warns.
+                let target = match target.list() {
+                    Some(t) => parse_application(t, &target.span)?,
+                    None if target.symbol().is_some_and(|s| !s.starts_with('?')) => Application {
+                        name: symbol_name(target)?,
+                        args: Vec::new(),
+                        span: target.span.clone(),
+                    },
+                    None => return err(&target.span, "expected a function application `(f ...)`"),
                 };
                 return Ok(Effect::Numeric(
                     op,
-                    parse_application(t, &target.span)?,
+                    target,
                     parse_expr(value, depth + 1)?,
                     span.clone(),
                 ));
@@ -810,6 +860,7 @@ fn arith_op(s: &str) -> Option<ArithOp> {
         "-" => ArithOp::Sub,
         "*" => ArithOp::Mul,
         "/" => ArithOp::Div,
+        "^" => ArithOp::Pow,
         _ => return None,
     })
 }
@@ -850,11 +901,17 @@ fn parse_expr(e: &SExpr, depth: usize) -> R<Expr> {
                     args.push(parse_expr(x, depth + 1)?);
                 }
                 let min = match op {
-                    ArithOp::Div => 2,
+                    ArithOp::Div | ArithOp::Pow => 2,
                     _ => 1,
                 };
                 if args.len() < min {
                     return err(span, format!("`{head}` needs at least {min} operand(s)"));
+                }
+                if op == ArithOp::Pow && args.len() > 2 {
+                    return err(
+                        span,
+                        "`^` takes exactly a base and an exponent, as in `(^ (v) 2)`",
+                    );
                 }
                 return Ok(Expr::Op(op, args, span.clone()));
             }

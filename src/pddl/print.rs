@@ -3,6 +3,9 @@
 //! Owns the textual layout only. Invariant: for every model `m` produced by `parse`,
 //! parsing the printed text yields a model equal to `m` (spans aside). Numbers are printed
 //! with Rust's shortest round-tripping `f64` formatting; names are printed lower-case.
+//! The output is standard PDDL+ whatever dialect was read (`(soc)`, `?g`, `- tank`),
+//! except for ENHSP's extensions, which have no standard form and are printed in ENHSP's:
+//! `(^ x n)` and `(:constraint NAME :parameters (...) :condition F)`.
 
 use super::ast::*;
 use std::fmt::Write;
@@ -58,6 +61,12 @@ pub fn print_domain(d: &Domain) -> String {
     for da in &d.durative_actions {
         o.push_str(&durative_action(da));
     }
+    // ENHSP's extension, in ENHSP's form (PDDL+ has no global state constraints).
+    for c in &d.constraints {
+        let _ = writeln!(o, "  (:constraint {}", c.name.text);
+        let _ = writeln!(o, "    :parameters ({})", typed_list(&c.params));
+        let _ = writeln!(o, "    :condition {})", formula(&c.condition));
+    }
     o.push_str(")\n");
     o
 }
@@ -107,9 +116,6 @@ pub fn print_problem(p: &Problem) -> String {
             }
             InitItem::Value(a, v, _) => {
                 let _ = write!(o, "\n    (= {} {})", application(a), number(*v));
-            }
-            InitItem::NegatedFact(a, _) => {
-                let _ = write!(o, "\n    (not {})", application(a));
             }
             InitItem::Timed(t, a, positive, _) => {
                 let lit = if *positive {

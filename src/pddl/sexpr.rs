@@ -6,7 +6,13 @@
 //! finite `f64`s (malformed or overflowing literals are errors, never `inf`); the reader
 //! and the destructor of [`SExpr`] use explicit stacks, so arbitrarily deep nesting cannot
 //! overflow the call stack. Inputs larger than [`MAX_INPUT_BYTES`] are refused.
+//!
+//! Two published dialects are lexical and are mended here, each noted for a warning
+//! ([`super::dialect`]): `? g` (whitespace after the `?` of a variable) reads as `?g`, and
+//! a symbol glued to a typed list's dash, `-tank` (a letter right after `-`; no PDDL name
+//! starts with `-`), reads as `-` followed by `tank`.
 
+use super::dialect::{Dialect, DialectNotes};
 use super::error::{Diagnostic, ErrorKind, Span};
 use std::sync::Arc;
 
@@ -93,6 +99,15 @@ impl SExpr {
 /// Decode bytes as UTF-8 and read them; refuses oversized input and reports the position
 /// of the first invalid byte.
 pub fn read_bytes(bytes: &[u8], file: &str) -> Result<Vec<SExpr>, Diagnostic> {
+    read_bytes_noting(bytes, file, &mut DialectNotes::default())
+}
+
+/// [`read_bytes`], recording the dialect constructs it mends in `notes`.
+pub fn read_bytes_noting(
+    bytes: &[u8],
+    file: &str,
+    notes: &mut DialectNotes,
+) -> Result<Vec<SExpr>, Diagnostic> {
     let file: Arc<str> = Arc::from(file);
     if bytes.len() > MAX_INPUT_BYTES {
         let span = point(&file, 1, 1, 0);
@@ -107,7 +122,7 @@ pub fn read_bytes(bytes: &[u8], file: &str) -> Result<Vec<SExpr>, Diagnostic> {
         ));
     }
     match std::str::from_utf8(bytes) {
-        Ok(text) => read_in(text, file),
+        Ok(text) => read_in(text, file, notes),
         Err(e) => {
             let good = &bytes[..e.valid_up_to()];
             // `good` is valid UTF-8 by construction of `valid_up_to`.
@@ -131,7 +146,7 @@ pub fn read(text: &str, file: &str) -> Result<Vec<SExpr>, Diagnostic> {
     if text.len() > MAX_INPUT_BYTES {
         return read_bytes(text.as_bytes(), file);
     }
-    read_in(text, Arc::from(file))
+    read_in(text, Arc::from(file), &mut DialectNotes::default())
 }
 
 fn line_col(text: &str) -> (u32, u32) {
@@ -196,7 +211,56 @@ struct Open {
     start: usize,
 }
 
-fn read_in(text: &str, file: Arc<str>) -> Result<Vec<SExpr>, Diagnostic> {
+/// Append a symbol or number token to the open list (or the top level), mending the two
+/// lexical dialects (see the module docs).
+fn push_token(items: &mut Vec<SExpr>, node: SExpr, text: &str, notes: &mut DialectNotes) {
+    if let SExprKind::Symbol(tok) = &node.kind {
+        // `? g`: the previous item is a lone `?`.
+        if let Some(prev) = items.last_mut() {
+            if prev.symbol() == Some("?") && !tok.starts_with('?') {
+                let span = prev.span.to(&node.span);
+                let written = text
+                    .get(span.start as usize..span.end as usize)
+                    .unwrap_or("?");
+                notes.push(Dialect::SpacedVariable, written, &span);
+                prev.kind = SExprKind::Symbol(format!("?{tok}"));
+                prev.span = span;
+                return;
+            }
+        }
+        // `-tank`: a dash glued to a name.
+        if let Some(rest) = tok.strip_prefix('-') {
+            if rest.starts_with(|c: char| c.is_alphabetic()) {
+                let written = text
+                    .get(node.span.start as usize..node.span.end as usize)
+                    .unwrap_or(tok);
+                notes.push(Dialect::GluedDash, written, &node.span);
+                let dash = Span {
+                    end: node.span.start.saturating_add(1),
+                    ..node.span.clone()
+                };
+                let name = Span {
+                    start: node.span.start.saturating_add(1),
+                    col: node.span.col.saturating_add(1),
+                    ..node.span.clone()
+                };
+                let rest = rest.to_string();
+                items.push(SExpr {
+                    kind: SExprKind::Symbol("-".to_string()),
+                    span: dash,
+                });
+                items.push(SExpr {
+                    kind: SExprKind::Symbol(rest),
+                    span: name,
+                });
+                return;
+            }
+        }
+    }
+    items.push(node);
+}
+
+fn read_in(text: &str, file: Arc<str>, notes: &mut DialectNotes) -> Result<Vec<SExpr>, Diagnostic> {
     let mut top: Vec<SExpr> = Vec::new();
     // Explicit stack of open lists: no recursion, whatever the nesting depth.
     let mut stack: Vec<Open> = Vec::new();
@@ -309,8 +373,8 @@ fn read_in(text: &str, file: Arc<str>) -> Result<Vec<SExpr>, Diagnostic> {
                 };
                 let node = SExpr { kind, span };
                 match stack.last_mut() {
-                    Some(parent) => parent.items.push(node),
-                    None => top.push(node),
+                    Some(parent) => push_token(&mut parent.items, node, text, notes),
+                    None => push_token(&mut top, node, text, notes),
                 }
             }
         }
@@ -364,6 +428,29 @@ mod tests {
         let text = "(".repeat(MAX_READER_DEPTH + 1);
         let e = read(&text, "deep").err().map(|e| e.kind);
         assert_eq!(e, Some(ErrorKind::TooDeep));
+    }
+
+    #[test]
+    fn lexical_dialects_are_mended_and_noted() {
+        let mut notes = DialectNotes::default();
+        let t = read_bytes_noting(b"(? g - gen ?a -tank)", "f", &mut notes).unwrap();
+        let l = t[0].list().unwrap();
+        let syms: Vec<_> = l.iter().filter_map(SExpr::symbol).collect();
+        assert_eq!(syms, ["?g", "-", "gen", "?a", "-", "tank"]);
+        assert_eq!((l[0].span.start, l[0].span.end), (1, 4));
+        assert_eq!((l[5].span.start, l[5].span.col), (15, 16));
+        let kinds: Vec<_> = notes.0.iter().map(|n| (n.construct, &*n.written)).collect();
+        assert_eq!(
+            kinds,
+            [
+                (Dialect::SpacedVariable, "? g"),
+                (Dialect::GluedDash, "-tank")
+            ]
+        );
+        // A negative number and a lone `-` are untouched.
+        let mut notes = DialectNotes::default();
+        read_bytes_noting(b"(- -3 x)", "f", &mut notes).unwrap();
+        assert!(notes.0.is_empty());
     }
 
     #[test]

@@ -339,6 +339,24 @@ impl Run<'_> {
             })
     }
 
+    /// Every state of a plan must satisfy the global state constraints (ENHSP's
+    /// `:constraint`): the first grounding the current state violates is a failure, of
+    /// `step` (`None`: the initial state or time passing), saying which state (`when`).
+    fn constraints(&self, step: Option<usize>, when: &str) -> Result<(), Failure> {
+        match self.g.violated_constraint(&self.state) {
+            None => Ok(()),
+            Some(c) => Err(Failure {
+                step,
+                time: self.time(),
+                reason: format!(
+                    "global constraint `{}` is violated {when}: {}",
+                    c.display_name(),
+                    explain(self.g, &c.condition, &self.state).join("; ")
+                ),
+            }),
+        }
+    }
+
     /// Number of Δt steps from 0 to `t`, if `t` is on the grid.
     fn grid_index(&self, t: f64, step: Option<usize>) -> Result<u64, Failure> {
         let n = (t / self.delta).round();
@@ -371,6 +389,7 @@ impl Run<'_> {
             // here belongs to the time passing before `step`, not to the step itself.
             self.events(None)?;
             self.record("wait");
+            self.constraints(None, "after time passed")?;
         }
         let _ = step;
         Ok(())
@@ -379,6 +398,7 @@ impl Run<'_> {
     fn execute(&mut self, plan: &Plan) -> Result<(), Failure> {
         self.events(None)?;
         self.record("init");
+        self.constraints(None, "in the initial state")?;
         for (i, s) in plan.steps.iter().enumerate() {
             let target = self.grid_index(s.time, Some(i))?;
             if target < self.k {
@@ -427,6 +447,7 @@ impl Run<'_> {
             self.state = next;
             self.events(Some(i))?;
             self.record(&label);
+            self.constraints(Some(i), &format!("after `{label}`"))?;
         }
         if let Some(end) = plan.end_time {
             let target = self.grid_index(end, None)?;
@@ -510,6 +531,9 @@ fn expr_text(g: &Grounded, e: ExprId) -> String {
                 format!("(/ {} {})", go(g, *a, depth + 1), go(g, *b, depth + 1))
             }
             Some(ExprNode::Neg(a)) => format!("(- {})", go(g, *a, depth + 1)),
+            Some(ExprNode::Pow(a, b)) => {
+                format!("(^ {} {})", go(g, *a, depth + 1), go(g, *b, depth + 1))
+            }
             None => "?".to_string(),
         }
     }

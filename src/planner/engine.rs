@@ -27,8 +27,8 @@
 
 use crate::pddl::ast::{AssignOp, CmpOp};
 use crate::pddl::ground::{
-    apply_op, cmp_values, CondNode, Condition, ExprId, ExprNode, GroundOperator, Grounded, NodeId,
-    SimpleEffect, State,
+    apply_op, cmp_values, pow, CondNode, Condition, ExprId, ExprNode, GroundOperator, Grounded,
+    NodeId, SimpleEffect, State,
 };
 use std::collections::HashMap;
 
@@ -43,6 +43,7 @@ pub(super) enum Instr {
     Mul(u32, u32),
     Div(u32, u32),
     Neg(u32),
+    Pow(u32, u32),
 }
 
 /// Hash-consing key of an instruction (constants by bit pattern).
@@ -90,6 +91,7 @@ impl Prog {
                 Instr::Mul(a, b) => regs[a as usize] * regs[b as usize],
                 Instr::Div(a, b) => regs[a as usize] / regs[b as usize],
                 Instr::Neg(a) => -regs[a as usize],
+                Instr::Pow(a, b) => pow(regs[a as usize], regs[b as usize]),
             };
             regs.push(v);
         }
@@ -124,6 +126,7 @@ impl Prog {
                 Instr::Mul(a, b) => regs[a as usize] * regs[b as usize],
                 Instr::Div(a, b) => regs[a as usize] / regs[b as usize],
                 Instr::Neg(a) => -regs[a as usize],
+                Instr::Pow(a, b) => pow(regs[a as usize], regs[b as usize]),
             };
         }
     }
@@ -156,6 +159,7 @@ impl Prog {
                 Instr::Mul(a, b) => Instr::Mul(m(a), m(b)),
                 Instr::Div(a, b) => Instr::Div(m(a), m(b)),
                 Instr::Neg(a) => Instr::Neg(m(a)),
+                Instr::Pow(a, b) => Instr::Pow(m(a), m(b)),
                 other => other,
             })
             .collect();
@@ -250,7 +254,8 @@ impl<'g> Builder<'g> {
                 node @ (ExprNode::Add(a, b)
                 | ExprNode::Sub(a, b)
                 | ExprNode::Mul(a, b)
-                | ExprNode::Div(a, b)),
+                | ExprNode::Div(a, b)
+                | ExprNode::Pow(a, b)),
             ) => {
                 let a = self.expr(a);
                 let b = self.expr(b);
@@ -258,7 +263,8 @@ impl<'g> Builder<'g> {
                     ExprNode::Add(..) => (0, Instr::Add(a, b), |x, y| x + y),
                     ExprNode::Sub(..) => (1, Instr::Sub(a, b), |x, y| x - y),
                     ExprNode::Mul(..) => (2, Instr::Mul(a, b), |x, y| x * y),
-                    _ => (3, Instr::Div(a, b), |x, y| x / y),
+                    ExprNode::Div(..) => (3, Instr::Div(a, b), |x, y| x / y),
+                    _ => (4, Instr::Pow(a, b), pow),
                 };
                 match (self.konst(a), self.konst(b)) {
                     (Some(x), Some(y)) => {
@@ -458,7 +464,7 @@ fn expr_fluents(g: &Grounded, e: ExprId, out: &mut Vec<u32>) {
         match g.exprs.get(e as usize) {
             Some(ExprNode::Fluent(f)) => out.push(*f),
             Some(ExprNode::Add(a, b) | ExprNode::Sub(a, b))
-            | Some(ExprNode::Mul(a, b) | ExprNode::Div(a, b)) => {
+            | Some(ExprNode::Mul(a, b) | ExprNode::Div(a, b) | ExprNode::Pow(a, b)) => {
                 stack.push(*a);
                 stack.push(*b);
             }

@@ -25,7 +25,7 @@
 use super::engine::{compile_all, CCond, CEff, COp, Instr, Prog};
 use super::request::{HeuristicKind, PlanOptions};
 use crate::pddl::ast::{AssignOp, CmpOp};
-use crate::pddl::ground::{CondNode, Condition, ExprNode, Grounded, NodeId, State};
+use crate::pddl::ground::{pow, CondNode, Condition, ExprNode, Grounded, NodeId, State};
 
 /// A state evaluator: an estimate of the remaining steps to the goal, `None` for a state
 /// from which the goal is unreachable (a dead end; the search drops it).
@@ -126,6 +126,56 @@ fn div(a: Iv, b: Iv) -> Iv {
         Iv {
             lo: f64::NEG_INFINITY,
             hi: f64::INFINITY,
+        }
+    }
+}
+
+/// Interval of `a ^ b` (containing `pow(x, y)` for every `x` in `a`, `y` in `b` where it
+/// is defined). Exact at points; monotone cases for a constant exponent (odd or positive
+/// fractional powers increase; even powers fall then rise through 0; negative powers are
+/// reciprocals); unbounded otherwise (a varying exponent, or a negative power of an
+/// interval containing 0), which is sound for a relaxation.
+fn pow_iv(a: Iv, b: Iv) -> Iv {
+    let unbounded = Iv {
+        lo: f64::NEG_INFINITY,
+        hi: f64::INFINITY,
+    };
+    if a.undefined() || b.undefined() || a.lo == a.hi && b.lo == b.hi {
+        return Iv::point(pow(a.lo, b.lo));
+    }
+    if b.lo != b.hi {
+        return unbounded;
+    }
+    let n = b.lo;
+    if n == 0.0 {
+        return Iv::point(1.0);
+    }
+    if n < 0.0 {
+        if a.lo <= 0.0 && a.hi >= 0.0 {
+            return unbounded;
+        }
+        return div(Iv::point(1.0), pow_iv(a, Iv::point(-n)));
+    }
+    let (lo, hi) = (pow(a.lo, n), pow(a.hi, n));
+    if n.fract() != 0.0 {
+        // Defined for bases ≥ 0 only (NaN below), increasing there.
+        if a.hi < 0.0 {
+            return Iv::point(f64::NAN);
+        }
+        return Iv {
+            lo: pow(a.lo.max(0.0), n),
+            hi,
+        };
+    }
+    let even = (n / 2.0).fract() == 0.0;
+    if !even || a.lo >= 0.0 {
+        Iv { lo, hi }
+    } else if a.hi <= 0.0 {
+        Iv { lo: hi, hi: lo }
+    } else {
+        Iv {
+            lo: 0.0,
+            hi: lo.max(hi),
         }
     }
 }
@@ -266,6 +316,7 @@ impl Relaxation {
             }
             Some(ExprNode::Mul(a, b)) => mul(self.eval(g, *a, dt), self.eval(g, *b, dt)),
             Some(ExprNode::Div(a, b)) => div(self.eval(g, *a, dt), self.eval(g, *b, dt)),
+            Some(ExprNode::Pow(a, b)) => pow_iv(self.eval(g, *a, dt), self.eval(g, *b, dt)),
             Some(ExprNode::Neg(a)) => {
                 let a = self.eval(g, *a, dt);
                 Iv {
@@ -332,6 +383,7 @@ impl Relaxation {
                 }
                 Instr::Mul(a, b) => mul(r(a), r(b)),
                 Instr::Div(a, b) => div(r(a), r(b)),
+                Instr::Pow(a, b) => pow_iv(r(a), r(b)),
                 Instr::Neg(a) => {
                     let a = r(a);
                     Iv {

@@ -12,8 +12,10 @@
 //! - the *wait* successor lets Δt pass: [`Grounded::step_processes`], then events to a fixed
 //!   point, at time `(k + 1)·Δt` (step 2).
 //!
-//! A successor whose event cascade does not settle within the round limit, or whose
-//! effects conflict, is discarded (the validator would reject such a plan).
+//! A successor whose event cascade does not settle within the round limit, whose effects
+//! conflict, or which violates a global state constraint (ENHSP's `:constraint`, checked
+//! after the cascade, as the validator does), is discarded (the validator would reject
+//! such a plan); an initial state that violates one leaves nothing to search.
 //!
 //! The store keeps every state once, as raw words (atom bitset, then fluent bit patterns).
 //! Duplicates are detected on a *key*: the atoms, each fluent quantised to `trunc(v/ε)`
@@ -122,13 +124,14 @@ impl<'g> Space<'g> {
         self.max_k.is_some()
     }
 
-    /// The initial state: `init`, then events at time 0. `None` if the cascade fails.
+    /// The initial state: `init`, then events at time 0. `None` if the cascade fails or
+    /// the state violates a global constraint.
     pub fn initial(&mut self) -> Option<State> {
         let mut s = self.g.init.clone();
         self.g
             .fire_events(&mut s, self.rounds, &mut self.scratch)
             .ok()?;
-        Some(s)
+        self.g.constraints_hold(&s).then_some(s)
     }
 
     /// Append every successor of `self.cur` at time step `k` to `batch`: actions in index
@@ -181,6 +184,9 @@ impl<'g> Space<'g> {
                     .engine
                     .fire_events_after(next, self.rounds, Cause::Action(i))
                     .is_err()
+                // A state violating a global constraint is no state of a plan. (Before the
+                // quiet test: a violating successor is never taken as commuting.)
+                || !self.g.constraints_hold(next)
             {
                 failed += 1;
                 continue;
@@ -211,6 +217,7 @@ impl<'g> Space<'g> {
                 .engine
                 .fire_events_after(next, self.rounds, Cause::Wait)
                 .is_err()
+                || !self.g.constraints_hold(next)
             {
                 failed += 1;
             } else {

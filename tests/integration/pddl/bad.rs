@@ -1,7 +1,9 @@
 //! Bad-input corpus: every file in `tests/data/pddl/bad/` (and a few inputs generated here:
 //! 100k-deep nesting, 50 MB) yields errors with file:line:column and a caret excerpt, and
 //! never a panic or stack overflow. The rendered errors are `insta` snapshots.
-//! Problem files are checked against `bad/base-domain.pddl`.
+//! Problem files are checked against `bad/base-domain.pddl`. The checks are strict about
+//! requirements and dialect constructs (`CheckOptions::strict_requirements`,
+//! `strict_dialect`), which are warnings by default (`dialects` tests those).
 
 use super::repo_root;
 use hydra_exp::pddl::check::{check_domain, check_problem, has_errors, CheckOptions};
@@ -9,17 +11,23 @@ use hydra_exp::pddl::error::render_all;
 use hydra_exp::pddl::parse::load_file;
 use hydra_exp::pddl::{parse_file, Diagnostic, PddlFile};
 
+const STRICT: CheckOptions = CheckOptions {
+    strict_requirements: true,
+    strict_domain_name: false,
+    strict_dialect: true,
+};
+
 /// All diagnostics for one input (reader/parser error, or check diagnostics).
 fn diagnose(bytes: &[u8], name: &str) -> Vec<Diagnostic> {
     match parse_file(bytes, name) {
         Err(e) => vec![e],
-        Ok(PddlFile::Domain(d)) => check_domain(&d, CheckOptions::default()),
+        Ok(PddlFile::Domain(d)) => check_domain(&d, STRICT),
         Ok(PddlFile::Problem(p)) => {
             let base = repo_root().join("tests/data/pddl/bad/base-domain.pddl");
             let Ok(PddlFile::Domain(d)) = load_file(&base) else {
                 panic!("base domain does not parse");
             };
-            check_problem(&d, &p, CheckOptions::default())
+            check_problem(&d, &p, STRICT)
         }
     }
 }

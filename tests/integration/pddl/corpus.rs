@@ -8,7 +8,7 @@ use hydra_exp::pddl::print::{print_domain, print_problem};
 use hydra_exp::pddl::{parse_file, Domain, PddlFile};
 use std::path::{Path, PathBuf};
 
-fn load(path: &Path) -> PddlFile {
+pub(super) fn load(path: &Path) -> PddlFile {
     let bytes = std::fs::read(path).unwrap_or_default();
     match parse_file(&bytes, &path.display().to_string()) {
         Ok(f) => f,
@@ -20,7 +20,7 @@ fn load(path: &Path) -> PddlFile {
 /// matches the problem's `(:domain X)`; else `domain.pddl` there; else the only domain.
 /// The benchmarks keep `domain.pddl` next to the problems (and some problems name another
 /// domain on purpose, see PROVENANCE.md), so the fallback matters.
-fn domain_for(problem: &Path, wanted: &str) -> Option<Domain> {
+pub(super) fn domain_for(problem: &Path, wanted: &str) -> Option<Domain> {
     let mut dir = problem.parent();
     for _ in 0..2 {
         let d = dir?;

@@ -4,6 +4,7 @@
 mod bad;
 mod bench;
 mod corpus;
+mod dialects;
 mod durative;
 mod independent;
 mod plans;

@@ -1,0 +1,7 @@
+(define (problem corridor-1)
+  (:domain corridor)
+  (:objects a b c d e - cell)
+  (:init (at a) (hot b)
+         (link a b) (link b d)
+         (link a c) (link c e) (link e d))
+  (:goal (at d)))

@@ -1,0 +1,4 @@
+(define (problem kettle-1)
+  (:domain kettle)
+  (:init (= (temp) 20))
+  (:goal (poured)))

@@ -1,0 +1,5 @@
+(define (problem power-1)
+  (:domain power)
+  (:objects t1 - tank)
+  (:init (= (height t1) 9) (= (k) 1))
+  (:goal (read t1)))
