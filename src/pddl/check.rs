@@ -531,10 +531,19 @@ impl<'a> Checker<'a> {
             Term::Const(n) => match self.objects.get(n.text.as_str()) {
                 Some(ty) => Some((*ty).clone()),
                 None => {
+                    // `(= soc cap)` with two bare names reads as object equality: say how
+                    // to compare the functions' values instead.
+                    let hint = match self.functions.get(n.text.as_str()) {
+                        Some(f) if f.params.is_empty() => format!(
+                            " (`{0}` is a function: compare its value as `({0})`)",
+                            n.text
+                        ),
+                        _ => String::new(),
+                    };
                     self.error(
                         ErrorKind::Undefined,
                         &n.span,
-                        format!("undefined object or constant `{}`", n.text),
+                        format!("undefined object or constant `{}`{hint}", n.text),
                     );
                     None
                 }

@@ -699,3 +699,20 @@ pub fn cmp_values(op: CmpOp, a: f64, b: f64, tol: f64) -> bool {
         CmpOp::Gt => a > b + eps,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::pow;
+
+    #[test]
+    fn power_follows_ieee_like_division() {
+        assert_eq!(pow(3.0, 2.0), 9.0);
+        assert_eq!(pow(-2.0, 3.0), -8.0);
+        assert!((pow(9.0, 0.5) - 3.0).abs() < 1e-15);
+        assert_eq!(pow(2.0, -1.0), 0.5);
+        // Undefined as `/` by zero is: NaN (every comparison false) or an infinity.
+        assert!(pow(-4.0, 0.5).is_nan());
+        assert_eq!(pow(0.0, -1.0), f64::INFINITY);
+        assert!(pow(f64::NAN, 2.0).is_nan());
+    }
+}

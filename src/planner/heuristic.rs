@@ -957,3 +957,47 @@ impl Heuristic for Relaxation {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `pow_iv` contains `pow(x, n)` for sampled `x` of the interval, for integer, fractional
+    /// and negative exponents, over intervals left of, around and right of 0.
+    #[test]
+    fn power_intervals_contain_the_sampled_values() {
+        let intervals = [
+            (-3.0, -1.0),
+            (-2.0, 3.0),
+            (0.0, 4.0),
+            (0.5, 9.0),
+            (-1.0, 0.0),
+        ];
+        let exponents = [0.0, 1.0, 2.0, 3.0, 4.0, 0.5, 1.5, -1.0, -2.0, -0.5];
+        for &(lo, hi) in &intervals {
+            for &n in &exponents {
+                let iv = pow_iv(Iv { lo, hi }, Iv::point(n));
+                for i in 0..=100 {
+                    let x = lo + (hi - lo) * f64::from(i) / 100.0;
+                    let v = pow(x, n);
+                    if v.is_nan() || v.is_infinite() {
+                        continue;
+                    }
+                    assert!(
+                        iv.lo <= v + 1e-12 && v <= iv.hi + 1e-12,
+                        "{x}^{n} = {v} outside [{}, {}] for [{lo}, {hi}]",
+                        iv.lo,
+                        iv.hi
+                    );
+                }
+            }
+        }
+        // Points are exact; a varying exponent is unbounded.
+        let p = pow_iv(Iv::point(2.0), Iv::point(0.5));
+        assert_eq!((p.lo, p.hi), (pow(2.0, 0.5), pow(2.0, 0.5)));
+        let u = pow_iv(Iv { lo: 1.0, hi: 2.0 }, Iv { lo: 1.0, hi: 2.0 });
+        assert_eq!((u.lo, u.hi), (f64::NEG_INFINITY, f64::INFINITY));
+        // Negative bases only: a fractional power is undefined.
+        assert!(pow_iv(Iv { lo: -3.0, hi: -1.0 }, Iv::point(0.5)).undefined());
+    }
+}

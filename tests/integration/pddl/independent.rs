@@ -4,7 +4,8 @@
 //! `~/.cache/hydra-anchors`, outside the clone) on first use; if it cannot be installed
 //! (no network, no pip) the test says so on stderr and stdout and passes without checking,
 //! so that a missing tool is visible in the log rather than silent. Problems where the two
-//! validators are known to disagree (BENCHMARKS.md, "Independent validation") are not here.
+//! validators are known to disagree (BENCHMARKS.md, "Independent validation", and
+//! docs/pddl.md, "Kairos on the dialect examples") are not here.
 
 use super::{benchmarks_dir, dino_dir};
 use hydra_exp::pddl::plan::print_plan;
@@ -76,6 +77,7 @@ fn kairos_validate_accepts_our_plans() {
             return;
         }
     };
+    let kettle = super::repo_root().join("tests/data/pddl/dialects/constraint");
     let cases = [
         (
             dino_dir().join("car/car.pddl"),
@@ -90,6 +92,13 @@ fn kairos_validate_accepts_our_plans() {
         (
             benchmarks_dir().join("car/domain.pddl"),
             benchmarks_dir().join("car/p01.pddl"),
+            1.0,
+        ),
+        // A global state constraint on a fluent a process drives (docs/pddl.md, "Global
+        // state constraints"); linear, so Euler steps are exact.
+        (
+            kettle.join("kettle-domain.pddl"),
+            kettle.join("kettle.pddl"),
             1.0,
         ),
     ];
