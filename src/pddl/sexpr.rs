@@ -217,7 +217,7 @@ fn push_token(items: &mut Vec<SExpr>, node: SExpr, text: &str, notes: &mut Diale
     if let SExprKind::Symbol(tok) = &node.kind {
         // `? g`: the previous item is a lone `?`.
         if let Some(prev) = items.last_mut() {
-            if prev.symbol() == Some("?") && !tok.starts_with('?') {
+            if prev.symbol() == Some("?") && tok.starts_with(|c: char| c.is_alphabetic()) {
                 let span = prev.span.to(&node.span);
                 let written = text
                     .get(span.start as usize..span.end as usize)
@@ -447,10 +447,11 @@ mod tests {
                 (Dialect::GluedDash, "-tank")
             ]
         );
-        // A negative number and a lone `-` are untouched.
+        // A negative number, a lone `-` and a `?` before a non-name are untouched.
         let mut notes = DialectNotes::default();
-        read_bytes_noting(b"(- -3 x)", "f", &mut notes).unwrap();
+        let t = read_bytes_noting(b"(- -3 x ? -)", "f", &mut notes).unwrap();
         assert!(notes.0.is_empty());
+        assert_eq!(t[0].list().map(<[SExpr]>::len), Some(5));
     }
 
     #[test]
