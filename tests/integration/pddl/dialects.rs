@@ -528,3 +528,35 @@ fn cli_warns_by_default_and_refuses_when_strict() {
     assert_eq!(code, 2, "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn power_and_constraints_in_durative_actions() {
+    let d = domain("durative/heater-domain.pddl");
+    let p = problem("durative/heater.pddl");
+    let text = std::fs::read_to_string(data("durative/heater-fast.plan")).unwrap_or_default();
+    let fast = parse_plan(&text, "heater-fast.plan").expect("plan parses");
+    let mut free = d.clone();
+    free.constraints.clear();
+    // Without the cap the fast heater is a plan: (temp) = 0, 1, 5, 41.
+    let r = validate_plan(&free, &p, &fast, 1.0);
+    assert!(r.is_valid(), "{:?}", r.failure);
+    let f = validate_plan(&d, &p, &fast, 1.0).failure.expect("refused");
+    assert_eq!((f.step, f.time), (None, 3.0));
+    assert_eq!(
+        f.reason,
+        "global constraint `cap` is violated after time passed: (<= (temp) 20) is false: 41 vs 20"
+    );
+    // The planner keeps to the cap: the slow heater.
+    let planner = Planner::from_model(&d, &p, &Default::default()).expect("grounds");
+    let Outcome::Solved(found) = planner
+        .plan(&PlanOptions::default())
+        .expect("plans")
+        .outcome
+    else {
+        panic!("not solved");
+    };
+    let plan = hydra_exp::pddl::durative::collapse_plan(&d, &found.plan);
+    let names: Vec<&str> = plan.steps.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["heat-slow"]);
+    assert!(validate_plan(&d, &p, &plan, 1.0).is_valid());
+}
