@@ -4,7 +4,7 @@
 # for byte (results are deterministic across machines). Measured times go to
 # reports/paper/timings.md, which is written but never compared.
 #
-#   scripts/reproduce.sh                      # regenerate reports/paper/ (96 trials, ≈ 20 min)
+#   scripts/reproduce.sh                      # regenerate reports/paper/ (96 trials, ≈ 5 min)
 #   scripts/reproduce.sh --check              # regenerate into a temporary directory and compare
 #   scripts/reproduce.sh --reduced [--check]  # the same for reports/paper/reduced/ (10 trials,
 #                                             # ≈ 2 min)

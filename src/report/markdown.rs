@@ -991,8 +991,8 @@ fn stage_table(o: &mut String, rows: &[BattleRow], col: &dyn Fn(&str) -> Vec<f64
             "| {f} | {a} | {n} | {:.2} | {:.2} | {:.2} | {:.2} | {other:.2} | {b:.2} |",
             st[0], st[1], st[2], st[3]
         );
-        for k in 0..4 {
-            total.0[k] += st[k];
+        for (t, v) in total.0.iter_mut().zip(st) {
+            *t += v;
         }
         total.1 += b;
         total.2 += n;
