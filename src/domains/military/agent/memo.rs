@@ -41,8 +41,7 @@ pub fn key(parts: &[&[u8]]) -> Key {
     h.finalize().into()
 }
 
-/// What planning a model gave ([`super::stack::BattlePlan`] without the model and the
-/// measured time).
+/// What planning a model gave ([`super::stack::BattlePlan`] without the model).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Planned {
     /// The mission.
@@ -70,18 +69,20 @@ impl<V> Default for Table<V> {
 }
 
 impl<V> Table<V> {
-    fn get(&self, k: &Key) -> Option<Arc<V>> {
-        self.map.lock().ok()?.get(k).cloned()
-    }
-
-    fn put(&self, k: Key, v: V) -> Arc<V> {
-        let v = Arc::new(v);
+    /// The value held for `k`, or `compute()`'s, stored unless it is an error or the table
+    /// is full. The lock is not held while computing (another thread may compute the same
+    /// value meanwhile; both are equal).
+    fn get_or<E>(&self, k: Key, compute: impl FnOnce() -> Result<V, E>) -> Result<Arc<V>, E> {
+        if let Some(v) = self.map.lock().ok().and_then(|m| m.get(&k).cloned()) {
+            return Ok(v);
+        }
+        let v = Arc::new(compute()?);
         if let Ok(mut m) = self.map.lock() {
             if m.len() < Memo::CAPACITY {
                 m.entry(k).or_insert_with(|| v.clone());
             }
         }
-        v
+        Ok(v)
     }
 
     fn len(&self) -> usize {
@@ -121,10 +122,7 @@ impl Memo {
         k: Key,
         plan: impl FnOnce() -> Result<Planned, E>,
     ) -> Result<Arc<Planned>, E> {
-        if let Some(v) = self.plans.get(&k) {
-            return Ok(v);
-        }
-        Ok(self.plans.put(k, plan()?))
+        self.plans.get_or(k, plan)
     }
 
     /// The memoised expected summary for `k` in `use_`'s memo, or `expect()`'s.
@@ -134,14 +132,11 @@ impl Memo {
         k: Key,
         expect: impl FnOnce() -> Result<TerminalSummary, E>,
     ) -> Result<Arc<TerminalSummary>, E> {
-        let t = match use_ {
+        match use_ {
             Use::Judging => &self.judged,
             Use::Scoring => &self.scored,
-        };
-        if let Some(v) = t.get(&k) {
-            return Ok(v);
         }
-        Ok(t.put(k, expect()?))
+        .get_or(k, expect)
     }
 
     /// Entries held: plans, judged summaries, scored summaries.

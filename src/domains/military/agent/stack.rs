@@ -75,8 +75,6 @@ pub struct BattlePlan {
     pub plan_length: u32,
     /// Planner expansions.
     pub nodes_expanded: u64,
-    /// Planning wall time, seconds (timings only).
-    pub planning_s: f64,
 }
 
 /// The agent's verdict after a battle.
@@ -330,7 +328,6 @@ impl Agent {
     /// with abort reason `no_plan`, never an error. A model planned before in this run (by
     /// any agent sharing the memo) is not planned again.
     pub fn plan(&self, m: &Model) -> Result<BattlePlan, StackError> {
-        let start = Instant::now();
         let k = memo::key(&[&self.memo_key, format!("{m:?}").as_bytes()]);
         let p = self.memo.planned(k, || self.plan_afresh(m))?;
         Ok(BattlePlan {
@@ -339,7 +336,6 @@ impl Agent {
             abort_reason: p.abort_reason,
             plan_length: p.plan_length,
             nodes_expanded: p.nodes_expanded,
-            planning_s: start.elapsed().as_secs_f64(),
         })
     }
 
@@ -404,7 +400,7 @@ impl Agent {
 
     /// What the model `m` expects after flying `mission` (memoised: [`memo`]).
     pub fn expected(&self, m: &Model, mission: &Mission) -> Result<TerminalSummary, StackError> {
-        let k = self.expected_key(m, mission);
+        let k = self.expected_key(m, format!("{mission:?}").as_bytes());
         let e = self.memo.expected(Use::Judging, k, || {
             let g = self.ground(m)?;
             self.expected_on(&g, m, mission)
@@ -412,14 +408,11 @@ impl Agent {
         Ok(TerminalSummary::clone(&e))
     }
 
-    /// The memo key of `m`'s expected outcome of `mission`: the agent's part (domain,
-    /// planner settings, so Δt), the model and the mission.
-    fn expected_key(&self, m: &Model, mission: &Mission) -> memo::Key {
-        memo::key(&[
-            &self.memo_key,
-            format!("{m:?}").as_bytes(),
-            format!("{mission:?}").as_bytes(),
-        ])
+    /// The memo key of `m`'s expected outcome of a mission (its `Debug` text, which a
+    /// repair formats once for all its candidates): the agent's part (domain, planner
+    /// settings, so Δt), the model and the mission.
+    fn expected_key(&self, m: &Model, mission: &[u8]) -> memo::Key {
+        memo::key(&[&self.memo_key, format!("{m:?}").as_bytes(), mission])
     }
 
     /// As [`expected`](Self::expected), reusing `cache` when `m` differs from the model it
@@ -574,12 +567,13 @@ impl Agent {
         // battle never undoes an earlier repair).
         let confirmed = self.obstructions.clone();
         let mut grounding: Option<(Model, Grounded)> = None;
+        let mission_text = format!("{mission:?}");
         let mut evaluate = |c: &Model| {
             let keeps = confirmed.iter().all(|cell| environment_covers(c, *cell));
             if !keeps {
                 return None;
             }
-            let k = self.expected_key(c, &mission);
+            let k = self.expected_key(c, mission_text.as_bytes());
             let exp = self
                 .memo
                 .expected(Use::Scoring, k, || {
